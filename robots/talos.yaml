@@ -1,0 +1,31 @@
+# PAL Robotics Talos, from example-robot-data (talos_reduced: 32 actuated joints, nv = 38).
+name: talos
+urdf: talos_data/robots/talos_reduced.urdf
+srdf: talos_data/srdf/talos.srdf
+mass_kg: 90.27
+frames:
+  left_sole: left_sole_link        # on the ground, under the ankle (URDF: 0.107 m below leg_X_6)
+  right_sole: right_sole_link
+  left_hand: left_grasp            # centre of the palm contact (extra frame below)
+  right_hand: right_grasp
+  left_wrist_ft: wrist_left_ft_link
+  right_wrist_ft: wrist_right_ft_link
+  left_ankle_ft: leg_left_6_link   # the ankle F/T sensor sits between leg_X_6 and the sole
+  right_ankle_ft: leg_right_6_link
+  pelvis: base_link
+  torso: torso_2_link
+extra_frames:
+  left_grasp: {parent: wrist_left_ft_tool_link, xyz: [0.0, 0.0, -0.12]}
+  right_grasp: {parent: wrist_right_ft_tool_link, xyz: [0.0, 0.0, -0.12]}
+nominal_posture:
+  srdf_state: half_sitting
+sole:
+  length: 0.21
+  width: 0.13
+  center: [0.0, 0.0]
+pd:
+  default: {kp: 300.0, kd: 10.0}
+  overrides:
+    "leg_*": {kp: 3000.0, kd: 60.0}
+    "torso_*": {kp: 2000.0, kd: 40.0}
+    "gripper_*": {kp: 50.0, kd: 1.0}

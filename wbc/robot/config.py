@@ -1,0 +1,104 @@
+"""Robot configuration files (``robots/*.yaml``), validated on load.
+
+A robot file names the URDF of ``example-robot-data``, the frames the
+controller needs, the nominal posture, the sole rectangle, joint PD gains and
+effort limits. Names of frames and joints are checked against the model in
+:func:`wbc.robot.model.load_robot`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+from pydantic import Field
+
+from wbc.config.loader import StrictModel, load_yaml, validate
+from wbc.paths import resolve
+
+Vec3 = tuple[float, float, float]
+Positive = Annotated[float, Field(gt=0.0)]
+NonNegative = Annotated[float, Field(ge=0.0)]
+
+
+class RobotFrames(StrictModel):
+    """Names of the model frames the controller uses (URDF link or extra-frame names)."""
+
+    left_sole: str
+    right_sole: str
+    left_hand: str
+    right_hand: str
+    left_wrist_ft: str
+    right_wrist_ft: str
+    left_ankle_ft: str
+    right_ankle_ft: str
+    pelvis: str
+    torso: str
+
+
+class ExtraFrame(StrictModel):
+    """A frame added to the model, fixed to a parent frame (e.g. a sole the URDF lacks)."""
+
+    parent: str
+    xyz: Vec3 = (0.0, 0.0, 0.0)  # [m] in the parent frame
+    rpy: Vec3 = (0.0, 0.0, 0.0)  # [rad] roll, pitch, yaw in the parent frame
+
+
+class SoleConfig(StrictModel):
+    """The sole rectangle, in the sole frame (x forward, z up, origin on the ground)."""
+
+    length: Positive  # [m] along x
+    width: Positive  # [m] along y
+    center: tuple[float, float] = (0.0, 0.0)  # [m] rectangle centre in the sole frame
+    thickness: Positive = 0.01  # [m] of the collision box MuJoCo gets for the sole
+    collision_box: bool = True  # replace the URDF foot collisions by the sole box in MuJoCo
+
+
+class PDGains(StrictModel):
+    """Joint-space PD gains of a position actuator."""
+
+    kp: Positive  # [N m / rad]
+    kd: NonNegative  # [N m s / rad]
+
+
+class PDConfig(StrictModel):
+    """Default gains, and overrides by joint-name glob pattern (first match wins)."""
+
+    default: PDGains
+    overrides: dict[str, PDGains] = Field(default_factory=dict)
+
+
+class NominalPosture(StrictModel):
+    """Nominal (standing) posture: an SRDF group state and/or explicit joint values [rad]."""
+
+    srdf_state: str | None = None
+    joints: dict[str, float] = Field(default_factory=dict)
+
+
+class RobotConfig(StrictModel):
+    """One robot file, ``robots/<name>.yaml``."""
+
+    name: str
+    urdf: str  # relative to example-robot-data/robots, or absolute
+    srdf: str | None = None
+    mass_kg: Positive | None = None  # expected total mass [kg], checked on load when given
+    frames: RobotFrames
+    extra_frames: dict[str, ExtraFrame] = Field(default_factory=dict)
+    nominal_posture: NominalPosture = Field(default_factory=NominalPosture)
+    sole: SoleConfig
+    pd: PDConfig
+    effort_limits: dict[str, Positive] = Field(default_factory=dict)  # [N m] overrides of the URDF
+    locked_joints: list[str] = Field(default_factory=list)  # held at their nominal value
+    source: str | None = Field(default=None, exclude=True)  # file the config came from
+
+
+def load_robot_config(name_or_path: str | Path) -> RobotConfig:
+    """Load and validate ``robots/<name>.yaml`` (or a path to such a file).
+
+    Raises:
+        ConfigError: the file is missing, malformed, or a key is wrong (names file and key).
+    """
+    path = resolve("robots", name_or_path)
+    config = validate(RobotConfig, load_yaml(path), file=path)
+    config.source = str(path)
+    return config
