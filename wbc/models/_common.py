@@ -1,0 +1,58 @@
+"""Shared helpers of the paper's models: gravity, shape checks, the model errors."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from wbc.errors import WbcError
+
+#: Standard gravity [m/s^2] (MuJoCo's default magnitude).
+GRAVITY = 9.81
+
+FloatArray = NDArray[np.float64]
+
+
+class ShapeError(WbcError, ValueError):
+    """An array argument does not have the documented shape."""
+
+
+class ModelError(WbcError):
+    """A model cannot be evaluated for this input (e.g. no vertical ground force)."""
+
+
+def vector(value: ArrayLike, size: int, name: str) -> FloatArray:
+    """``value`` as a float array of shape (size,), or :class:`ShapeError`."""
+    array = np.asarray(value, dtype=float)
+    if array.shape != (size,):
+        raise ShapeError(f"{name} must have shape ({size},), got {array.shape}")
+    return array
+
+
+def points(value: ArrayLike, name: str, count: int | None = None) -> FloatArray:
+    """``value`` as a float array of shape (k, 3); a single (3,) point becomes (1, 3)."""
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 1 and array.shape == (3,):
+        array = array[None, :]
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise ShapeError(f"{name} must have shape (k, 3), got {array.shape}")
+    if count is not None and array.shape[0] != count:
+        raise ShapeError(f"{name} must have shape ({count}, 3), got {array.shape}")
+    return array
+
+
+def optional_points(value: ArrayLike | None, name: str, count: int) -> FloatArray:
+    """Like :func:`points`, but ``None`` means zeros of shape (count, 3)."""
+    if value is None:
+        return np.zeros((count, 3))
+    return points(value, name, count)
+
+
+def gravity_vector(g: float = GRAVITY) -> FloatArray:
+    """The gravity vector ``[0, 0, -g]`` [m/s^2], shape (3,)."""
+    return np.array([0.0, 0.0, -g])
+
+
+def skew(v: FloatArray) -> FloatArray:
+    """Cross-product matrix ``[v]x`` with ``[v]x w = v x w``, shape (3, 3)."""
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
