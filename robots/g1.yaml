@@ -23,10 +23,10 @@ nominal_posture:
   joints:
     left_hip_pitch_joint: -0.2
     left_knee_joint: 0.42
-    left_ankle_pitch_joint: -0.23
+    left_ankle_pitch_joint: -0.22  # = -(hip + knee): sole flat
     right_hip_pitch_joint: -0.2
     right_knee_joint: 0.42
-    right_ankle_pitch_joint: -0.23
+    right_ankle_pitch_joint: -0.22
     left_shoulder_roll_joint: 0.2
     right_shoulder_roll_joint: -0.2
     left_elbow_joint: 0.9

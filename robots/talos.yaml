@@ -20,9 +20,11 @@ extra_frames:
 nominal_posture:
   srdf_state: half_sitting
 sole:
-  length: 0.21
-  width: 0.13
-  center: [0.0, 0.0]
+  # flat bottom of the foot mesh (ankle_X_collision.stl, vertices within 2 mm of the sole):
+  # x in [-0.108, 0.097], y in [-0.062, 0.062] in the sole frame
+  length: 0.205
+  width: 0.124
+  center: [-0.0058, 0.0]
 pd:
   default: {kp: 300.0, kd: 10.0}
   overrides:

@@ -1,0 +1,545 @@
+"""The MuJoCo view of a robot, built with ``mujoco.MjSpec`` from the same URDF as Pinocchio.
+
+:func:`build_mujoco` turns a :class:`~wbc.robot.model.Robot` (and optionally a
+:class:`~wbc.robot.world.WorldConfig`) into a :class:`MujocoModel`:
+
+- the URDF is imported with ``fusestatic="false"`` so every URDF link stays a
+  MuJoCo body of the same name (sensor and frame sites can sit on it), with
+  explicit inertials only (``inertiafromgeom="false"``, no ``balanceinertia``,
+  no ``boundmass``): the MuJoCo mass equals Pinocchio's exactly;
+- ``package://`` mesh URIs are rewritten to absolute files (MuJoCo cannot
+  resolve them);
+- a free joint on the root body, a ground plane, world objects;
+- one *general* actuator per actuated joint, ``tau = ctrl - kp q - kd qdot``
+  (``gainprm = [1]``, ``biasprm = [0, -kp, -kd]``), force-limited by the effort
+  limit. :meth:`MujocoModel.ctrl` turns joint targets into
+  ``ctrl = kp q* + kd v* + tau_ff``, so the PD runs inside MuJoCo at every physics
+  step and the damping term is integrated implicitly (``implicitfast``);
+- sites with 3-axis ``force`` and ``torque`` sensors at both wrists and ankles,
+  an IMU (gyro, accelerometer, framequat) at the pelvis, and a site for every
+  frame role of the robot file (soles, hands, ...);
+- the sole box (``sole`` of the robot file) replaces the URDF foot collisions;
+- collision filtering by bit masks (see :data:`ROBOT_CONTYPE`): the robot collides
+  with the world (floor, stands, object) but not with itself.
+
+Sensor values are read and converted (sign, frame) in one place only:
+:mod:`wbc.sim.sensors`.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from wbc.errors import SimulationError
+from wbc.robot.assets import package_dirs, resolve_package_uri
+from wbc.robot.model import Robot
+from wbc.robot.world import WorldConfig
+
+#: Collision bit masks. Robot geoms have ``contype=2, conaffinity=1``, world geoms
+#: ``contype=1, conaffinity=3``: robot-world and world-world pairs collide
+#: (``contype_a & conaffinity_b``), robot-robot pairs do not (``2 & 1 == 0``).
+ROBOT_CONTYPE, ROBOT_CONAFFINITY = 2, 1
+WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
+
+#: Roles of ``robot.config.frames`` that carry a force/torque sensor.
+FT_ROLES = ("left_wrist_ft", "right_wrist_ft", "left_ankle_ft", "right_ankle_ft")
+SOLE_ROLES = {"left": "left_sole", "right": "right_sole"}
+ANKLE_ROLES = {"left": "left_ankle_ft", "right": "right_ankle_ft"}
+OBJECT_BODY = "object"
+
+#: Minimum object mass [kg] in MuJoCo (a free body needs a positive mass).
+MIN_OBJECT_MASS = 0.05
+
+_COMPILER = (
+    '<mujoco><compiler fusestatic="false" discardvisual="{discard}" balanceinertia="false" '
+    'inertiafromgeom="false" boundmass="0" boundinertia="0" strippath="false" '
+    'autolimits="true" angle="radian"/></mujoco>'
+)
+
+
+@dataclass(frozen=True)
+class FTSensor:
+    """Addresses of one force/torque sensor.
+
+    Attributes:
+        role: role name in the robot file, e.g. ``"left_wrist_ft"``.
+        frame: Pinocchio frame name of the sensor.
+        site_id: MuJoCo site at the sensor frame.
+        body_id: MuJoCo body the site sits on; the sensor measures the wrench between
+            this body's subtree (the side away from the pelvis) and its parent.
+        force_adr: start of the 3 force values in ``data.sensordata``.
+        torque_adr: start of the 3 torque values in ``data.sensordata``.
+        mass_below: mass carried below the sensor [kg] (the hand or foot, from the URDF:
+            a robot-model value the controller may use to compensate the reading).
+    """
+
+    role: str
+    frame: str
+    site_id: int
+    body_id: int
+    force_adr: int
+    torque_adr: int
+    mass_below: float
+
+
+@dataclass(frozen=True)
+class ImuSensor:
+    """Addresses of the pelvis IMU in ``data.sensordata`` (gyro, accelerometer, framequat)."""
+
+    site_id: int
+    gyro_adr: int
+    accel_adr: int
+    quat_adr: int
+
+
+@dataclass
+class MujocoModel:
+    """A compiled MuJoCo model of a robot (and its world), with index maps to Pinocchio.
+
+    Pinocchio order: ``q = [base pos (3), base quat xyzw (4), joints (n)]``,
+    ``v = [base lin vel in base frame (3), base ang vel in base frame (3), joints (n)]``.
+    MuJoCo free joint: ``qpos = [pos, quat wxyz]``, ``qvel = [lin vel in world, ang vel in body]``.
+
+    Attributes:
+        spec: the ``MjSpec`` it was compiled from (edit and recompile for variants).
+        model: the compiled ``MjModel``.
+        robot: the Pinocchio robot.
+        world: the world configuration.
+        qpos_index: MuJoCo qpos address of each actuated joint, shape (n,), Pinocchio order.
+        qvel_index: MuJoCo qvel address of each actuated joint, shape (n,).
+        actuator_index: MuJoCo actuator id of each actuated joint, shape (n,).
+        kp: position gains [N m / rad], shape (n,), Pinocchio order.
+        kd: damping gains [N m s / rad], shape (n,).
+        effort_limit: actuator force limits [N m], shape (n,).
+        root_qpos: address of the free joint in qpos (7 values).
+        root_qvel: address of the free joint in qvel (6 values).
+        root_body_id: MuJoCo body of the free-flyer (Pinocchio's root link).
+        ft: force/torque sensors by role (see :data:`FT_ROLES`).
+        imu: the pelvis IMU.
+        frame_sites: MuJoCo site id of every frame role of the robot file.
+        sole_geoms: sole box geom id by side ``"left"`` / ``"right"`` (when the robot uses one).
+        foot_bodies: body ids of each foot's subtree (below the ankle sensor), by side.
+        floor_geom: the ground plane geom id.
+        object_body: MuJoCo body id of the object, or ``None``.
+        object_qpos: qpos address of the object's free joint, or ``None``.
+        object_qvel: qvel address of the object's free joint, or ``None``.
+        stand_geoms: geom id of each stand, by name.
+    """
+
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    robot: Robot
+    world: WorldConfig
+    qpos_index: np.ndarray
+    qvel_index: np.ndarray
+    actuator_index: np.ndarray
+    kp: np.ndarray
+    kd: np.ndarray
+    effort_limit: np.ndarray
+    root_qpos: int
+    root_qvel: int
+    root_body_id: int
+    ft: dict[str, FTSensor]
+    imu: ImuSensor
+    frame_sites: dict[str, int]
+    sole_geoms: dict[str, int]
+    foot_bodies: dict[str, list[int]]
+    floor_geom: int
+    object_body: int | None = None
+    object_qpos: int | None = None
+    object_qvel: int | None = None
+    stand_geoms: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def timestep(self) -> float:
+        """Physics time step [s]."""
+        return float(self.model.opt.timestep)
+
+    @property
+    def mass(self) -> float:
+        """Total robot mass [kg] (object and world excluded)."""
+        return float(self.model.body_subtreemass[self.root_body_id])
+
+    def qpos_from_pin(self, q: np.ndarray, qpos: np.ndarray) -> None:
+        """Write a Pinocchio configuration, shape (nq,), into MuJoCo ``qpos`` (in place)."""
+        r = self.root_qpos
+        qpos[r : r + 3] = q[0:3]
+        qpos[r + 3 : r + 7] = (q[6], q[3], q[4], q[5])  # xyzw -> wxyz
+        qpos[self.qpos_index] = q[7:]
+
+    def qvel_from_pin(self, q: np.ndarray, v: np.ndarray, qvel: np.ndarray) -> None:
+        """Write a Pinocchio velocity, shape (nv,), at configuration ``q`` into ``qvel``."""
+        R = pin.Quaternion(np.asarray(q[3:7])).toRotationMatrix()
+        r = self.root_qvel
+        qvel[r : r + 3] = R @ v[0:3]  # MuJoCo: linear velocity in the world frame
+        qvel[r + 3 : r + 6] = v[3:6]  # both: angular velocity in the body frame
+        qvel[self.qvel_index] = v[6:]
+
+    def q_from_qpos(self, qpos: np.ndarray) -> np.ndarray:
+        """The Pinocchio configuration, shape (nq,), of a MuJoCo ``qpos``."""
+        r = self.root_qpos
+        w, x, y, z = qpos[r + 3 : r + 7]
+        quat = np.array([x, y, z, w]) / np.linalg.norm([x, y, z, w])
+        return np.concatenate([qpos[r : r + 3], quat, qpos[self.qpos_index]])
+
+    def v_from_qvel(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
+        """The Pinocchio velocity, shape (nv,), of MuJoCo ``qpos``, ``qvel``."""
+        q = self.q_from_qpos(qpos)
+        R = pin.Quaternion(q[3:7]).toRotationMatrix()
+        r = self.root_qvel
+        return np.concatenate([R.T @ qvel[r : r + 3], qvel[r + 3 : r + 6], qvel[self.qvel_index]])
+
+    def ctrl(
+        self,
+        q_target: np.ndarray,
+        v_target: np.ndarray | None = None,
+        tau_ff: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Actuator inputs for joint targets, shape (nu,) in MuJoCo actuator order.
+
+        Args:
+            q_target: joint position targets [rad], shape (n,), Pinocchio order.
+            v_target: joint velocity targets [rad/s], shape (n,), default zero.
+            tau_ff: feed-forward torques [N m], shape (n,), default zero.
+        """
+        u = self.kp * q_target
+        if v_target is not None:
+            u = u + self.kd * v_target
+        if tau_ff is not None:
+            u = u + tau_ff
+        out = np.zeros(self.model.nu)
+        out[self.actuator_index] = u
+        return out
+
+
+def _urdf_text(robot: Robot, visual: bool) -> str:
+    text = robot.urdf_path.read_text()
+    package_dirs()
+
+    def absolute(match: re.Match[str]) -> str:
+        path = resolve_package_uri(match.group(1))
+        if not path.is_file():
+            raise SimulationError(f"mesh not found: {match.group(1)} -> {path}")
+        return f'filename="{path}"'
+
+    text = re.sub(r'filename="(package://[^"]+)"', absolute, text)
+    text = re.sub(r"<mujoco>.*?</mujoco>", "", text, flags=re.DOTALL)
+    compiler = _COMPILER.format(discard="false" if visual else "true")
+    text, count = re.subn(r"(<robot\b[^>]*>)", r"\1" + compiler, text, count=1)
+    if count != 1:
+        raise SimulationError(f"{robot.urdf_path}: no <robot> element")
+    return text
+
+
+def _body_of_frame(robot: Robot, body_names: set[str], frame: str) -> tuple[str, pin.SE3]:
+    """The MuJoCo body holding a Pinocchio frame, and the frame's pose in that body."""
+    model = robot.model
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, robot.q_nominal)
+    fid = robot.frame_id(frame)
+    owner = fid
+    while model.frames[owner].name not in body_names:
+        if owner == 0:
+            raise SimulationError(f"frame '{frame}' has no MuJoCo body among its parents")
+        owner = model.frames[owner].parentFrame
+    T_body_frame = data.oMf[owner].actInv(data.oMf[fid])
+    return model.frames[owner].name, T_body_frame
+
+
+def _quat_wxyz(R: np.ndarray) -> list[float]:
+    q = pin.Quaternion(R)
+    return [q.w, q.x, q.y, q.z]
+
+
+def _subtree(model: mujoco.MjModel, root: int) -> list[int]:
+    out = [root]
+    for b in range(root + 1, model.nbody):
+        if model.body_parentid[b] in out:
+            out.append(b)
+    return out
+
+
+def build_mujoco(
+    robot: Robot,
+    world: WorldConfig | None = None,
+    timestep: float = 0.001,
+    *,
+    visual: bool = True,
+    armature: float = 0.02,
+) -> MujocoModel:
+    """Build the MuJoCo model of a robot in a world.
+
+    Args:
+        robot: the Pinocchio robot (:func:`wbc.robot.model.load_robot`).
+        world: floor, stands and object; default an empty floor with friction 1.
+        timestep: physics time step [s].
+        visual: keep the visual meshes (needed for rendering, not for physics).
+        armature: rotor inertia added to every actuated joint [kg m^2]; it damps the
+            fast modes of light distal joints and is what real geared motors have.
+
+    Returns:
+        The compiled model with index maps and sensor addresses.
+
+    Raises:
+        SimulationError: a mesh is missing or MuJoCo refuses the model.
+    """
+    world = world or WorldConfig()
+    spec = mujoco.MjSpec.from_string(_urdf_text(robot, visual))
+    spec.modelname = robot.name
+    spec.option.timestep = timestep
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = 10.0  # stiffer friction: grasped boxes slip less
+
+    bodies = {b.name: b for b in spec.bodies if b.name}
+    root = spec.worldbody.first_body()
+    root.add_freejoint(name="root")
+    T_root = pin.XYZQUATToSE3(robot.q_nominal[:7])
+    root.pos = T_root.translation
+    root.quat = _quat_wxyz(T_root.rotation)
+
+    for geom in spec.geoms:
+        if geom.contype or geom.conaffinity:  # URDF collision geoms (visual ones have 0, 0)
+            geom.contype, geom.conaffinity = ROBOT_CONTYPE, ROBOT_CONAFFINITY
+
+    # Sole boxes replace the foot collision meshes, whose hull is far smaller than the sole.
+    sole = robot.config.sole
+    sole_names: dict[str, str] = {}
+    if sole.collision_box:
+        for side, role in SOLE_ROLES.items():
+            body_name, T = _body_of_frame(robot, set(bodies), robot.frame(role))
+            ankle_name, _ = _body_of_frame(robot, set(bodies), robot.frame(ANKLE_ROLES[side]))
+            for name in {body_name, ankle_name}:
+                for geom in bodies[name].geoms:
+                    geom.contype = geom.conaffinity = 0
+            # The box's bottom face is the sole plane (z = 0 of the sole frame).
+            centre = T.act(np.array([sole.center[0], sole.center[1], 0.5 * sole.thickness]))
+            geom = bodies[body_name].add_geom(
+                name=f"{side}_sole_box",
+                type=mujoco.mjtGeom.mjGEOM_BOX,
+                size=[0.5 * sole.length, 0.5 * sole.width, 0.5 * sole.thickness],
+                pos=centre,
+                quat=_quat_wxyz(T.rotation),
+                contype=ROBOT_CONTYPE,
+                conaffinity=ROBOT_CONAFFINITY,
+                rgba=[0.2, 0.2, 0.2, 0.6],
+                group=3,
+            )
+            geom.mass = 0.0
+            sole_names[side] = geom.name
+
+    # A site on every frame role; the F/T and IMU sensors sit on theirs.
+    for role, frame in robot.config.frames.model_dump().items():
+        body_name, T = _body_of_frame(robot, set(bodies), frame)
+        bodies[body_name].add_site(
+            name=f"site_{role}", pos=T.translation, quat=_quat_wxyz(T.rotation), size=[0.01]
+        )
+    for role in FT_ROLES:
+        site = f"site_{role}"
+        spec.add_sensor(
+            name=f"{role}_force",
+            type=mujoco.mjtSensor.mjSENS_FORCE,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=site,
+        )
+        spec.add_sensor(
+            name=f"{role}_torque",
+            type=mujoco.mjtSensor.mjSENS_TORQUE,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=site,
+        )
+    for kind, stype in (
+        ("gyro", mujoco.mjtSensor.mjSENS_GYRO),
+        ("accel", mujoco.mjtSensor.mjSENS_ACCELEROMETER),
+        ("quat", mujoco.mjtSensor.mjSENS_FRAMEQUAT),
+    ):
+        spec.add_sensor(
+            name=f"imu_{kind}", type=stype, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="site_pelvis"
+        )
+
+    # Actuators, in Pinocchio joint order.
+    joints = {j.name: j for j in spec.joints if j.name}
+    kp = np.array([robot.pd_gains(j).kp for j in robot.joint_names])
+    kd = np.array([robot.pd_gains(j).kd for j in robot.joint_names])
+    limits = robot.effort_limits
+    for i, name in enumerate(robot.joint_names):
+        joint = joints.get(name)
+        if joint is None:
+            raise SimulationError(f"joint '{name}' of the Pinocchio model is missing in MuJoCo")
+        joint.armature = armature
+        act = spec.add_actuator(name=f"{name}_act", target=name)
+        act.trntype = mujoco.mjtTrn.mjTRN_JOINT
+        act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+        act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+        act.gainprm = np.r_[1.0, np.zeros(9)]
+        act.biasprm = np.r_[0.0, -kp[i], -kd[i], np.zeros(7)]
+        act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        act.forcerange = [-limits[i], limits[i]]
+
+    _add_world(spec, world)
+    try:
+        model = spec.compile()
+    except ValueError as exc:
+        raise SimulationError(f"MuJoCo could not compile the {robot.name} model: {exc}") from exc
+    return _index(spec, model, robot, world, kp, kd, limits, sole_names)
+
+
+def _add_world(spec: mujoco.MjSpec, world: WorldConfig) -> None:
+    wb = spec.worldbody
+    spec.add_texture(
+        name="grid",
+        type=mujoco.mjtTexture.mjTEXTURE_2D,
+        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+        rgb1=[0.3, 0.35, 0.4],
+        rgb2=[0.2, 0.25, 0.3],
+        width=300,
+        height=300,
+    )
+    spec.add_material(name="grid", texrepeat=[5, 5], textures=["", "grid"])
+    directional = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+    wb.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], type=directional)
+    # World geoms get priority 1, so their friction (not the robot's) sets each contact's.
+    wb.add_geom(
+        name="floor",
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[0, 0, 0.05],
+        friction=[world.floor_friction, 0.005, 0.0001],
+        contype=WORLD_CONTYPE,
+        conaffinity=WORLD_CONAFFINITY,
+        priority=1,
+        material="grid",
+    )
+    for stand in world.stands:
+        body = wb.add_body(
+            name=f"stand_{stand.name}",
+            pos=stand.position,
+            quat=[np.cos(stand.yaw / 2), 0, 0, np.sin(stand.yaw / 2)],
+        )
+        body.add_geom(
+            name=f"stand_{stand.name}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.5 * s for s in stand.size],
+            friction=[stand.friction, 0.005, 0.0001],
+            contype=WORLD_CONTYPE,
+            conaffinity=WORLD_CONAFFINITY,
+            priority=1,
+            rgba=[0.55, 0.45, 0.35, 1.0],
+        )
+    obj = world.object
+    if obj is not None:
+        mass = max(obj.mass, MIN_OBJECT_MASS)
+        sx, sy, sz = obj.size
+        body = wb.add_body(
+            name=OBJECT_BODY,
+            pos=obj.position,
+            quat=[np.cos(obj.yaw / 2), 0, 0, np.sin(obj.yaw / 2)],
+        )
+        body.add_freejoint(name="object_root")
+        body.explicitinertial = True
+        body.mass = mass
+        body.ipos = obj.com_offset
+        # Solid-box inertia about the CoG: a fair guess that keeps the mass exact.
+        body.inertia = [
+            mass * (sy**2 + sz**2) / 12,
+            mass * (sx**2 + sz**2) / 12,
+            mass * (sx**2 + sy**2) / 12,
+        ]
+        body.add_geom(
+            name=OBJECT_BODY,
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.5 * sx, 0.5 * sy, 0.5 * sz],
+            friction=[obj.friction, 0.005, 0.0001],
+            condim=4,  # torsional friction too, so a squeezed box does not spin in the grip
+            contype=WORLD_CONTYPE,
+            conaffinity=WORLD_CONAFFINITY,
+            priority=1,
+            mass=0.0,
+            rgba=[0.8, 0.6, 0.3, 1.0],
+        )
+
+
+def _index(
+    spec: mujoco.MjSpec,
+    model: mujoco.MjModel,
+    robot: Robot,
+    world: WorldConfig,
+    kp: np.ndarray,
+    kd: np.ndarray,
+    limits: np.ndarray,
+    sole_names: dict[str, str],
+) -> MujocoModel:
+    def oid(kind: mujoco.mjtObj, name: str) -> int:
+        i = int(mujoco.mj_name2id(model, kind, name))
+        if i < 0:
+            raise SimulationError(f"MuJoCo model has no {kind.name} '{name}'")
+        return i
+
+    J, B, S, G = (
+        mujoco.mjtObj.mjOBJ_JOINT,
+        mujoco.mjtObj.mjOBJ_BODY,
+        mujoco.mjtObj.mjOBJ_SITE,
+        mujoco.mjtObj.mjOBJ_GEOM,
+    )
+    jids = [oid(J, n) for n in robot.joint_names]
+    root_joint = oid(J, "root")
+
+    def sensor_adr(name: str) -> int:
+        return int(model.sensor_adr[oid(mujoco.mjtObj.mjOBJ_SENSOR, name)])
+
+    ft = {}
+    for role in FT_ROLES:
+        site = oid(S, f"site_{role}")
+        ft[role] = FTSensor(
+            role=role,
+            frame=robot.frame(role),
+            site_id=site,
+            body_id=int(model.site_bodyid[site]),
+            force_adr=sensor_adr(f"{role}_force"),
+            torque_adr=sensor_adr(f"{role}_torque"),
+            mass_below=float(model.body_subtreemass[model.site_bodyid[site]]),
+        )
+    imu = ImuSensor(
+        site_id=oid(S, "site_pelvis"),
+        gyro_adr=sensor_adr("imu_gyro"),
+        accel_adr=sensor_adr("imu_accel"),
+        quat_adr=sensor_adr("imu_quat"),
+    )
+    obj_body = obj_qpos = obj_qvel = None
+    if world.object is not None:
+        obj_body = oid(B, OBJECT_BODY)
+        obj_joint = oid(J, "object_root")
+        obj_qpos = int(model.jnt_qposadr[obj_joint])
+        obj_qvel = int(model.jnt_dofadr[obj_joint])
+    return MujocoModel(
+        spec=spec,
+        model=model,
+        robot=robot,
+        world=world,
+        qpos_index=np.array([model.jnt_qposadr[j] for j in jids], dtype=int),
+        qvel_index=np.array([model.jnt_dofadr[j] for j in jids], dtype=int),
+        actuator_index=np.array(
+            [oid(mujoco.mjtObj.mjOBJ_ACTUATOR, f"{n}_act") for n in robot.joint_names], dtype=int
+        ),
+        kp=kp,
+        kd=kd,
+        effort_limit=np.asarray(limits, dtype=float),
+        root_qpos=int(model.jnt_qposadr[root_joint]),
+        root_qvel=int(model.jnt_dofadr[root_joint]),
+        root_body_id=int(model.jnt_bodyid[root_joint]),
+        ft=ft,
+        imu=imu,
+        frame_sites={role: oid(S, f"site_{role}") for role in robot.config.frames.model_dump()},
+        sole_geoms={side: oid(G, name) for side, name in sole_names.items()},
+        foot_bodies={side: _subtree(model, ft[ANKLE_ROLES[side]].body_id) for side in ANKLE_ROLES},
+        floor_geom=oid(G, "floor"),
+        object_body=obj_body,
+        object_qpos=obj_qpos,
+        object_qvel=obj_qvel,
+        stand_geoms={s.name: oid(G, f"stand_{s.name}") for s in world.stands},
+    )
