@@ -1,0 +1,100 @@
+"""The three calls a runner makes to apply a scenario's ``faults:`` section.
+
+Wiring, in the simulation loop (each call is a no-op when its fault is off)::
+
+    hooks = FaultHooks.build(scenario.faults, mm, file=scenario_file)
+    guard = SensorGuard(SensorGuardConfig())          # controller side, always on
+    while running:
+        hooks.before_step(mm.model, data, data.time)  # pushes -> xfrc_applied
+        mujoco.mj_step(mm.model, data)
+        readings = hooks.on_readings(reader.read(data), data.time)  # sensor faults
+        readings = guard.filter(readings)             # what the controller sees
+        v_cmd = hooks.on_command(controller.step(readings))  # joint velocity cap
+    metrics.update(hooks.summary())
+    metrics["sensor_rejections"] = guard.total_rejections
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from wbc.faults.config import FaultsConfig
+from wbc.faults.injector import FaultInjector
+from wbc.faults.push import PushSchedule
+from wbc.faults.saturation import JointVelocitySaturation
+from wbc.robot.mujoco_model import OBJECT_BODY, MujocoModel
+from wbc.sim.sensors import SensorReadings
+
+
+@dataclass
+class FaultHooks:
+    """Pushes, sensor faults and velocity saturation of one run.
+
+    Attributes:
+        config: the ``faults:`` section.
+        pushes: the push schedule.
+        injector: the F/T fault injector.
+        saturation: the joint velocity cap, or None.
+    """
+
+    config: FaultsConfig
+    pushes: PushSchedule
+    injector: FaultInjector
+    saturation: JointVelocitySaturation | None = None
+
+    @classmethod
+    def build(
+        cls, config: FaultsConfig | None, mm: MujocoModel, *, file: str | None = None
+    ) -> FaultHooks:
+        """Resolve the faults against a MuJoCo model (push bodies by alias or name).
+
+        Raises:
+            ConfigError: a push names a body the model does not have.
+        """
+        config = config or FaultsConfig()
+        frames = mm.robot.config.frames
+        aliases = {"torso": frames.torso, "pelvis": frames.pelvis, "box": OBJECT_BODY}
+        pushes = PushSchedule.build(config.all_pushes(), mm.model, aliases, file=file)
+        injector = FaultInjector(config.ft, seed=config.seed)
+        limit = config.joint_velocity_limit
+        saturation = JointVelocitySaturation(limit) if limit is not None else None
+        return cls(config, pushes, injector, saturation)
+
+    def before_step(self, mj_model: mujoco.MjModel, mj_data: mujoco.MjData, t: float) -> np.ndarray:
+        """Apply the pushes active at ``t``; returns the total push force [N], shape (3,)."""
+        if not self.pushes.pushes:
+            return np.zeros(3)
+        return self.pushes.apply(mj_model, mj_data, t)
+
+    def on_readings(self, readings: SensorReadings, t: float) -> SensorReadings:
+        """The sensor readings with the F/T faults applied."""
+        return self.injector.apply(readings, t)
+
+    def on_command(self, v: np.ndarray) -> np.ndarray:
+        """The commanded velocity (free-flyer first, shape (nv,)) with joints capped."""
+        return self.saturation.apply(v) if self.saturation is not None else v
+
+    def summary(self) -> dict[str, object]:
+        """Fault statistics for ``metrics.json``."""
+        pushes = [
+            {
+                "body": p.config.body,
+                "force_n": p.config.force,
+                "direction": list(p.direction.round(6)),
+                "start_s": p.config.start,
+                "duration_s": p.config.duration,
+                "impulse_ns": p.config.impulse,
+            }
+            for p in self.pushes.pushes
+            if p.config.force > 0.0
+        ]
+        out: dict[str, object] = {
+            "pushes": pushes,
+            "ft_faults_injected": dict(self.injector.counts),
+        }
+        if self.saturation is not None:
+            out["velocity_saturated_ticks"] = self.saturation.saturated_ticks
+        return out
