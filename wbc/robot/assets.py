@@ -51,12 +51,15 @@ def package_dirs() -> list[str]:
     return [share]
 
 
-def resolve_asset(path: str) -> Path:
-    """A robot file given relative to ``example-robot-data/robots`` or as an absolute path."""
+def resolve_asset(path: str, *, file: str | None = None, key: str | None = None) -> Path:
+    """A robot file given relative to ``example-robot-data/robots`` or as an absolute path.
+
+    ``file`` and ``key`` (the robot file and its key naming ``path``) go into the error.
+    """
     p = Path(path)
     full = p if p.is_absolute() else robots_dir() / p
     if not full.is_file():
-        raise ConfigError(f"robot file not found: {full}")
+        raise ConfigError(f"robot file not found: {full}", file=file, key=key)
     return full
 
 

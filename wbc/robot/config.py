@@ -16,9 +16,11 @@ from pydantic import Field
 from wbc.config.loader import StrictModel, load_yaml, validate
 from wbc.paths import resolve
 
-Vec3 = tuple[float, float, float]
-Positive = Annotated[float, Field(gt=0.0)]
-NonNegative = Annotated[float, Field(ge=0.0)]
+# Finite: NaN and infinity are refused (YAML reads .nan and .inf as floats).
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Vec3 = tuple[Finite, Finite, Finite]
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 
 
 class RobotFrames(StrictModel):
@@ -49,7 +51,7 @@ class SoleConfig(StrictModel):
 
     length: Positive  # [m] along x
     width: Positive  # [m] along y
-    center: tuple[float, float] = (0.0, 0.0)  # [m] rectangle centre in the sole frame
+    center: tuple[Finite, Finite] = (0.0, 0.0)  # [m] rectangle centre in the sole frame
     thickness: Positive = 0.01  # [m] of the collision box MuJoCo gets for the sole
     collision_box: bool = True  # replace the URDF foot collisions by the sole box in MuJoCo
 
@@ -72,7 +74,7 @@ class NominalPosture(StrictModel):
     """Nominal (standing) posture: an SRDF group state and/or explicit joint values [rad]."""
 
     srdf_state: str | None = None
-    joints: dict[str, float] = Field(default_factory=dict)
+    joints: dict[str, Finite] = Field(default_factory=dict)
 
 
 class RobotConfig(StrictModel):

@@ -103,7 +103,10 @@ class Robot:
 
 
 def _srdf_state(srdf: Path, state: str, source: str | None) -> dict[str, float]:
-    root = ET.parse(srdf).getroot()
+    try:
+        root = ET.parse(srdf).getroot()
+    except ET.ParseError as exc:
+        raise ConfigError(f"SRDF {srdf} is not valid XML: {exc}", file=source, key="srdf") from None
     names = [gs.get("name", "") for gs in root.iter("group_state")]
     for gs in root.iter("group_state"):
         if gs.get("name") == state:
@@ -130,6 +133,12 @@ def _add_extra_frames(model: pin.Model, config: RobotConfig) -> None:
                 file=config.source,
                 key=key,
                 choices=[f.name for f in model.frames],
+            )
+        if model.existFrame(name):
+            raise ConfigError(
+                f"extra frame '{name}' already exists in the model",
+                file=config.source,
+                key=f"extra_frames.{name}",
             )
         parent = model.frames[model.getFrameId(extra.parent)]
         local = pin.SE3(pin.rpy.rpyToMatrix(np.array(extra.rpy)), np.array(extra.xyz))
@@ -171,8 +180,11 @@ def load_robot(name_or_path: str | Path | RobotConfig) -> Robot:
         name_or_path if isinstance(name_or_path, RobotConfig) else load_robot_config(name_or_path)
     )
     package_dirs()  # exports ROS_PACKAGE_PATH for package:// URIs
-    urdf = resolve_asset(config.urdf)
-    model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+    urdf = resolve_asset(config.urdf, file=config.source, key="urdf")
+    try:
+        model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+    except (ValueError, RuntimeError) as exc:
+        raise ConfigError(f"cannot build a model: {exc}", file=config.source, key="urdf") from None
     _add_extra_frames(model, config)
     robot = Robot(config=config, model=model, urdf_path=urdf, q_nominal=np.zeros(model.nq))
     for role, frame_name in config.frames.model_dump().items():
@@ -196,7 +208,9 @@ def load_robot(name_or_path: str | Path | RobotConfig) -> Robot:
             )
         values.update(
             _srdf_state(
-                resolve_asset(config.srdf), config.nominal_posture.srdf_state, config.source
+                resolve_asset(config.srdf, file=config.source, key="srdf"),
+                config.nominal_posture.srdf_state,
+                config.source,
             )
         )
     values.update(config.nominal_posture.joints)
