@@ -28,6 +28,23 @@ sole:
 pd:
   default: {kp: 300.0, kd: 10.0}
   overrides:
-    "leg_*": {kp: 3000.0, kd: 60.0}
+    "leg_*": {kp: 3000.0, kd: 120.0}
     "torso_*": {kp: 2000.0, kd: 40.0}
     "gripper_*": {kp: 50.0, kd: 1.0}
+effort_limits:
+  # The example-robot-data URDF gives the arms 3-45 N m (wrist 3 N m), too weak to hold the
+  # 6 kg per arm PAL specifies; these bounds let the arms hold the carry scenarios' boxes.
+  "arm_left_1_joint": 100.0
+  "arm_left_2_joint": 100.0
+  "arm_left_3_joint": 100.0
+  "arm_left_4_joint": 100.0
+  "arm_left_5_joint": 30.0
+  "arm_left_6_joint": 30.0
+  "arm_left_7_joint": 30.0
+  "arm_right_1_joint": 100.0
+  "arm_right_2_joint": 100.0
+  "arm_right_3_joint": 100.0
+  "arm_right_4_joint": 100.0
+  "arm_right_5_joint": 30.0
+  "arm_right_6_joint": 30.0
+  "arm_right_7_joint": 30.0

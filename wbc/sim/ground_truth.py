@@ -69,9 +69,14 @@ class GroundTruth:
 
     def foot_contacts(self, side: str) -> list[tuple[np.ndarray, np.ndarray]]:
         """Contacts on one foot (``"left"``/``"right"``): (point [m], force on the foot [N])."""
+        return self._foot_contacts(side, self.contacts())
+
+    def _foot_contacts(
+        self, side: str, contacts: list[ContactForce]
+    ) -> list[tuple[np.ndarray, np.ndarray]]:
         bodies = set(self.mm.foot_bodies[side])
         out = []
-        for c in self.contacts():
+        for c in contacts:
             if c.body1 in bodies:
                 out.append((c.position, c.force))
             elif c.body2 in bodies:
@@ -85,8 +90,9 @@ class GroundTruth:
         contact forces' horizontal moment vanishes.
         """
         pts, forces = [], []
+        contacts = self.contacts()
         for side in sides:
-            for p, f in self.foot_contacts(side):
+            for p, f in self._foot_contacts(side, contacts):
                 pts.append(p)
                 forces.append(f)
         if not forces:

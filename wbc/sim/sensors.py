@@ -152,6 +152,9 @@ class SensorReader:
         self.noise = noise or SensorNoise()
         self._rng = np.random.default_rng(self.noise.seed)
         self._last: dict[str, Wrench] = {}
+        self._ft_noise = bool(self.noise.force_std or self.noise.torque_std) or any(
+            self.noise.force_bias
+        )
 
     def reset(self) -> None:
         self._rng = np.random.default_rng(self.noise.seed)
@@ -169,7 +172,7 @@ class SensorReader:
         wrenches = {}
         for role in FT_ROLES:
             w = _wrench(mm, data, role)
-            if nz.force_std or nz.torque_std or any(nz.force_bias):
+            if self._ft_noise:
                 w = Wrench(
                     force=w.force + nz.force_bias + self._rng.normal(0.0, nz.force_std, 3),
                     torque=w.torque + self._rng.normal(0.0, nz.torque_std, 3),

@@ -83,13 +83,17 @@ class Simulation:
         """Simulator truth (contacts, object pose and mass): for evaluation only."""
         return self._truth
 
-    def reset(self, q: np.ndarray | None = None) -> SensorReadings:
+    def reset(self, q: np.ndarray | None = None, *, settle: bool = True) -> SensorReadings:
         """Put the robot at ``q`` (default the nominal posture, soles on the floor) at rest.
 
         The object and stands go to their configured poses; time restarts at 0.
 
         Args:
             q: configuration, shape (nq,), Pinocchio order.
+            settle: lower the robot into MuJoCo's soft contact layer (by the fraction of a
+                millimetre where the contacts carry its weight, found by bisection on the
+                base height), so the run does not start with a drop. Only when the robot
+                touches the ground at ``q``.
 
         Returns:
             The sensor readings of the initial state.
@@ -102,8 +106,27 @@ class Simulation:
         self.q_target = q[7:].copy()
         self.data.ctrl[:] = self.mm.ctrl(self.q_target)
         mujoco.mj_forward(self.model, self.data)
+        if settle and self.data.ncon > 0:
+            self._settle()
         self._sensors.reset()
         return self.read_sensors()
+
+    def _settle(self, depth: float = 0.005, iterations: int = 30) -> None:
+        """Bisect the base height offset in [-depth, 0] [m] to zero its vertical acceleration."""
+        z_index = self.mm.root_qpos + 2
+        az_index = self.mm.root_qvel + 2
+        z0 = float(self.data.qpos[z_index])
+        low, high = -depth, 0.0
+        for _ in range(iterations):
+            mid = 0.5 * (low + high)
+            self.data.qpos[z_index] = z0 + mid
+            mujoco.mj_forward(self.model, self.data)
+            if self.data.qacc[az_index] > 0.0:  # pushed up: too deep
+                low = mid
+            else:
+                high = mid
+        self.data.qpos[z_index] = z0 + 0.5 * (low + high)
+        mujoco.mj_forward(self.model, self.data)
 
     def _check(self, name: str, value: np.ndarray | None) -> np.ndarray | None:
         return None if value is None else self._joint_vector(name, value)

@@ -11,39 +11,15 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from scipy.spatial import ConvexHull
 
+from wbc.errors import ConfigError
+from wbc.models._common import GRAVITY
+from wbc.models.polygon import convex_hull
+from wbc.models.zmp import cop_from_foot_wrenches
 from wbc.robot.model import Robot
-from wbc.sim.sensors import SensorReadings, Wrench
+from wbc.sim.sensors import SensorReadings
 
 SIDES = ("left", "right")
-
-
-def cop_from_ankle_wrenches(
-    wrenches: list[Wrench], z_ground: float = 0.0, min_force: float = 1.0
-) -> np.ndarray | None:
-    """Centre of pressure [m], shape (3,), on the plane ``z = z_ground``; None below ``min_force``.
-
-    Each wrench is applied to the robot (world frame, torque about its sensor point). The
-    mass of the foot below the sensor is neglected (it shifts the CoP by at most
-    ``m_foot g / F_z`` times the horizontal distance of the foot's CoG from the ZMP).
-
-    Args:
-        wrenches: ankle sensor readings.
-        z_ground: height of the ground [m].
-        min_force: smallest total vertical force [N] for which a CoP is defined.
-    """
-    force = np.zeros(3)
-    torque = np.zeros(3)  # about the world origin
-    for w in wrenches:
-        force += w.force
-        torque += w.torque + np.cross(w.point, w.force)
-    if force[2] < min_force:
-        return None
-    # Zero horizontal moment about (x, y, z_ground).
-    x = (z_ground * force[0] - torque[1]) / force[2]
-    y = (z_ground * force[1] + torque[0]) / force[2]
-    return np.array([x, y, z_ground])
 
 
 def sole_corners(robot: Robot, data: pin.Data) -> dict[str, np.ndarray]:
@@ -61,28 +37,6 @@ def sole_corners(robot: Robot, data: pin.Data) -> dict[str, np.ndarray]:
     return out
 
 
-def polygon_margin(point: np.ndarray, polygon: np.ndarray) -> float:
-    """Signed distance [m] from a point to the edges of a convex polygon, positive inside.
-
-    Args:
-        point: point, shape (2,) or more (only x, y are used).
-        polygon: vertices in counter-clockwise order, shape (n, 2).
-    """
-    p = np.asarray(point, dtype=float)[:2]
-    a = polygon
-    b = np.roll(polygon, -1, axis=0)
-    edge = b - a
-    normal_out = np.stack([edge[:, 1], -edge[:, 0]], axis=1)
-    normal_out /= np.linalg.norm(normal_out, axis=1, keepdims=True)
-    inside = np.einsum("ij,ij->i", normal_out, a) - normal_out @ p  # >= 0 inside each edge
-    if np.all(inside >= 0.0):
-        return float(inside.min())
-    # Outside: the Euclidean distance to the polygon, negated.
-    t = np.clip(np.einsum("ij,ij->i", p - a, edge) / np.einsum("ij,ij->i", edge, edge), 0, 1)
-    closest = a + t[:, None] * edge
-    return -float(np.linalg.norm(closest - p, axis=1).min())
-
-
 class SupportMonitor:
     """Measured ZMP, support polygon and ZMP margin from :class:`SensorReadings`.
 
@@ -90,14 +44,35 @@ class SupportMonitor:
         robot: the Pinocchio robot (for the sole frames and rectangle).
         contact_force: vertical ankle force [N] above which a foot counts as in contact;
             default 5 % of the robot weight.
+        foot_gravity: add the weight of each foot below its sensor (the body of the ankle
+            joint, from the URDF) to the ZMP, as a static correction; otherwise it is
+            neglected (an error of about ``m_foot / M`` times the foot-CoG-to-ZMP distance).
     """
 
-    def __init__(self, robot: Robot, contact_force: float | None = None) -> None:
+    def __init__(
+        self, robot: Robot, contact_force: float | None = None, *, foot_gravity: bool = True
+    ) -> None:
         self.robot = robot
         self.data = robot.model.createData()
         self.contact_force = (
             contact_force if contact_force is not None else 0.05 * robot.mass * 9.81
         )
+        self.foot_gravity = foot_gravity
+        self._polygon_key: tuple[object, ...] | None = None
+        self._polygon: np.ndarray | None = None
+        self._edges: tuple[np.ndarray, np.ndarray] = (np.zeros((0, 2)), np.zeros(0))
+        # The foot below an ankle sensor is the body of the ankle joint: no joint below it.
+        self._foot_joints = []
+        for side in SIDES:
+            role = f"{side}_ankle_ft"
+            joint = robot.model.frames[robot.frame_id(robot.frame(role))].parentJoint
+            if len(robot.model.subtrees[joint]) != 1:
+                raise ConfigError(
+                    "the ankle F/T frame must be on the last body of the leg",
+                    file=robot.config.source,
+                    key=f"frames.{role}",
+                )
+            self._foot_joints.append(joint)
 
     def feet_in_contact(self, readings: SensorReadings) -> list[str]:
         """Sides whose ankle sensor carries more than :attr:`contact_force` upwards."""
@@ -108,11 +83,27 @@ class SupportMonitor:
         ]
 
     def zmp(self, readings: SensorReadings) -> np.ndarray | None:
-        """Measured ZMP [m], shape (3,), from both ankle sensors; None if airborne."""
-        return cop_from_ankle_wrenches(
-            [readings.wrenches[f"{side}_ankle_ft"] for side in SIDES],
-            min_force=self.contact_force,
-        )
+        """Measured ZMP [m], shape (3,), from both ankle sensors; None if airborne.
+
+        The feet's own mass below the sensors is neglected (see
+        :func:`wbc.models.zmp.cop_from_foot_wrenches`).
+        """
+        wrenches = [readings.wrenches[f"{side}_ankle_ft"] for side in SIDES]
+        if sum(w.force[2] for w in wrenches) < self.contact_force:
+            return None
+        points = [w.point for w in wrenches]
+        forces = [w.force for w in wrenches]
+        torques = [w.torque for w in wrenches]
+        if self.foot_gravity:
+            # Ground on foot = reading - gravity on foot: the foot weight acts at its CoG.
+            model = self.robot.model
+            pin.forwardKinematics(model, self.data, readings.q)
+            for j in self._foot_joints:
+                inertia = model.inertias[j]
+                points.append(self.data.oMi[j].act(inertia.lever))
+                forces.append(np.array([0.0, 0.0, inertia.mass * GRAVITY]))
+                torques.append(np.zeros(3))
+        return cop_from_foot_wrenches(points, forces, torques, min_force=self.contact_force)
 
     def support_polygon(self, readings: SensorReadings) -> np.ndarray | None:
         """Convex hull of the soles in contact, CCW, shape (n, 2) [m]; None if no contact."""
@@ -121,15 +112,28 @@ class SupportMonitor:
             return None
         pin.framesForwardKinematics(self.robot.model, self.data, readings.q)
         corners = sole_corners(self.robot, self.data)
-        pts = np.vstack([corners[s][:, :2] for s in sides])
-        hull = ConvexHull(pts)
-        return np.asarray(pts[hull.vertices])  # scipy: CCW in 2-D
+        points = np.vstack([corners[s][:, :2] for s in sides])
+        # The hull is the costly part; feet rarely move: reuse it within 0.1 mm.
+        key = (tuple(sides), *np.round(points.ravel(), 4))
+        if key != self._polygon_key:
+            polygon = convex_hull(points)
+            edge = np.roll(polygon, -1, axis=0) - polygon
+            normal = np.stack([edge[:, 1], -edge[:, 0]], axis=1)  # outward (CCW polygon)
+            normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+            self._polygon_key, self._polygon = key, polygon
+            self._edges = (normal, np.einsum("ij,ij->i", normal, polygon))
+        return self._polygon
 
     def zmp_margin(self, readings: SensorReadings) -> tuple[float, np.ndarray | None]:
         """Signed distance [m] of the measured ZMP to the support polygon edge (positive
-        inside) and the ZMP; ``-inf`` and None when no foot is in contact."""
+        inside) and the ZMP; ``-inf`` and None when no foot is in contact.
+
+        Outside, the value is minus the largest distance to an edge line (as
+        :func:`wbc.models.polygon.signed_margin`).
+        """
         zmp = self.zmp(readings)
         polygon = self.support_polygon(readings)
         if zmp is None or polygon is None:
             return float("-inf"), zmp
-        return polygon_margin(zmp, polygon), zmp
+        normal, offset = self._edges
+        return float((offset - normal @ zmp[:2]).min()), zmp

@@ -1,0 +1,84 @@
+"""``wbc run [SCENARIO] [--set key=value ...] [--out DIR] [--quiet]``.
+
+Exit code: 0 when the scenario succeeded, 1 when it failed (fell, ZMP left the
+support polygon, ...), 2 for bad input (unknown scenario, invalid key or value).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+from wbc.sim.runner import run_scenario
+from wbc.sim.scenario import load_scenario
+
+#: The scenario ``wbc run`` runs without argument.
+DEFAULT_SCENARIO = "stand"
+
+#: Where outputs go without ``--out``: a new timestamped folder in here.
+RUNS_DIR = Path("runs")
+
+#: Metrics printed at the end of a run.
+SUMMARY_KEYS = ("success", "fell", "sim_time_s", "realtime_factor", "min_zmp_margin_m")
+
+
+def add_parser(subparsers: Any) -> None:
+    """Register the ``run`` sub-command."""
+    p = subparsers.add_parser(
+        "run",
+        help="run a scenario in MuJoCo",
+        description=(
+            "Run a scenario in MuJoCo and write metrics.json, log.npz and the resolved "
+            "scenario.yaml into the output folder. Exit code 0: success, 1: failure, "
+            "2: bad input."
+        ),
+    )
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        default=DEFAULT_SCENARIO,
+        help=f"scenario name (scenarios/<name>.yaml) or path (default: {DEFAULT_SCENARIO})",
+    )
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scenario value by dotted key, the value parsed as YAML "
+        "(e.g. --set robot=g1 --set duration=2 --set world.floor_friction=0.6); repeatable",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help=f"output folder (default: a new timestamped folder under {RUNS_DIR}/)",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress line and no summary")
+    p.set_defaults(func=run)
+
+
+def _default_out(name: str) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    out = RUNS_DIR / f"{stamp}-{name}"
+    i = 1
+    while out.exists():
+        i += 1
+        out = RUNS_DIR / f"{stamp}-{name}-{i}"
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load the scenario (with overrides), run it, write the outputs; the exit code."""
+    scenario = load_scenario(args.scenario, args.overrides)
+    out = args.out if args.out is not None else _default_out(scenario.name)
+    result = run_scenario(scenario, out, quiet=args.quiet)
+    if not args.quiet:
+        summary = {k: result.metrics.get(k) for k in SUMMARY_KEYS}
+        print(json.dumps(summary))
+        print(f"outputs in {out}/")
+    return 0 if result.success else 1
