@@ -176,3 +176,23 @@ def test_velocity_saturation_clips_joints_not_the_base() -> None:
     np.testing.assert_array_equal(out, [5.0, 0, 0, 0, 0, 0, 1.0, -2.0, 2.0])
     assert sat.saturated_ticks == 1 and sat.max_excess == pytest.approx(1.0)
     assert sat.apply(np.zeros(9)) is not None and sat.saturated_ticks == 1
+
+
+def test_push_timed_from_a_phase() -> None:
+    model = mujoco.MjModel.from_xml_string(FREE_BOX)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    push = PushConfig(
+        body="box", force=10.0, direction="left", start=0.05, duration=0.02, phase="walk"
+    )
+    schedule = PushSchedule.build([push], model, aliases={})
+    seen = []
+    while data.time < 0.3:
+        phase = "stand" if data.time < 0.1 else "walk"
+        f = schedule.apply(model, data, data.time, phase)
+        seen.append((data.time, f[1]))
+        mujoco.mj_step(model, data)
+    pushed = [t for t, fy in seen if fy > 0.0]
+    assert pushed and min(pushed) == pytest.approx(0.15, abs=2e-3)
+    assert max(pushed) == pytest.approx(0.17, abs=2e-3)
+    assert schedule.started[0] == pytest.approx(0.15, abs=2e-3)

@@ -64,8 +64,9 @@ class PushConfig(StrictModel):
         offset: application point in the body frame [m], shape (3,).
         force: magnitude [N].
         direction: world-frame direction, a vector or a name of :data:`DIRECTIONS`.
-        start: start time [s].
+        start: start time [s]: from the start of the run, or of ``phase`` when given.
         duration: length of the push [s].
+        phase: name of the scenario phase the start time is counted from (None: the run).
     """
 
     body: str = "torso"
@@ -74,6 +75,7 @@ class PushConfig(StrictModel):
     direction: Vec3 | Literal["forward", "backward", "left", "right", "up", "down"] = "forward"
     start: NonNegative = 0.0
     duration: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] = 0.1
+    phase: str | None = None
 
     @field_validator("direction")
     @classmethod

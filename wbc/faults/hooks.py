@@ -5,7 +5,7 @@ Wiring, in the simulation loop (each call is a no-op when its fault is off)::
     hooks = FaultHooks.build(scenario.faults, mm, file=scenario_file)
     guard = SensorGuard(SensorGuardConfig())          # controller side, always on
     while running:
-        hooks.before_step(mm.model, data, data.time)  # pushes -> xfrc_applied
+        hooks.before_step(mm.model, data, data.time, phase)  # pushes -> xfrc_applied
         mujoco.mj_step(mm.model, data)
         readings = hooks.on_readings(reader.read(data), data.time)  # sensor faults
         readings = guard.filter(readings)             # what the controller sees
@@ -63,11 +63,14 @@ class FaultHooks:
         saturation = JointVelocitySaturation(limit) if limit is not None else None
         return cls(config, pushes, injector, saturation)
 
-    def before_step(self, mj_model: mujoco.MjModel, mj_data: mujoco.MjData, t: float) -> np.ndarray:
-        """Apply the pushes active at ``t``; returns the total push force [N], shape (3,)."""
+    def before_step(
+        self, mj_model: mujoco.MjModel, mj_data: mujoco.MjData, t: float, phase: str | None = None
+    ) -> np.ndarray:
+        """Apply the pushes active at ``t`` (``phase``: the current phase, for phase-timed
+        pushes); returns the total push force [N], world frame, shape (3,)."""
         if not self.pushes.pushes:
             return np.zeros(3)
-        return self.pushes.apply(mj_model, mj_data, t)
+        return self.pushes.apply(mj_model, mj_data, t, phase)
 
     def on_readings(self, readings: SensorReadings, t: float) -> SensorReadings:
         """The sensor readings with the F/T faults applied."""
@@ -85,10 +88,12 @@ class FaultHooks:
                 "force_n": p.config.force,
                 "direction": list(p.direction.round(6)),
                 "start_s": p.config.start,
+                "phase": p.config.phase,
+                "applied_at_s": self.pushes.started.get(i),
                 "duration_s": p.config.duration,
                 "impulse_ns": p.config.impulse,
             }
-            for p in self.pushes.pushes
+            for i, p in enumerate(self.pushes.pushes)
             if p.config.force > 0.0
         ]
         out: dict[str, object] = {

@@ -25,9 +25,12 @@ class ResolvedPush:
     body_id: int
     direction: np.ndarray
 
-    def active(self, t: float) -> bool:
+    def active(self, t: float, phase_start: float | None = 0.0) -> bool:
+        """Whether it acts at ``t`` [s]; its phase began at ``phase_start`` (None: not begun)."""
         c = self.config
-        return c.force > 0.0 and c.start <= t < c.start + c.duration
+        if c.force <= 0.0 or phase_start is None:
+            return False
+        return phase_start + c.start <= t < phase_start + c.start + c.duration
 
 
 class PushSchedule:
@@ -40,6 +43,15 @@ class PushSchedule:
     def __init__(self, pushes: Sequence[ResolvedPush]) -> None:
         self.pushes = list(pushes)
         self._bodies = sorted({p.body_id for p in self.pushes})
+        #: When each phase was first seen [s], for pushes timed from a phase.
+        self.phase_starts: dict[str, float] = {}
+        #: Pushes applied so far (index in ``pushes``) -> time they started [s].
+        self.started: dict[int, float] = {}
+
+    def _phase_start(self, push: ResolvedPush) -> float | None:
+        if push.config.phase is None:
+            return 0.0
+        return self.phase_starts.get(push.config.phase)
 
     @classmethod
     def build(
@@ -83,30 +95,37 @@ class PushSchedule:
     def __bool__(self) -> bool:
         return any(p.config.force > 0.0 for p in self.pushes)
 
-    def force_at(self, t: float) -> np.ndarray:
-        """Total push force at time ``t`` [N], world frame, shape (3,) (for the log)."""
-        total = np.zeros(3)
-        for push in self.pushes:
-            if push.active(t):
-                total += push.config.force * push.direction
-        return total
-
-    def apply(self, mj_model: mujoco.MjModel, mj_data: mujoco.MjData, t: float) -> np.ndarray:
+    def apply(
+        self,
+        mj_model: mujoco.MjModel,
+        mj_data: mujoco.MjData,
+        t: float,
+        phase: str | None = None,
+    ) -> np.ndarray:
         """Write the pushes active at ``t`` into ``mj_data.xfrc_applied``; call before ``mj_step``.
 
         Only the rows of pushed bodies are written (zeroed when no push is active), so
         other users of ``xfrc_applied`` are not disturbed.
 
+        Args:
+            mj_model: the model (unused: kinematics come from ``mj_data``).
+            mj_data: the data; its ``xpos``/``xmat``/``xipos`` are those of the last step.
+            t: time [s].
+            phase: the current scenario phase, for pushes timed from a phase.
+
         Returns:
             The total push force [N], world frame, shape (3,).
         """
-        del mj_model  # kinematics come from mj_data (xpos, xmat, xipos of the last step)
+        del mj_model
+        if phase is not None:
+            self.phase_starts.setdefault(phase, t)
         for body in self._bodies:
             mj_data.xfrc_applied[body] = 0.0
         total = np.zeros(3)
-        for push in self.pushes:
-            if not push.active(t):
+        for i, push in enumerate(self.pushes):
+            if not push.active(t, self._phase_start(push)):
                 continue
+            self.started.setdefault(i, t)
             f = push.config.force * push.direction
             R_world_body = mj_data.xmat[push.body_id].reshape(3, 3)
             p = mj_data.xpos[push.body_id] + R_world_body @ np.asarray(push.config.offset)
