@@ -42,6 +42,4 @@ def resolve(kind: str, name_or_path: str | Path) -> Path:
     candidate = data_dir(kind) / f"{path.stem if path.suffix else path}.yaml"
     if candidate.is_file():
         return candidate
-    raise ConfigError(
-        f"no {kind[:-1]} file '{name_or_path}'", choices=available(kind)
-    )
+    raise ConfigError(f"no {kind[:-1]} file '{name_or_path}'", choices=available(kind))

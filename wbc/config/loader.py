@@ -76,7 +76,11 @@ def validate(model: type[M], data: Any, *, file: str | Path | None = None, prefi
         choices = None
         ctx = err.get("ctx") or {}
         if "expected" in ctx:
-            choices = [c.strip().strip("'\"") for c in str(ctx["expected"]).replace(" or ", ",").split(",") if c.strip()]
+            choices = [
+                c.strip().strip("'\"")
+                for c in str(ctx["expected"]).replace(" or ", ",").split(",")
+                if c.strip()
+            ]
         msg = err.get("msg", "invalid value")
         if err.get("type") == "extra_forbidden":
             sub: Any = model
