@@ -193,3 +193,42 @@ def test_dask_backend_on_a_loopback_local_cluster(tmp_path: Path, fake_command) 
     assert outcome.complete
     assert sorted(r.status for r in outcome.results) == ["failed"] + ["succeeded"] * 3
     assert len(_rows(outcome.csv_path)) == 4
+
+
+def test_thresholds_and_cli_report(tmp_path: Path, fake_command, capsys) -> None:
+    from wbc.sweep.summary import read_rows, thresholds
+
+    grid = ["world.object.mass=0:20:5", "controller.compensation=augmented_com,none"]
+    spec = _spec(tmp_path, fake_command, grid, jobs=2)
+    outcome = run_sweep(spec, quiet=True)
+    edges = {
+        t.group[0][1]: t
+        for t in thresholds(
+            read_rows(outcome.csv_path), "world.object.mass", ["controller.compensation"]
+        )
+    }
+    assert edges["none"].largest_success == 10 and edges["none"].first_failure == 15
+    assert (
+        edges["augmented_com"].all_success_up_to == 20
+        and edges["augmented_com"].first_failure is None
+    )
+
+    # The same through the command line: every run is found finished, none runs again.
+    from wbc.cli.main import main
+
+    code = main(
+        [
+            "sweep",
+            "carry_box",
+            "--out",
+            str(spec.out_dir),
+            "--quiet",
+            "--report",
+            "world.object.mass",
+        ]
+        + [f"--grid={g}" for g in grid]
+    )
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "| none | 10 | 10 | 15 | 5 |" in out
+    assert "| augmented_com | 20 | 20 | - | 5 |" in out

@@ -21,6 +21,7 @@ from typing import Any
 from wbc.errors import ConfigError
 from wbc.sweep.backends import BACKENDS
 from wbc.sweep.grid import Value, parse_axis, parse_scalar
+from wbc.sweep.summary import format_thresholds, read_rows, thresholds
 from wbc.sweep.sweep import SweepSpec, run_sweep
 
 
@@ -65,6 +66,12 @@ def add_parser(subparsers: Any) -> None:
         metavar="X,Y",
         help="keys of the success map (default: first two)",
     )
+    parser.add_argument(
+        "--report",
+        default=None,
+        metavar="KEY",
+        help="print the largest KEY that succeeded, per value of the other swept keys",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
 
@@ -76,6 +83,12 @@ def run(args: argparse.Namespace) -> int:
     if args.scheduler and args.backend != "dask":
         raise ConfigError("--scheduler needs --backend dask", key="--scheduler")
     axes = [parse_axis(spec) for spec in args.grid]
+    if args.report and args.report not in [a.key for a in axes]:
+        raise ConfigError(
+            f"--report key '{args.report}' is not swept",
+            key="--report",
+            choices=[a.key for a in axes],
+        )
     name = Path(args.scenario).stem
     spec = SweepSpec(
         scenario=args.scenario,
@@ -95,6 +108,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"{len(outcome.results)} runs ({counts}); table: {outcome.csv_path}", file=sys.stdout)
     if outcome.plot_path is not None:
         print(f"success map: {outcome.plot_path}", file=sys.stdout)
+    if args.report:
+        others = [a.key for a in axes if a.key != args.report and len(set(a.values)) != 1]
+        rows = read_rows(outcome.csv_path)
+        print(format_thresholds(args.report, thresholds(rows, args.report, others)))
     for result in outcome.results:
         if result.status not in ("succeeded", "failed"):
             print(f"  {result.run_id}: {result.status}: {result.message}", file=sys.stderr)
