@@ -29,7 +29,6 @@ import numpy as np
 import pinocchio as pin
 import qpsolvers
 
-from wbc.errors import QPError
 from wbc.qpbench.problem import QPRecord
 from wbc.qpbench.wbik import (
     Kinematics,
@@ -46,8 +45,13 @@ PHASES = ("stand", "squat", "reach", "carry")
 GENERATOR_VERSION = 1
 DT = 0.01  # [s] control tick
 DAMPING = 1e-6  # Levenberg-Marquardt damping of the tracking levels (keeps P definite)
-POSTURE_GAIN = 0.2  # fraction of the posture error corrected per tick
-REFERENCE_SOLVERS = ("piqp", "clarabel", "proxqp")
+POSTURE_GAIN = 0.2
+# Task steps per tick [m]: 0.3 m/s for the CoM, 0.5 m/s for the hands at DT (brisk, not ballistic).
+MAX_COM_STEP = 0.003
+MAX_HAND_STEP = 0.005  # fraction of the posture error corrected per tick
+# Exact (active-set) first: a level's optimum must satisfy the box and inequalities to round-off,
+# or the next level, which keeps that optimum as an equality, is infeasible by a hair.
+REFERENCE_SOLVERS = ("daqp", "piqp", "clarabel")
 _LEG_WORDS = ("leg", "hip", "knee", "ankle")
 
 
@@ -60,20 +64,24 @@ class Targets:
     right_hand: pin.SE3
 
 
-def _reference_solve(rec: QPRecord) -> np.ndarray:
+def _reference_solve(rec: QPRecord) -> tuple[np.ndarray | None, str]:
+    """A level's optimum (clipped to the box) and the solver that found it ("failed": none)."""
     for solver in REFERENCE_SOLVERS:
         if solver not in qpsolvers.available_solvers:
             continue
-        options: dict[str, Any] = {"eps_abs": 1e-10, "eps_rel": 0.0}
-        if solver == "clarabel":
-            options = {}
+        options: dict[str, Any] = {}
+        if solver == "piqp":
+            options = {"eps_abs": 1e-10, "eps_rel": 0.0}
         try:
             sol = qpsolvers.solve_problem(rec.to_problem(), solver, **options)
         except Exception:  # a reference backend failing is not fatal: try the next one
             continue
         if sol.found and sol.x is not None and np.all(np.isfinite(sol.x)):
-            return np.asarray(sol.x)
-    raise QPError("no reference solver solved the generated QP", problem=rec, level=rec.level)
+            x = np.asarray(sol.x)
+            if rec.lb is not None and rec.ub is not None:
+                x = np.clip(x, rec.lb, rec.ub)
+            return x, solver
+    return None, "failed"
 
 
 def _random_posture(robot: Robot, rng: np.random.Generator, scale: float) -> np.ndarray:
@@ -128,11 +136,11 @@ def _tick_levels(
 ) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, str]]:
     """Per level: the cost (P, q) and the task rows (J, e) whose optimum binds the next level."""
     nv = robot.model.nv
-    com_J, com_e = kin.J_com, np.clip(0.5 * (targets.com - kin.com), -0.01, 0.01)
+    com_J, com_e = kin.J_com, np.clip(0.5 * (targets.com - kin.com), -MAX_COM_STEP, MAX_COM_STEP)
     P0, q0 = least_squares_cost(com_J, com_e, np.ones(3), DAMPING)
     lh, rh = robot.frame("left_hand"), robot.frame("right_hand")
-    J_l, e_l = pose_rows(kin, lh, targets.left_hand, 0.5, 0.02)
-    J_r, e_r = pose_rows(kin, rh, targets.right_hand, 0.5, 0.02)
+    J_l, e_l = pose_rows(kin, lh, targets.left_hand, 0.5, MAX_HAND_STEP)
+    J_r, e_r = pose_rows(kin, rh, targets.right_hand, 0.5, MAX_HAND_STEP)
     if phase == "carry":  # track the box: the mean of both hands
         J_h, e_h = 0.5 * (J_l + J_r), 0.5 * (e_l + e_r)
         w_h = np.array([1.0] * 3 + [0.1] * 3)
@@ -196,8 +204,11 @@ def generate_sequence(
                 n_levels=3,
                 meta={"seed": seed, "task": task, "generator_version": GENERATOR_VERSION},
             )
+            x, reference = _reference_solve(rec)
+            rec.meta["reference"] = reference
             yield rec
-            x = _reference_solve(rec)
+            if x is None:
+                return  # the cascade broke down here (all reference solvers failed): end it
             solutions.append(x)
             # The optimum of this level becomes an equality of the next one.
             A, b = np.vstack([A, J]), np.concatenate([b, J @ x])

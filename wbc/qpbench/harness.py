@@ -60,6 +60,21 @@ def _problem_for(rec: QPRecord, fmt: str) -> qpsolvers.Problem:
     )
 
 
+def solver_status(sol: qpsolvers.Solution) -> str:
+    """The backend's own status word, read from ``Solution.extras`` ("" if it gives none)."""
+    extras = sol.extras or {}
+    info = extras.get("info")
+    for value in (
+        extras.get("status"),
+        extras.get("infostring"),
+        getattr(info, "status", None),
+        getattr(info, "status_val", None),
+    ):
+        if value is not None and str(value):
+            return str(value)
+    return ""
+
+
 @dataclass
 class _Solve:
     runtime_s: float
@@ -146,6 +161,13 @@ def solve_one(
     sol = run.solution
     row.runtime_us = run.runtime_s * 1e6
     row.message = run.message
+    if sol is not None and not sol.found:
+        status = solver_status(sol)
+        row.message = (
+            f"status {status}" + (f"; {run.message}" if run.message else "")
+            if status
+            else run.message
+        )
     row.found = bool(sol is not None and sol.found)
     if sol is not None and row.found:
         try:

@@ -109,6 +109,7 @@ def tiny_records() -> list[QPRecord]:
             ub=np.ones(2),
             x0=np.zeros(2),
             phase="infeasible",
+            meta={"expected": "infeasible"},
         ),
     ]
 
