@@ -24,7 +24,7 @@ from typing import Any, Protocol, TextIO
 import numpy as np
 import pinocchio as pin
 
-from wbc.errors import SimulationError
+from wbc.errors import ConfigError, SimulationError
 from wbc.robot.model import Robot, load_robot
 from wbc.sim.fall import FallDetector
 from wbc.sim.log import LogWriter, write_metrics
@@ -166,7 +166,15 @@ def run_scenario(
     Raises:
         ConfigError: the robot file is invalid (bad input).
     """
-    robot = robot or load_robot(scenario.robot)
+    if robot is None:
+        try:
+            robot = load_robot(scenario.robot)
+        except ConfigError as exc:
+            if exc.file is not None:  # the robot file itself is at fault: it is named
+                raise
+            raise ConfigError(
+                exc.reason, file=scenario.source, key="robot", choices=exc.choices
+            ) from None
     sim = Simulation(
         robot,
         scenario.world,

@@ -1,0 +1,112 @@
+"""The ``wbc`` command: help, ``wbc run`` default and overrides, exit codes."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wbc.cli.main import main
+from wbc.cli.run import DEFAULT_SCENARIO
+from wbc.sim.log import load_log, to_dataframe
+
+
+def _wbc(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "wbc.cli.main", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+
+
+def test_help():
+    out = _wbc("--help")
+    assert out.returncode == 0 and "run" in out.stdout
+    out = _wbc("run", "--help")
+    assert out.returncode == 0
+    for word in ("--set", "--out", "--quiet", "SCENARIO".lower()):
+        assert word in out.stdout.lower()
+
+
+def test_run_default_scenario_writes_outputs(tmp_path):
+    out = _wbc("run", "--set", "duration=0.3", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    runs = list((tmp_path / "runs").iterdir())
+    assert len(runs) == 1 and DEFAULT_SCENARIO in runs[0].name
+    metrics = json.loads((runs[0] / "metrics.json").read_text())
+    for key in ("success", "fell", "sim_time_s", "realtime_factor", "min_zmp_margin_m"):
+        assert key in metrics
+    assert metrics["robot_mass_kg"] == pytest.approx(90.272192, abs=1e-6)
+    assert metrics["success"] is True and metrics["sim_time_s"] == pytest.approx(0.3)
+    assert "realtime" in out.stderr  # the progress line
+    columns, meta = load_log(runs[0] / "log.npz")
+    assert columns["time"].shape == (300,) and columns["q"].shape == (300, 39)
+    assert meta["robot"] == "talos" and len(meta["joint_names"]) == 32
+    assert "duration: 0.3" in (runs[0] / "scenario.yaml").read_text()
+
+
+def test_run_g1(tmp_path):
+    code = main(
+        [
+            "run",
+            "stand",
+            "--set",
+            "robot=g1",
+            "--set",
+            "duration=0.2",
+            "--out",
+            str(tmp_path),
+            "--quiet",
+        ]
+    )
+    assert code == 0
+    columns, meta = load_log(tmp_path / "log.npz")
+    assert meta["robot"] == "g1" and columns["q"].shape == (200, 36)
+    assert np.all(columns["f_left_ankle"][:, 2] > 0)  # the ground pushes the robot up
+    pytest.importorskip("pandas")
+    df = to_dataframe(tmp_path / "log.npz")
+    assert len(df) == 200 and {"time", "zmp_0", "f_left_ankle_2"} <= set(df.columns)
+    assert np.all(df["f_left_ankle_2"] > 0)  # the ground pushes the robot up
+
+
+def test_fall_is_exit_code_1(tmp_path):
+    # a fall threshold above the standing height: the robot counts as fallen at once
+    code = main(
+        [
+            "run",
+            "--set",
+            "duration=0.2",
+            "--set",
+            "fall.min_height_ratio=0.999",
+            "--out",
+            str(tmp_path),
+            "--quiet",
+        ]
+    )
+    assert code == 1
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["fell"] is True and metrics["success"] is False
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["no_such_scenario"], ["stand"]),
+        (["--set", "duration=-1"], ["duration", "stand.yaml"]),
+        (["--set", "world.floor_fricton=0.5"], ["world.floor_fricton", "floor_friction"]),
+        (["--set", "robot=nobot"], ["nobot", "talos", "g1", "key 'robot'"]),
+        (["--set", "duration.x=1"], ["duration.x"]),
+        (["--set", "duration"], ["dotted.key=value"]),
+    ],
+)
+def test_bad_input_is_exit_code_2(args, words, tmp_path):
+    out = _wbc("run", *args, "--out", str(tmp_path / "out"), "--quiet")
+    assert out.returncode == 2, out.stderr
+    for word in words:
+        assert word in out.stderr, (word, out.stderr)
