@@ -96,14 +96,14 @@ class PreviewController:
         preview = signal.oaconvolve(padded[1:], self.G_d[::-1, None], mode="valid", axes=0)[:n]
         # Modal form of the closed loop: each eigenvalue is a first-order filter (well
         # conditioned, unlike a transfer function, whose poles cluster near 1 for small dt).
-        forcing = np.einsum("ij,njd->nid", self._modal_gamma, np.stack([p, preview], axis=1))
+        forcing = self._modal_gamma @ np.stack([p, preview], axis=1).astype(complex)
         modes = np.empty_like(forcing)
         for i, lam in enumerate(self._eigvals):
             modes[:, i] = signal.lfilter([0.0, 1.0], [1.0, -lam], forcing[:, i], axis=0)
-        states = np.einsum("ij,njd->nid", self._eigvecs[1:], modes).real
+        states = (self._eigvecs[1:] @ modes).real
         err = states[:, 0] + self.C[2] * states[:, 2] - p
         integral = np.cumsum(err, axis=0)
-        jerk = -self.G_I * integral - np.einsum("i,nid->nd", self.G_x, states) - preview
+        jerk = -self.G_I * integral - np.tensordot(states, self.G_x, axes=([1], [0])) - preview
         states[:, 0] += x0
         return PreviewCoM(self.dt, states, jerk)
 
