@@ -196,3 +196,10 @@ def test_push_timed_from_a_phase() -> None:
     assert pushed and min(pushed) == pytest.approx(0.15, abs=2e-3)
     assert max(pushed) == pytest.approx(0.17, abs=2e-3)
     assert schedule.started[0] == pytest.approx(0.15, abs=2e-3)
+
+
+def test_velocity_saturation_of_position_targets() -> None:
+    sat = JointVelocitySaturation(1.0)
+    q_prev = np.zeros(3)
+    out = sat.apply_targets(q_prev, np.array([0.001, 0.5, -0.5]), dt=0.01)
+    np.testing.assert_allclose(out, [0.001, 0.01, -0.01])

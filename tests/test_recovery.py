@@ -1,15 +1,11 @@
-"""Runtime failure handling: QP failure policy (relax, hold, give up) and fall detection."""
+"""Runtime failure handling: the QP failure policy (relax, hold, give up)."""
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
 import pytest
 
 from wbc.errors import InfeasibleQP, QPError, SimulationError
-from wbc.faults import FallDetector, FallDetectorConfig, QPFailureConfig, QPFailurePolicy
-from wbc.faults.fall import tilt_deg
+from wbc.faults import QPFailureConfig, QPFailurePolicy
 
 
 def _solver(fail_below: int, calls: list[int]):
@@ -79,33 +75,3 @@ def test_other_errors_are_not_swallowed() -> None:
 
     with pytest.raises(ValueError):
         policy.solve(bug, t=0.0, phase="squat")
-
-
-def _q(height: float, roll: float = 0.0) -> np.ndarray:
-    quat_xyzw = [math.sin(roll / 2), 0.0, 0.0, math.cos(roll / 2)]
-    return np.r_[0.0, 0.0, height, quat_xyzw, np.zeros(4)]
-
-
-@pytest.mark.parametrize("roll_deg", [0.0, 30.0, 60.0, 90.0, 180.0])
-def test_tilt_of_a_rolled_pelvis(roll_deg: float) -> None:
-    assert tilt_deg(_q(1.0, math.radians(roll_deg))[3:7]) == pytest.approx(roll_deg, abs=1e-6)
-
-
-def test_fall_detected_with_time_and_phase() -> None:
-    detector = FallDetector(FallDetectorConfig(min_height_ratio=0.5, max_tilt_deg=45.0))
-    assert detector.update(_q(1.0), 0.0, "stand") is None
-    assert detector.update(_q(0.7), 1.0, "squat") is None  # a squat is not a fall
-    assert detector.update(_q(0.9, math.radians(30)), 2.0, "walk") is None
-    event = detector.update(_q(0.9, math.radians(50)), 2.5, "walk")
-    assert event is not None and (event.time, event.phase) == (2.5, "walk")
-    assert "tilt" in event.reason
-    # The first fall stays the reported one.
-    assert detector.update(_q(0.1), 3.0, "place") is event
-    assert event.as_dict()["phase"] == "walk"
-
-
-def test_fall_by_height_and_by_non_finite_pose() -> None:
-    low = FallDetector(initial_height=1.0)
-    assert low.update(_q(0.4), 4.0, "lift") is not None and "height" in low.event.reason  # type: ignore[union-attr]
-    nan = FallDetector(initial_height=1.0)
-    assert nan.update(_q(float("nan")), 0.5, "lift") is not None

@@ -6,12 +6,10 @@
 - :class:`SensorGuard`: controller-side rejection of non-finite or absurd readings.
 - :class:`JointVelocitySaturation`: cap on commanded joint velocities.
 - :class:`QPFailurePolicy`: relax, hold, log when a QP fails.
-- :class:`FallDetector`: fall time and phase.
 - :class:`FaultHooks`: the calls a runner makes (see its module for the wiring).
 """
 
 from wbc.faults.config import FaultsConfig, FTFaultConfig, PushConfig
-from wbc.faults.fall import FallDetector, FallDetectorConfig, FallEvent
 from wbc.faults.guard import SensorGuard, SensorGuardConfig
 from wbc.faults.hooks import FaultHooks
 from wbc.faults.injector import FaultInjector
@@ -21,9 +19,6 @@ from wbc.faults.saturation import JointVelocitySaturation
 
 __all__ = [
     "FTFaultConfig",
-    "FallDetector",
-    "FallDetectorConfig",
-    "FallEvent",
     "FaultHooks",
     "FaultInjector",
     "FaultsConfig",

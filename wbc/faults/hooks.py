@@ -9,7 +9,7 @@ Wiring, in the simulation loop (each call is a no-op when its fault is off)::
         mujoco.mj_step(mm.model, data)
         readings = hooks.on_readings(reader.read(data), data.time)  # sensor faults
         readings = guard.filter(readings)             # what the controller sees
-        v_cmd = hooks.on_command(controller.step(readings))  # joint velocity cap
+        q_target = hooks.on_targets(q_prev, controller(readings).q_target, dt)  # velocity cap
     metrics.update(hooks.summary())
     metrics["sensor_rejections"] = guard.total_rejections
 """
@@ -79,6 +79,12 @@ class FaultHooks:
     def on_command(self, v: np.ndarray) -> np.ndarray:
         """The commanded velocity (free-flyer first, shape (nv,)) with joints capped."""
         return self.saturation.apply(v) if self.saturation is not None else v
+
+    def on_targets(self, q_prev: np.ndarray, q_target: np.ndarray, dt: float) -> np.ndarray:
+        """Joint position targets [rad], shape (n,), rate-limited by the velocity cap."""
+        if self.saturation is None:
+            return q_target
+        return self.saturation.apply_targets(q_prev, q_target, dt)
 
     def summary(self) -> dict[str, object]:
         """Fault statistics for ``metrics.json``."""

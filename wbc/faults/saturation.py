@@ -1,7 +1,9 @@
 """Joint velocity saturation: actuators that cannot follow a fast command.
 
 Applied to the commanded velocity after the QP, before integration into joint
-targets: ``v_cmd = saturation.apply(v_cmd)``. The free-flyer part is left alone.
+targets (``v_cmd = saturation.apply(v_cmd)``; the free-flyer part is left alone),
+or to joint position targets sent at the control period
+(``q_target = saturation.apply_targets(q_prev, q_target, dt)``).
 """
 
 from __future__ import annotations
@@ -46,3 +48,17 @@ class JointVelocitySaturation:
             out[start:] = np.clip(joints, -self.limit, self.limit)
             return out
         return v
+
+    def apply_targets(self, q_prev: np.ndarray, q_target: np.ndarray, dt: float) -> np.ndarray:
+        """Joint targets moved from ``q_prev`` by at most ``limit * dt``, shape (n,) [rad].
+
+        Args:
+            q_prev: the targets sent at the previous tick [rad], shape (n,).
+            q_target: the new targets the controller asks for [rad], shape (n,).
+            dt: control period [s].
+        """
+        v = (np.asarray(q_target) - np.asarray(q_prev)) / dt
+        v_sat = self.apply(v, floating_base=False)
+        if v_sat is v:
+            return np.asarray(q_target)
+        return np.asarray(q_prev) + v_sat * dt

@@ -1,0 +1,87 @@
+"""Faults in a real run (the ``stand`` scenario): pushes, NaN readings, controller failures.
+
+Every run, failed or not, must write ``metrics.json`` and its log.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wbc.errors import InfeasibleQP
+from wbc.sim.runner import HoldPosture, JointCommand, run_scenario
+from wbc.sim.scenario import load_scenario
+from wbc.sim.sensors import SensorReadings
+
+
+def _stand(*overrides: str):
+    return load_scenario("stand", ["duration=1.5", *overrides])
+
+
+def _outputs(out: Path) -> dict:
+    assert (out / "log.npz").is_file() and (out / "scenario.yaml").is_file()
+    return json.loads((out / "metrics.json").read_text())
+
+
+def test_a_strong_push_makes_it_fall_and_the_fall_is_reported(tmp_path: Path) -> None:
+    scenario = _stand(
+        "faults.push.force=900", "faults.push.start=0.3", "faults.push.direction=backward"
+    )
+    metrics = _outputs(run_scenario(scenario, tmp_path, quiet=True).out_dir or tmp_path)
+    assert metrics["fell"] and not metrics["success"]
+    assert metrics["fall_time_s"] > 0.3
+    (push,) = metrics["faults"]["pushes"]
+    assert push["applied_at_s"] == pytest.approx(0.3, abs=1e-6) and push["impulse_ns"] == 90.0
+
+
+def test_a_light_push_is_survived(tmp_path: Path) -> None:
+    scenario = _stand("faults.push.force=50", "faults.push.start=0.3")
+    assert run_scenario(scenario, tmp_path, quiet=True).success
+
+
+class _Recorder(HoldPosture):
+    """Holds the posture and records whether it ever saw a non-finite reading."""
+
+    saw_bad = False
+
+    def __call__(self, readings: SensorReadings) -> JointCommand:
+        for w in readings.wrenches.values():
+            if not (np.all(np.isfinite(w.force)) and np.all(np.isfinite(w.torque))):
+                self.saw_bad = True
+        return super().__call__(readings)
+
+
+def test_nan_and_inf_readings_never_reach_the_controller(tmp_path: Path) -> None:
+    from wbc.robot import load_robot
+
+    scenario = _stand("faults.ft.nan_probability=0.05", "faults.ft.inf_probability=0.05")
+    robot = load_robot("talos")
+    controller = _Recorder(robot)
+    result = run_scenario(scenario, tmp_path, controller=controller, robot=robot, quiet=True)
+    metrics = _outputs(tmp_path)
+    assert not controller.saw_bad
+    injected = metrics["faults"]["ft_faults_injected"]
+    assert injected["nan"] > 50 and injected["inf"] > 50
+    assert sum(metrics["sensor_rejections"].values()) == injected["nan"] + injected["inf"]
+    assert result.success
+
+
+class _Failing(HoldPosture):
+    def __call__(self, readings: SensorReadings) -> JointCommand:
+        if readings.time > 0.2:
+            raise InfeasibleQP("test failure", level=2, conflicts=["com_x"])
+        return super().__call__(readings)
+
+
+def test_a_controller_failure_still_writes_metrics_and_log(tmp_path: Path) -> None:
+    from wbc.robot import load_robot
+
+    robot = load_robot("talos")
+    result = run_scenario(_stand(), tmp_path, controller=_Failing(robot), robot=robot, quiet=True)
+    metrics = _outputs(tmp_path)
+    assert not result.success and not metrics["success"]
+    assert "InfeasibleQP" in metrics["fall_reason"] and "com_x" in metrics["fall_reason"]
+    assert metrics["sim_time_s"] == pytest.approx(0.2, abs=0.01)
