@@ -24,7 +24,8 @@ from typing import Any, Protocol, TextIO
 import numpy as np
 import pinocchio as pin
 
-from wbc.errors import ConfigError, SimulationError
+from wbc.errors import ConfigError, WbcError
+from wbc.faults import FaultHooks, SensorGuard
 from wbc.robot.model import Robot, load_robot
 from wbc.sim.fall import FallDetector
 from wbc.sim.log import LogWriter, write_metrics
@@ -199,6 +200,10 @@ def run_scenario(
         }
     )
     progress = Progress(scenario.duration, stream, quiet)
+    # Faults (wbc.faults): the controller sees faulty-then-guarded readings; the
+    # metrics and the log keep the simulator's sensor values.
+    hooks = FaultHooks.build(scenario.faults, sim.mm, file=scenario.source)
+    guard = SensorGuard(scenario.sensor_guard)
 
     readings = sim.reset()
     controller.reset(readings)
@@ -225,11 +230,13 @@ def run_scenario(
             stop_at = min(n_ticks, tick + round(AFTER_FALL_S / scenario.control_dt))
         if tick >= stop_at:
             break
-        command = controller(readings)
         try:
-            sim.step(command.q_target, command.v_target, command.tau_ff)
-        except SimulationError as exc:
-            diverged = str(exc)
+            command = controller(guard.filter(hooks.on_readings(readings, sim.time)))
+            q_target = hooks.on_targets(sim.q_target, command.q_target, scenario.control_dt)
+            hooks.before_step(sim.model, sim.data, sim.time)
+            sim.step(q_target, command.v_target, command.tau_ff)
+        except WbcError as exc:  # a failed run still writes its metrics and log
+            diverged = f"{type(exc).__name__}: {exc}"
             break
         progress.update(sim.time, time.perf_counter() - start, margin)
     wall = time.perf_counter() - start
@@ -252,6 +259,8 @@ def run_scenario(
         "robot_mass_kg": sim.mm.mass,
         "control_rate_hz": scenario.control_rate,
         "ticks": len(log),
+        "faults": hooks.summary(),
+        "sensor_rejections": dict(guard.rejections),
     }
     result = RunResult(metrics=metrics, log=log.arrays())
     if out_dir is not None:

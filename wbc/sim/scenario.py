@@ -20,6 +20,8 @@ from pydantic import Field
 
 from wbc.config.loader import StrictModel, load_yaml, validate
 from wbc.errors import ConfigError
+from wbc.faults.config import FaultsConfig
+from wbc.faults.guard import SensorGuardConfig
 from wbc.paths import resolve
 from wbc.robot.world import WorldConfig
 from wbc.sim.fall import FallConfig
@@ -41,6 +43,8 @@ class Scenario(StrictModel):
         sensors: sensor noise, bias and dropout (default off).
         fall: fall-detection thresholds.
         log_every: log one tick in this many control ticks.
+        faults: pushes, F/T faults, joint velocity cap (see :mod:`wbc.faults.config`).
+        sensor_guard: the controller-side rejection of non-finite or absurd readings.
     """
 
     name: str = "unnamed"
@@ -53,6 +57,8 @@ class Scenario(StrictModel):
     sensors: SensorNoise = Field(default_factory=SensorNoise)
     fall: FallConfig = Field(default_factory=FallConfig)
     log_every: int = Field(default=1, ge=1)
+    faults: FaultsConfig = Field(default_factory=FaultsConfig)
+    sensor_guard: SensorGuardConfig = Field(default_factory=SensorGuardConfig)
     source: str | None = Field(default=None, exclude=True)
 
     @property
