@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from wbc.gait import (
     GaitPlanner,
@@ -117,3 +119,23 @@ def test_invalid_inputs() -> None:
         GaitTiming(double_support_ratio=1.2)
     with pytest.raises(ModelError, match="outside the initial support"):
         GaitPlanner(90.0, 0.85).plan(plan_footsteps(3), [0.5, 0.0])
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    step_length=st.floats(-0.15, 0.3),
+    lateral=st.floats(-0.1, 0.1),
+    turn=st.floats(-0.3, 0.3),
+    ratio=st.floats(0.05, 0.5),
+    n_steps=st.integers(1, 6),
+)
+def test_property_planned_zmp_inside_support(
+    step_length: float, lateral: float, turn: float, ratio: float, n_steps: int
+) -> None:
+    """Any walk: the ZMP of the analytic CoM never leaves the support polygon."""
+    first = Side.LEFT if lateral >= 0 else Side.RIGHT
+    steps = plan_footsteps(n_steps, step_length, lateral, turn, first_swing=first)
+    timing = GaitTiming(step_duration=0.8, double_support_ratio=ratio)
+    plan = GaitPlanner(90.0, 0.85, timing=timing).plan(steps, [0.0, 0.0])
+    t = np.arange(0.0, plan.duration, 5e-3)
+    assert plan.zmp_margin(t, plan.zmp_of_com(t)).min() > -1e-9
