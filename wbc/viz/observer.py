@@ -1,0 +1,180 @@
+"""What a run loop calls so that viewers and recorders can follow it: :class:`Observer`.
+
+A runner that accepts observers calls ``on_start`` once with the simulation,
+``on_tick`` after every control tick, and ``on_close`` at the end; the dict
+``on_close`` returns is merged into the run's metrics. :class:`Observers`
+bundles several and measures the wall time spent in them, so the slowdown a
+viewer causes is reported (``viewer_overhead_*`` metrics). Observers get a
+*callable* that builds the :class:`~wbc.viz.frame.VizFrame`, so a tick on
+which no observer wants a frame costs nothing.
+
+:func:`frame_from_state` builds the frame from what the loop has: the sensor
+readings, the simulation (the box pose, for display only) and, when there is
+one, the controller (references, phase, targets), read by duck typing.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from typing import Any, Protocol
+
+import numpy as np
+import pinocchio as pin
+
+from wbc.robot.model import Robot
+from wbc.viz.frame import SENSORS, Footstep, VizFrame, convex_hull, sole_corners
+
+FrameFn = Callable[[], VizFrame]
+
+
+class Observer(Protocol):
+    """Follows a run; all methods run on the control loop's thread."""
+
+    def on_start(self, sim: Any) -> None:
+        """Called once before the first tick with the :class:`~wbc.sim.simulation.Simulation`."""
+
+    def on_tick(self, t: float, frame: FrameFn) -> None:
+        """Called after each tick at simulation time ``t`` [s]; ``frame()`` builds the frame."""
+
+    def on_close(self) -> dict[str, Any]:
+        """Called once at the end; returns metrics to merge into the run's."""
+
+
+class Observers:
+    """Several observers; measures the wall time [s] they take on the loop's thread."""
+
+    def __init__(self, observers: Sequence[Observer] = ()) -> None:
+        self.observers = list(observers)
+        self.time_s = 0.0
+        self.ticks = 0
+
+    def __bool__(self) -> bool:
+        return bool(self.observers)
+
+    def on_start(self, sim: Any) -> None:
+        t0 = time.perf_counter()
+        for o in self.observers:
+            o.on_start(sim)
+        self.start_s = time.perf_counter() - t0
+
+    def on_tick(self, t: float, frame: FrameFn) -> None:
+        t0 = time.perf_counter()
+        cached: list[VizFrame] = []
+
+        def once() -> VizFrame:  # several observers share one frame per tick
+            if not cached:
+                cached.append(frame())
+            return cached[0]
+
+        for o in self.observers:
+            o.on_tick(t, once)
+        self.time_s += time.perf_counter() - t0
+        self.ticks += 1
+
+    def on_close(self, wall_time_s: float | None = None) -> dict[str, Any]:
+        """Close all; the merged metrics plus ``viewer_overhead_*`` (loop time spent here)."""
+        metrics: dict[str, Any] = {}
+        for o in self.observers:
+            metrics.update(o.on_close())
+        metrics["viewer_overhead_s"] = self.time_s
+        metrics["viewer_overhead_per_tick_us"] = 1e6 * self.time_s / max(self.ticks, 1)
+        if wall_time_s:
+            metrics["viewer_overhead_fraction"] = self.time_s / wall_time_s
+        return metrics
+
+
+def _wrench_of(readings: Any, sensor: str) -> np.ndarray | None:
+    w = getattr(readings, "wrenches", {}).get(f"{SENSORS[sensor]}")
+    if w is None:
+        return None
+    return np.concatenate([np.asarray(w.force, dtype=float), np.asarray(w.torque, dtype=float)])
+
+
+def support_polygon(robot: Robot, data: pin.Data, contacts: Sequence[str]) -> np.ndarray:
+    """Convex hull of the soles in contact [m], shape (k, 2); FK must be up to date in ``data``."""
+    corners = [
+        sole_corners(robot, data.oMf[robot.frame_id(robot.frame(f"{side}_sole"))])
+        for side in contacts
+    ]
+    return convex_hull(np.vstack(corners)) if corners else np.zeros((0, 2))
+
+
+def frame_from_state(
+    robot: Robot, data: pin.Data, readings: Any, sim: Any = None, controller: Any = None
+) -> VizFrame:
+    """A frame from the loop's live objects (``data`` is scratch Pinocchio data).
+
+    Controller attributes are optional and read if present: ``phase_name``,
+    ``refs.zmp_ref``, ``refs.feet`` (sole targets, (4, 4)), ``com_target``,
+    ``refs.hand_target(side)``, ``estimator.object_model()`` (mass [kg], CoG [m]),
+    ``footsteps`` (plan: objects with ``side``, ``position``, ``yaw``).
+    """
+    q = np.asarray(readings.q, dtype=float)
+    pin.framesForwardKinematics(robot.model, data, q)
+    com = pin.centerOfMass(robot.model, data, q).copy()
+    wrenches = {s: w for s in SENSORS if (w := _wrench_of(readings, s)) is not None}
+    contacts = [s for s in ("left", "right") if s + "_ankle" not in wrenches
+                or wrenches[s + "_ankle"][2] > 0.05 * robot.mass * 9.81]  # fmt: skip
+    zmp = _zmp(readings)
+    frame = VizFrame(t=float(readings.time), q=q, com=com, zmp_measured=zmp, wrenches=wrenches,
+                     support_polygon=support_polygon(robot, data, contacts))  # fmt: skip
+    if sim is not None:
+        pose = sim.ground_truth.object_pose()
+        if pose is not None:
+            frame.box_pose = np.eye(4)
+            frame.box_pose[:3, 3], frame.box_pose[:3, :3] = pose
+    if controller is not None:
+        _controller_fields(frame, controller, robot)
+    return frame
+
+
+def _zmp(readings: Any) -> np.ndarray | None:
+    """ZMP on the floor (z = 0) [m] from the ankle wrenches, or None when the feet are unloaded.
+
+    With the moment ``M`` of all ankle wrenches about the origin and their force
+    ``F``, the point ``(x, y, 0)`` where the moment has no x, y part is
+    ``x = -M_y / F_z``, ``y = M_x / F_z``.
+    """
+    force, moment = np.zeros(3), np.zeros(3)
+    for side in ("left", "right"):
+        w = getattr(readings, "wrenches", {}).get(f"{side}_ankle_ft")
+        if w is None:
+            continue
+        f = np.asarray(w.force, dtype=float)
+        force += f
+        moment += np.asarray(w.torque, dtype=float) + np.cross(np.asarray(w.point, dtype=float), f)
+    if force[2] < 1.0:
+        return None
+    return np.array([-moment[1] / force[2], moment[0] / force[2], 0.0])
+
+
+def _controller_fields(frame: VizFrame, c: Any, robot: Robot) -> None:
+    frame.phase = str(getattr(c, "phase_name", "") or "")
+    refs = getattr(c, "refs", None)
+    zmp_ref = getattr(refs, "zmp_ref", None)
+    if zmp_ref is not None:
+        z = np.asarray(zmp_ref, dtype=float)
+        frame.zmp_reference = np.array([z[0], z[1], 0.0])
+    feet = getattr(refs, "feet", None) or {}
+    for side, T in feet.items():
+        frame.targets[f"{side}_foot"] = np.asarray(T, dtype=float)
+    for side in ("left", "right"):
+        if refs is not None and getattr(refs, "hands_active", False):
+            frame.targets[f"{side}_hand"] = np.asarray(refs.hand_target(side), dtype=float)
+    com_target = getattr(c, "com_target", None)
+    if com_target is not None:
+        T = np.eye(4)
+        T[:3, 3] = com_target
+        frame.targets["com"] = T
+    estimator = getattr(c, "estimator", None)
+    if estimator is not None and getattr(c, "holding", False):
+        m_o, p_o = estimator.object_model()
+        if m_o > 0.0:
+            frame.com_augmented = (robot.mass * frame.com + m_o * np.asarray(p_o)) / (
+                robot.mass + m_o
+            )
+    for step in getattr(c, "footsteps", None) or []:
+        frame.footsteps.append(
+            Footstep(str(step.side), np.asarray(step.position, dtype=float), float(step.yaw))
+        )

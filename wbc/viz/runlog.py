@@ -1,0 +1,189 @@
+"""Frames of a finished run, read from its output folder (``log.npz`` + ``scenario.yaml``).
+
+The log format is :mod:`wbc.sim.log`: one named column per quantity, one row
+per logged tick. What the viewer reads (absent optional columns leave the
+overlay empty):
+
+========================  ===========================================================
+column                    VizFrame field
+========================  ===========================================================
+``time``, ``q``           ``t``, ``q`` (required; ``q`` in Pinocchio order, (T, nq))
+``true_object_position``  box centre; with ``true_object_quat`` (xyzw) its rotation
+``com``                   ``com`` (else computed from ``q``)
+``com_augmented``         ``com_augmented``; else from ``mass_estimate`` and
+                          ``com_estimate`` (the controller's estimate of the object)
+``zmp``, ``zmp_ref``      ``zmp_measured``, ``zmp_reference`` ((T, 2) or (T, 3))
+``contact_<side>``        feet in the support polygon (else ankle ``f_z`` > 5 % weight)
+``f_<sensor>``,           wrenches (``left_wrist`` ... ``right_ankle``; ``f_left_hand``
+``tau_<sensor>``          is read for ``left_wrist``)
+``phase``                 index into ``_meta["phases"]`` (the phase names)
+``left_foot`` ...,        frame-task targets: (T, 3) positions, (T, 7) position +
+``com_target``,           quaternion xyzw, or (T, 16) row-major transforms
+``target_<task>``
+========================  ===========================================================
+
+The footstep plan is ``footsteps.json`` in the folder (a list of
+``{"side", "position", "yaw"}``) when present, else the footholds found in the
+foot targets (where a foot target rests for at least 0.1 s).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+import yaml
+
+from wbc.errors import ConfigError
+from wbc.robot.model import Robot, load_robot
+from wbc.robot.world import WorldConfig
+from wbc.sim.log import load_log
+from wbc.viz.frame import SENSORS, Footstep, VizFrame, nearest_rows
+from wbc.viz.observer import support_polygon
+
+#: Other names of the sensors in logs.
+ALIASES = {"left_wrist": "left_hand", "right_wrist": "right_hand"}
+#: A foot target that stays within this distance [m] for ``DWELL_S`` is a foothold.
+REST_TOL, DWELL_S = 0.005, 0.1
+
+
+def load_run(run_dir: str | Path) -> tuple[dict[str, Any], dict[str, np.ndarray], dict[str, Any]]:
+    """The resolved scenario (dict), the log columns and the log's ``_meta`` of a run folder."""
+    run = Path(run_dir)
+    log_path, scenario_path = run / "log.npz", run / "scenario.yaml"
+    for p in (log_path, scenario_path):
+        if not p.is_file():
+            raise ConfigError(f"not a run folder: {p} is missing", file=str(run))
+    scenario = yaml.safe_load(scenario_path.read_text()) or {}
+    columns, meta = load_log(log_path)
+    if "q" not in columns or "time" not in columns:
+        raise ConfigError(
+            "log.npz has no 'q' (robot configuration) or 'time' column: cannot replay",
+            file=str(log_path),
+            key="q",
+            choices=sorted(columns),
+        )
+    return scenario, columns, meta
+
+
+def _pose(row: np.ndarray) -> np.ndarray | None:
+    row = np.asarray(row, dtype=float)
+    if not np.all(np.isfinite(row)):
+        return None
+    T = np.eye(4)
+    if row.size == 16:
+        return row.reshape(4, 4)
+    T[:3, 3] = row[:3]
+    if row.size == 7:
+        T[:3, :3] = pin.Quaternion(row[6], *row[3:6]).normalized().matrix()
+    return T
+
+
+def _point(row: np.ndarray | None) -> np.ndarray | None:
+    if row is None:
+        return None
+    row = np.asarray(row, dtype=float)
+    if not np.all(np.isfinite(row)):
+        return None
+    return np.array([row[0], row[1], row[2] if row.size > 2 else 0.0])
+
+
+def footholds(positions: np.ndarray, times: np.ndarray, side: str) -> list[Footstep]:
+    """Where a foot target rests for at least ``DWELL_S`` [s], in order, one step per stay."""
+    steps: list[Footstep] = []
+    start = 0
+    for k in range(1, len(positions) + 1):
+        moved = k == len(positions) or np.linalg.norm(positions[k] - positions[start]) > REST_TOL
+        if moved:
+            if times[k - 1] - times[start] >= DWELL_S and np.all(np.isfinite(positions[start])):
+                p = positions[start].copy()
+                if not steps or np.linalg.norm(steps[-1].position[:2] - p[:2]) > 2 * REST_TOL:
+                    steps.append(Footstep(side, p))
+            start = k
+    return steps
+
+
+def _footsteps(run: Path, columns: dict[str, np.ndarray]) -> list[Footstep]:
+    plan = run / "footsteps.json"
+    if plan.is_file():
+        return [
+            Footstep(str(s["side"]), np.asarray(s["position"], float), float(s.get("yaw", 0.0)))
+            for s in json.loads(plan.read_text())
+        ]
+    steps: list[Footstep] = []
+    for side in ("left", "right"):
+        col = columns.get(f"{side}_foot")
+        if col is not None and col.ndim == 2:
+            steps += footholds(col[:, :3], columns["time"], side)
+    return sorted(steps, key=lambda s: float(s.position[0]))
+
+
+def frames_from_run(
+    run_dir: str | Path, fps: float | None = 30.0
+) -> tuple[Robot, WorldConfig, list[VizFrame]]:
+    """The robot, the world and the frames of a run folder, decimated to about ``fps`` [Hz].
+
+    Raises:
+        ConfigError: not a run folder, or its log lacks ``time`` / ``q``.
+    """
+    run = Path(run_dir)
+    scenario, cols, meta = load_run(run)
+    robot = load_robot(str(scenario.get("robot") or meta.get("robot") or "talos"))
+    world = WorldConfig.model_validate(scenario.get("world") or {})
+    times = cols["time"]
+    rows = nearest_rows(times, fps) if fps is not None else np.arange(len(times))
+    phases = [str(p) for p in meta.get("phases", [])]
+    plan = _footsteps(run, cols)
+    data = robot.new_data()
+    weight = robot.mass * 9.81
+    targets = {n: n for n in ("left_foot", "right_foot", "left_hand_target", "right_hand_target")}
+    targets.update({n[len("target_") :]: n for n in cols if n.startswith("target_")})
+    if "com_target" in cols:
+        targets["com"] = "com_target"
+    frames = []
+    for k in rows:
+        q = cols["q"][k]
+        pin.framesForwardKinematics(robot.model, data, q)
+        com = _point(cols["com"][k]) if "com" in cols else None
+        if com is None:
+            com = pin.centerOfMass(robot.model, data, q).copy()
+        frame = VizFrame(t=float(times[k]), q=q, com=com, footsteps=plan)
+        if "true_object_position" in cols:
+            box_row = cols["true_object_position"][k]
+            if "true_object_quat" in cols:
+                box_row = np.concatenate([box_row, cols["true_object_quat"][k]])
+            frame.box_pose = _pose(box_row)
+        frame.com_augmented = _point(cols["com_augmented"][k]) if "com_augmented" in cols else None
+        if frame.com_augmented is None and "mass_estimate" in cols and "com_estimate" in cols:
+            m_o, p_o = float(cols["mass_estimate"][k]), _point(cols["com_estimate"][k])
+            if np.isfinite(m_o) and m_o > 0.0 and p_o is not None:
+                frame.com_augmented = (robot.mass * com + m_o * p_o) / (robot.mass + m_o)
+        frame.zmp_measured = _point(cols["zmp"][k]) if "zmp" in cols else None
+        frame.zmp_reference = _point(cols["zmp_ref"][k]) if "zmp_ref" in cols else None
+        for sensor in SENSORS:
+            name = sensor if f"f_{sensor}" in cols else ALIASES.get(sensor, sensor)
+            if f"f_{name}" in cols:
+                tau = cols[f"tau_{name}"][k] if f"tau_{name}" in cols else np.zeros(3)
+                frame.wrenches[sensor] = np.concatenate([cols[f"f_{name}"][k], tau])
+        contacts = []
+        for side in ("left", "right"):
+            if f"contact_{side}" in cols:
+                on = bool(cols[f"contact_{side}"][k] > 0.5)
+            elif f"{side}_ankle" in frame.wrenches:
+                on = bool(frame.wrenches[f"{side}_ankle"][2] > 0.05 * weight)
+            else:
+                on = True
+            if on:
+                contacts.append(side)
+        frame.support_polygon = support_polygon(robot, data, contacts)
+        if "phase" in cols:
+            i = int(cols["phase"][k]) if np.isfinite(cols["phase"][k]) else -1
+            frame.phase = phases[i] if 0 <= i < len(phases) else ""
+        for name, col in targets.items():
+            if col in cols and (T := _pose(cols[col][k])) is not None:
+                frame.targets[name] = T
+        frames.append(frame)
+    return robot, world, frames
