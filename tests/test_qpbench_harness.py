@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import math
+import multiprocessing as mp
+import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +14,7 @@ import qpsolvers
 
 from wbc.errors import SolverNotFound
 from wbc.qpbench.harness import run_benchmark, solve_one
+from wbc.qpbench.isolation import SolverWorker
 from wbc.qpbench.known_issues import KnownIssue
 from wbc.qpbench.problem import QPRecord
 from wbc.qpbench.results import STATUSES, ResultsFileError, ResultsWriter, read_results
@@ -125,3 +130,42 @@ def test_results_round_trip_keeps_values(tmp_path: Path) -> None:
     with ResultsWriter(path) as writer:
         written = run_benchmark([ts], ["daqp"], ["default"], writer, progress=False)
     assert read_results(path) == written
+
+
+needs_fork = pytest.mark.skipif(
+    "fork" not in mp.get_all_start_methods(), reason="the patched backend reaches the child by fork"
+)
+
+
+@needs_fork
+def test_isolated_hang_and_crash_become_rows(monkeypatch: pytest.MonkeyPatch) -> None:
+    real = qpsolvers.solve_problem
+
+    def misbehave(problem: object, solver: str, **kwargs: object) -> object:
+        if solver == "daqp":
+            time.sleep(30.0)  # a backend that never returns
+        if solver == "quadprog":
+            os._exit(11)  # a backend that takes the process down
+        return real(problem, solver, **kwargs)
+
+    monkeypatch.setattr(qpsolvers, "solve_problem", misbehave)
+    rec = TINY["box"]
+    with SolverWorker(hard_timeout=0.5) as worker:
+        hung = solve_one("t", "box", rec, "daqp", "default", False, worker=worker)
+        crashed = solve_one("t", "box", rec, "quadprog", "default", False, worker=worker)
+        fine = solve_one("t", "box", rec, "piqp", "default", False, worker=worker)
+        assert worker.restarts == 2
+    assert hung.status == "timeout" and "killed" in hung.message
+    assert crashed.status == "exception" and "died" in crashed.message
+    assert fine.status == "success"  # the worker came back for the next solve
+    assert fine.objective == pytest.approx(OPTIMUM["box"], abs=1e-6)
+
+
+def test_isolated_rows_equal_in_process_rows() -> None:
+    with SolverWorker() as worker:
+        for phase, rec in TINY.items():
+            a = solve_one("t", phase, rec, "quadprog", "high_accuracy", True, worker=worker)
+            b = solve_one("t", phase, rec, "quadprog", "high_accuracy", True)
+            assert (a.status, a.found, a.objective) == (b.status, b.found, b.objective) or (
+                math.isnan(a.objective) and a.status == b.status
+            )

@@ -91,6 +91,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--record-every", type=int, default=1, help="with --build: every Nth tick")
     parser.add_argument("--list", action="store_true", help="list test sets, solvers, settings")
     parser.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    parser.add_argument(
+        "--no-isolate",
+        dest="isolate",
+        action="store_false",
+        help="solve in this process (default: in a child process that is killed and "
+        "restarted when a backend hangs or crashes)",
+    )
+    parser.add_argument(
+        "--hard-timeout",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="with isolation: kill a solve after S seconds (default 10); groups also pass "
+        "their time limit to backends that accept one",
+    )
 
 
 def _command(
@@ -102,6 +117,8 @@ def _command(
     parts += [f"--start {','.join(args.start)}", f"--results {args.results}"]
     if args.repeat != 1:
         parts.append(f"--repeat {args.repeat}")
+    if not args.isolate:
+        parts.append("--no-isolate")
     if args.resume:
         parts.append("--resume")
     if args.json:
@@ -158,6 +175,8 @@ def run(args: argparse.Namespace) -> int:
             warm_starts=[starts[s] for s in args.start],
             repeat=args.repeat,
             progress=not args.no_progress,
+            isolate=args.isolate,
+            hard_timeout=args.hard_timeout,
         )
     wanted = {t.name for t in testsets}
     rows = [r for r in rows if r.testset in wanted and r.solver in solvers and r.settings in groups]

@@ -12,15 +12,14 @@ from __future__ import annotations
 
 import sys
 import time
-import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from typing import TextIO
 
 import numpy as np
 import qpsolvers
-import scipy.sparse as sp
 
 from wbc.errors import SolverNotFound
+from wbc.qpbench.isolation import BackendError, SolverWorker, WorkerCrashed, WorkerTimeout
 from wbc.qpbench.known_issues import (
     KnownIssue,
     load_known_issues,
@@ -37,6 +36,7 @@ from wbc.qpbench.settings import (
     settings_group,
     solver_options,
 )
+from wbc.qpbench.solve import timed_solve
 from wbc.qpbench.testsets import TestSet
 
 
@@ -46,58 +46,6 @@ def check_solvers(names: Sequence[str]) -> list[str]:
         if name not in qpsolvers.available_solvers:
             raise SolverNotFound(name, qpsolvers.available_solvers)
     return list(names)
-
-
-def _problem_for(rec: QPRecord, fmt: str) -> qpsolvers.Problem:
-    if fmt != "sparse":
-        return rec.to_problem()
-
-    def csc(m: np.ndarray | None) -> sp.csc_matrix | None:
-        return None if m is None else sp.csc_matrix(m)
-
-    return qpsolvers.Problem(
-        csc(rec.P), rec.q, csc(rec.G), rec.h, csc(rec.A), rec.b, rec.lb, rec.ub
-    )
-
-
-def solver_status(sol: qpsolvers.Solution) -> str:
-    """The backend's own status word, read from ``Solution.extras`` ("" if it gives none)."""
-    extras = sol.extras or {}
-    info = extras.get("info")
-    for value in (
-        extras.get("status"),
-        extras.get("infostring"),
-        getattr(info, "status", None),
-        getattr(info, "status_val", None),
-    ):
-        if value is not None and str(value):
-            return str(value)
-    return ""
-
-
-@dataclass
-class _Solve:
-    runtime_s: float
-    solution: qpsolvers.Solution | None
-    message: str
-
-
-def _timed_solve(
-    problem: qpsolvers.Problem, solver: str, x0: np.ndarray | None, options: dict, repeat: int
-) -> _Solve:
-    best, first, message = np.inf, None, ""
-    for _ in range(max(1, repeat)):
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            start = time.perf_counter()
-            sol = qpsolvers.solve_problem(problem, solver, initvals=x0, **options)
-            elapsed = time.perf_counter() - start
-        best = min(best, elapsed)
-        if first is None:
-            first = sol
-            if caught:
-                message = str(caught[0].message).splitlines()[0][:200]
-    return _Solve(best, first, message)
 
 
 def solve_one(
@@ -112,8 +60,12 @@ def solve_one(
     issues: tuple[KnownIssue, ...] | None = None,
     features: frozenset[str] | None = None,
     repeat: int = 1,
+    worker: SolverWorker | None = None,
 ) -> ResultRow:
-    """Solve one record with one backend in one settings group; a solver failure is a row."""
+    """Solve one record with one backend in one settings group; a solver failure is a row.
+
+    With a ``worker``, the solve runs in its child process (hangs and crashes become rows).
+    """
     settings = settings or load_settings()
     group = settings_group(group_name, settings)
     features = problem_features(rec) if features is None else features
@@ -151,33 +103,35 @@ def solve_one(
         row.status = "known_issue"
         return row
     options = solver_options(solver, group_name, settings)
+    fmt = matrix_format(solver, settings)
+    x0 = rec.x0 if warm_start else None
     try:
-        problem = _problem_for(rec, matrix_format(solver, settings))
-        run = _timed_solve(problem, solver, rec.x0 if warm_start else None, options, repeat)
+        if worker is not None:
+            out = worker.solve(rec, solver, fmt, x0, options, repeat)
+        else:
+            out = timed_solve(rec, solver, fmt, x0, options, repeat)
+    except WorkerTimeout as exc:
+        row.status, row.message = "timeout", str(exc)
+        return row
+    except (WorkerCrashed, BackendError) as exc:
+        row.status, row.message = "exception", str(exc).splitlines()[0][:200]
+        return row
     except Exception as exc:  # any backend error is a result, not a crash of the benchmark
         row.status = "exception"
         row.message = f"{type(exc).__name__}: {exc}".splitlines()[0][:200]
         return row
-    sol = run.solution
-    row.runtime_us = run.runtime_s * 1e6
-    row.message = run.message
-    if sol is not None and not sol.found:
-        status = solver_status(sol)
-        row.message = (
-            f"status {status}" + (f"; {run.message}" if run.message else "")
-            if status
-            else run.message
-        )
-    row.found = bool(sol is not None and sol.found)
-    if sol is not None and row.found:
+    row.runtime_us = out.runtime_s * 1e6
+    row.message = out.message
+    row.found = out.found
+    if out.found:
         try:
-            res = residuals(rec, sol.x, sol.y, sol.z, sol.z_box)
+            res = residuals(rec, out.x, out.y, out.z, out.z_box)
         except ValueError as exc:  # duals of the wrong shape
             row.message = f"bad duals: {exc}"[:200]
         else:
             row.primal_residual, row.dual_residual, row.duality_gap = res.primal, res.dual, res.gap
-            x = np.asarray(sol.x)
-            row.objective = float(0.5 * x @ rec.P @ x + rec.q @ x)
+        if out.x is not None and out.x.shape == (rec.n,):
+            row.objective = float(0.5 * out.x @ rec.P @ out.x + rec.q @ out.x)
     tol = group.tolerance
     within = row.primal_residual <= tol.primal and row.dual_residual <= tol.dual
     within = within and row.duality_gap <= tol.gap
@@ -187,7 +141,7 @@ def solve_one(
         row.success = not row.found
     elif not row.found:
         row.status = "not_found"
-    elif group.time_limit is not None and run.runtime_s > group.time_limit:
+    elif group.time_limit is not None and out.runtime_s > group.time_limit:
         row.status = "timeout"
     elif within:
         row.status, row.success = "success", True
@@ -199,12 +153,14 @@ def solve_one(
 class Progress:
     """A one-line progress indicator on stderr, redrawn at most every 0.2 s."""
 
-    def __init__(self, total: int, stream=sys.stderr) -> None:  # type: ignore[no-untyped-def]
-        self.total, self.count, self.stream = total, 0, stream
+    def __init__(self, total: int, enabled: bool = True, stream: TextIO = sys.stderr) -> None:
+        self.total, self.count, self.stream, self.enabled = total, 0, stream, enabled
         self.start = self._last = time.monotonic()
 
     def step(self, label: str) -> None:
         self.count += 1
+        if not self.enabled:
+            return
         now = time.monotonic()
         if now - self._last < 0.2 and self.count < self.total:
             return
@@ -218,6 +174,8 @@ class Progress:
         self.stream.flush()
 
     def close(self) -> None:
+        if not self.enabled:
+            return
         self.stream.write("\n")
         self.stream.flush()
 
@@ -231,9 +189,14 @@ def run_benchmark(
     warm_starts: Sequence[bool] = (False, True),
     repeat: int = 1,
     progress: bool = True,
+    isolate: bool = False,
+    hard_timeout: float = 10.0,
     on_row: Callable[[ResultRow], None] | None = None,
 ) -> list[ResultRow]:
-    """Run every (problem, solver, group, warm start) not yet in ``writer``; returns all rows."""
+    """Run every (problem, solver, group, warm start) not yet in ``writer``; returns all rows.
+
+    With ``isolate``, solves run in a child process killed after ``hard_timeout`` [s].
+    """
     check_solvers(solvers)
     settings = load_settings()
     for g in groups:
@@ -241,34 +204,34 @@ def run_benchmark(
     issues = load_known_issues()
     problems = [(ts.name, pid, rec) for ts in testsets for pid, rec in ts.problems()]
     features = {(t, pid): problem_features(rec) for t, pid, rec in problems}
-    total = len(problems) * len(solvers) * len(groups) * len(warm_starts)
-    bar = Progress(total) if progress else None
-    for group in groups:
-        for solver in solvers:
-            if problems:  # first call of a backend pays imports and allocations: not timed
-                _, _, first = problems[0]
-                solve_one("warmup", "warmup", first, solver, group, False, settings=settings)
-            for warm in warm_starts:
-                for ts_name, pid, rec in problems:
-                    label = f"{solver} {group} {'warm' if warm else 'cold'}"
-                    if not writer.done((ts_name, pid, solver, group, warm)):
-                        row = solve_one(
-                            ts_name,
-                            pid,
-                            rec,
-                            solver,
-                            group,
-                            warm,
-                            settings=settings,
-                            issues=issues,
-                            features=features[(ts_name, pid)],
-                            repeat=repeat,
-                        )
-                        writer.write(row)
-                        if on_row is not None:
-                            on_row(row)
-                    if bar is not None:
-                        bar.step(label)
-    if bar is not None:
+    bar = Progress(len(problems) * len(solvers) * len(groups) * len(warm_starts), progress)
+    worker = SolverWorker(hard_timeout) if isolate else None
+    try:
+        for group, solver in ((g, s) for g in groups for s in solvers):
+            if problems:  # the first call of a backend pays imports and allocations: untimed
+                solve_one("warmup", "-", problems[0][2], solver, group, False, worker=worker)
+            for warm, (ts_name, pid, rec) in ((w, p) for w in warm_starts for p in problems):
+                bar.step(f"{solver} {group} {'warm' if warm else 'cold'}")
+                if writer.done((ts_name, pid, solver, group, warm)):
+                    continue
+                row = solve_one(
+                    ts_name,
+                    pid,
+                    rec,
+                    solver,
+                    group,
+                    warm,
+                    settings=settings,
+                    issues=issues,
+                    features=features[(ts_name, pid)],
+                    repeat=repeat,
+                    worker=worker,
+                )
+                writer.write(row)
+                if on_row is not None:
+                    on_row(row)
+    finally:
+        if worker is not None:
+            worker.close()
         bar.close()
     return writer.rows

@@ -58,6 +58,14 @@ def _version(dist: str | None) -> str:
         return "not installed"
 
 
+def _load_average() -> str:
+    """1, 5 and 15 min load averages: other processes on the machine skew runtimes."""
+    try:
+        return " / ".join(f"{v:.2f}" for v in os.getloadavg())
+    except OSError:
+        return "?"
+
+
 def machine_info(solvers: Sequence[str]) -> dict[str, Any]:
     """CPU, cores, OS, Python and package versions (solvers as named in settings.yaml)."""
     table = load_settings().solvers
@@ -65,6 +73,7 @@ def machine_info(solvers: Sequence[str]) -> dict[str, Any]:
         "cpu": cpu_model(),
         "cores": os.cpu_count(),
         "os": f"{platform.system()} {platform.release()}",
+        "load_average": _load_average(),
         "python": platform.python_version(),
         "numpy": np.__version__,
         "qpsolvers": qpsolvers.__version__,
@@ -144,11 +153,12 @@ def markdown_report(rows: Sequence[ResultRow], testsets: Sequence[TestSet], comm
         "### Machine",
         "",
         *_table(
-            ["CPU", "cores", "OS", "Python", "numpy", "qpsolvers"],
+            ["CPU", "cores", "load avg (1/5/15 min)", "OS", "Python", "numpy", "qpsolvers"],
             [
                 [
                     info["cpu"],
                     str(info["cores"]),
+                    info["load_average"],
                     info["os"],
                     info["python"],
                     info["numpy"],

@@ -198,6 +198,7 @@ def build_recorded(scenario: str, every: int = 1) -> Path:
             "(the run command or its --record-qp option is missing)"
         ) from None
     code = main(argv)
-    if code != 0 or not out.exists():
-        raise WbcError(f"'wbc {' '.join(argv)}' failed (exit code {code})")
+    # Exit code 1 is a scenario that failed (e.g. the robot fell): its QPs are still a test set.
+    if code not in (0, 1) or not out.exists():
+        raise WbcError(f"'wbc {' '.join(argv)}' failed (exit code {code}) or recorded nothing")
     return out
