@@ -158,6 +158,11 @@ def test_turning_with_object_uses_the_rotating_offset() -> None:
     np.testing.assert_allclose(zmp[:, :2], s.zmp_ref[k, :2] + height_term[:, :2], atol=5e-5)
 
 
+def test_carried_object_from_world() -> None:
+    obj = CarriedObject.from_world(5.0, [1.0, 2.35, 1.1], [1.0, 2.0, 0.9], torso_yaw=np.pi / 2)
+    np.testing.assert_allclose(obj.offset, [0.35, 0.0, 0.2], atol=1e-12)
+
+
 def test_end_conditions_and_rest() -> None:
     plan = _plan("forward", "box")
     pos, vel, _ = plan.com_trajectory.evaluate([0.0, plan.duration])

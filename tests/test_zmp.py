@@ -85,6 +85,25 @@ def test_hand_wrench_zmp_matches_newton_euler(seed: int, n_hands: int) -> None:
     np.testing.assert_allclose(cop_from_foot_wrenches(p_F, f_F, tau_F, z0), expected, atol=1e-10)
 
 
+def test_foot_masses_below_the_ankle_sensors() -> None:
+    """Sensors above heavy feet read the ground wrench minus the feet's weight; it is added back."""
+    rng = np.random.default_rng(7)
+    force = np.array([3.0, -2.0, 800.0])
+    zmp_true = np.array([0.03, -0.02, 0.0])
+    torque = np.cross(zmp_true, force) + np.array([0.0, 0.0, 1.5])  # ground wrench about O
+    p_F = np.array([[0.0, 0.1, 0.1], [0.05, -0.1, 0.1]])
+    c_F = p_F + rng.normal(0, 0.02, (2, 3))
+    m_F = np.array([1.4, 1.4])
+    shares = np.array([0.4, 0.6])
+    f_S = shares[:, None] * force + m_F[:, None] * G  # what the sensors transmit
+    n_S = shares[:, None] * torque + np.cross(c_F, m_F[:, None] * G)
+    tau_S = n_S - np.cross(p_F, f_S)
+    got = cop_from_foot_wrenches(p_F, f_S, tau_S, foot_masses=m_F, foot_coms=c_F)
+    np.testing.assert_allclose(got, zmp_true, atol=1e-12)
+    massless = cop_from_foot_wrenches(p_F, f_S, tau_S)
+    assert np.linalg.norm(massless - zmp_true) > 1e-4
+
+
 def test_hand_torques_matter() -> None:
     """The printed eq. 5 drops the hand torques; they shift the ZMP by tau_y / (M g - sum f_z)."""
     args = (60.0, [0.0, 0.0, 0.9], [0.0, 0.0, 0.0], [[0.4, 0.0, 1.0]], [[0.0, 0.0, -50.0]])

@@ -47,6 +47,16 @@ class CarriedObject:
     mass: float = 0.0
     offset: FloatArray = field(default_factory=lambda: np.zeros(3))
 
+    @classmethod
+    def from_world(
+        cls, mass: float, object_com: ArrayLike, com: ArrayLike, torso_yaw: float = 0.0
+    ) -> CarriedObject:
+        """From an identified mass [kg] and world CoG [m], the robot CoM [m] and torso yaw [rad]."""
+        delta = np.asarray(object_com, dtype=float)[:3] - np.asarray(com, dtype=float)[:3]
+        c, s = np.cos(torso_yaw), np.sin(torso_yaw)
+        local = np.array([c * delta[0] + s * delta[1], -s * delta[0] + c * delta[1], delta[2]])
+        return cls(mass, local)
+
 
 @dataclass(frozen=True)
 class GaitSamples:

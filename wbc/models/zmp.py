@@ -49,8 +49,10 @@ def zmp_from_hand_wrenches(
     from the horizontal part of eq. 2 being zero).
 
     Args:
-        mass: robot mass M [kg] (everything below the wrist sensors).
-        com: robot CoM p_G [m], shape (3,).
+        mass: mass M [kg] of the robot on the body side of the wrist sensors; the hands
+            below the sensors are in the measured wrenches (or give M with the hands and
+            wrenches with the hands' weight removed).
+        com: CoM p_G [m] of that same mass, shape (3,).
         com_acc: CoM acceleration [m/s^2], shape (3,).
         p_hands: wrist sensor points p_Hj [m], shape (k, 3).
         f_hands: forces applied to the robot at the wrists [N], shape (k, 3).
@@ -225,12 +227,17 @@ def cop_from_foot_wrenches(
     tau_feet: ArrayLike,
     z_ground: float = 0.0,
     min_force: float = 1.0,
+    foot_masses: ArrayLike | None = None,
+    foot_coms: ArrayLike | None = None,
+    g: float = GRAVITY,
 ) -> FloatArray:
     """Measured ZMP (centre of pressure) from ankle force/torque sensors.
 
-    The wrench of each sensor is what the ground applies to the robot through
-    that foot (below the sensor; the sole's own mass is neglected), in the
-    world frame, the torque about the sensor point.
+    Each sensor wrench is what the part below the sensor (the foot) applies to
+    the robot above it, in the world frame, the torque about the sensor point.
+    For a foot at rest on the ground the ground wrench is that wrench plus the
+    foot's weight; give ``foot_masses`` and ``foot_coms`` to add it (else the
+    feet below the sensors are taken as massless).
 
     Args:
         p_sensors: sensor points p_Fi [m], shape (k, 3).
@@ -238,6 +245,9 @@ def cop_from_foot_wrenches(
         tau_feet: torques about p_Fi [N m], shape (k, 3).
         z_ground: ground height [m].
         min_force: smallest total vertical force [N] for which a CoP is returned.
+        foot_masses: mass below each sensor [kg], shape (k,); zeros if None.
+        foot_coms: CoM of each of those masses [m], shape (k, 3); needed with foot_masses.
+        g: gravity magnitude [m/s^2].
 
     Returns:
         ZMP [m], shape (3,).
@@ -250,6 +260,12 @@ def cop_from_foot_wrenches(
     tau_F = points(tau_feet, "tau_feet", len(p_F))
     force = f_F.sum(axis=0)
     torque = (np.cross(p_F, f_F) + tau_F).sum(axis=0)  # about the world origin
+    if foot_masses is not None:
+        masses = np.asarray(foot_masses, dtype=float).reshape(len(p_F))
+        coms = points(foot_coms if foot_coms is not None else p_F, "foot_coms", len(p_F))
+        weights = masses[:, None] * np.array([0.0, 0.0, -g])
+        force = force - weights.sum(axis=0)  # the ground also carries the feet
+        torque = torque - np.cross(coms, weights).sum(axis=0)
     if force[2] < min_force:
         raise ModelError(
             f"total vertical foot force {force[2]:.3g} N < {min_force} N: no ground contact"
