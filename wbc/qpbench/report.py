@@ -251,10 +251,44 @@ def markdown_report(rows: Sequence[ResultRow], testsets: Sequence[TestSet], comm
                 ],
             )
             out.append("")
+    out += _level_section(rows, solvers)
     out += _fastest_section(rows, solvers)
     out += _worst_section(rows)
     out += _known_issues_section(rows)
     return "\n".join(out) + "\n"
+
+
+def _level_section(rows: Sequence[ResultRow], solvers: list[str]) -> list[str]:
+    """Success rate per priority level: lower levels carry the optima of the higher ones."""
+    levels = sorted({r.level for r in rows})
+    if len(levels) < 2:
+        return []
+    out = [
+        "### Success rate per priority level",
+        "",
+        "Level k > 0 keeps the optimum of level k - 1 as equality constraints: more, and "
+        "often degenerate, constraints.",
+        "",
+    ]
+    table = []
+    for group in load_settings().groups:
+        for warm in (False, True):
+            for solver in solvers:
+                sel = [
+                    r
+                    for r in rows
+                    if r.solver == solver and r.settings == group and r.warm_start == warm
+                ]
+                if not sel:
+                    continue
+                cells = []
+                for level in levels:
+                    at = [r for r in sel if r.level == level]
+                    ok = sum(r.success for r in at)
+                    cells.append(f"{100 * ok / len(at):.1f}%" if at else "-")
+                table.append([solver, group, _start(warm), *cells])
+    out += _table(["solver", "settings", "start", *(f"level {lv}" for lv in levels)], table)
+    return [*out, ""]
 
 
 def _fastest_section(rows: Sequence[ResultRow], solvers: list[str]) -> list[str]:
