@@ -128,6 +128,21 @@ class _Accumulator:
         return max(float(sse), 0.0) / max(self.rows - dof, 1.0)
 
 
+_EYE3 = np.eye(3)
+
+
+def _cross_rows(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise cross product of (k, 3) arrays (np.cross is slow on tiny arrays)."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
+
+
 def com_from_wrist_moments(
     p_hands: ArrayLike, f_hands: ArrayLike, tau_hands: ArrayLike, mass: float, g: float = GRAVITY
 ) -> FloatArray:
@@ -217,8 +232,8 @@ class ObjectIdentifier:
         return np.hstack([f_H, tau_H])
 
     # -- streaming ----------------------------------------------------------
-    def update(self, sample: WristSample) -> ObjectEstimate:
-        """Process one tick; returns the current estimate."""
+    def update(self, sample: WristSample) -> None:
+        """Process one tick (cheap); read :attr:`estimate` when needed."""
         wrench = self._without_hands(sample)
         if self._tare_sum is not None:
             if self._tare_sum.shape != wrench.shape:
@@ -238,18 +253,17 @@ class ObjectIdentifier:
             self._accumulate(tared)
         else:
             self._pending.append(tared)
-        return self.estimate
 
     def _accumulate(self, s: WristSample) -> None:
         p_H = points(s.p_hands, "p_hands")
         f_H = np.asarray(s.f_hands, dtype=float)
         tau_H = np.asarray(s.tau_hands, dtype=float)
-        R = np.eye(3) if s.R_world_grasp is None else np.asarray(s.R_world_grasp, dtype=float)
+        R = _EYE3 if s.R_world_grasp is None else np.asarray(s.R_world_grasp, dtype=float)
         o = p_H.mean(axis=0) if s.p_grasp is None else vector(s.p_grasp, 3, "p_grasp")
         acc = np.zeros(3) if s.object_acc is None else vector(s.object_acc, 3, "object_acc")
         g_eff = self.g_vec - acc
         self._mass.add(g_eff[:, None], f_H.sum(axis=0), self.forgetting)
-        moment = (np.cross(p_H - o, f_H) + tau_H).sum(axis=0)
+        moment = (_cross_rows(p_H - o, f_H) + tau_H).sum(axis=0)
         self._moment.add(-skew(R.T @ g_eff), R.T @ moment, self.forgetting)
         if s.zmp is not None and s.com is not None and self.robot_mass is not None:
             z = np.asarray(s.zmp, dtype=float)[:2]
