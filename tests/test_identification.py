@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
 
 from wbc.models import (
     GRAVITY,
@@ -42,7 +41,8 @@ def _lift(
             s = k * dt / duration
             share = {"free": 0.0, "ramp": s}.get(phase, 1.0)  # weight on the hands (rest on table)
             angle = np.deg2rad(tilt_deg) * {"tilt": s, "hold_tilt": 1.0}.get(phase, 0.0)
-            R = Rotation.from_euler("y", angle).as_matrix()
+            c, s_ = np.cos(angle), np.sin(angle)
+            R = np.array([[c, 0.0, s_], [0.0, 1.0, 0.0], [-s_, 0.0, c]])  # about y
             o = grasp0 + np.array([0.0, 0.0, 0.2 * share])
             p_H = np.stack([o + R @ half_width, o - R @ half_width])
             F = share * m_o * G  # object's force on the robot (quasi-static)
