@@ -12,6 +12,7 @@ Times are medians over ``--repeats``; nothing is asserted on them.
 from __future__ import annotations
 
 import argparse
+import importlib.metadata
 import json
 import platform
 import statistics
@@ -62,6 +63,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _version(package: str) -> str:
+    try:
+        return importlib.metadata.version(package)
+    except importlib.metadata.PackageNotFoundError:
+        return "not installed"
+
+
 def _median_time(fn: Callable[[], Any], repeats: int) -> tuple[float, Any]:
     result = fn()  # warm-up (caches, imports)
     times = []
@@ -89,9 +97,9 @@ def _ours(args: argparse.Namespace, name: str, n: int, timing: GaitTiming) -> di
     planner = GaitPlanner(TALOS_MASS, args.com_height, timing, carried, Generator(name))
     setup = time.perf_counter() - setup_start
     steps = plan_footsteps(n, args.step_length, turn=args.turn, foot_length=0.2, foot_width=0.12)
-    plan_s, plan = _median_time(lambda: planner.plan(steps, [0.0, 0.0]), args.repeats)
+    plan_s, result = _median_time(lambda: planner.plan(steps, [0.0, 0.0]), args.repeats)
+    plan: GaitPlan = result
     sample_s, _ = _median_time(lambda: plan.sample(args.dt), max(3, args.repeats // 5))
-    assert isinstance(plan, GaitPlan)
     t = np.arange(0.0, plan.duration, args.dt)
     zmp = plan.zmp_of_com(t)
     row = {"generator": name, "steps": n, "status": "ok", "plan_ms": plan_s * 1e3}
@@ -164,8 +172,6 @@ def run(args: argparse.Namespace) -> int:
         "vs each generator's own support polygon, sampled at --dt."
     )
     if args.json:
-        import placo  # noqa: F401  (version only)
-
         payload = {
             "benchmark": "gait",
             "config": {
@@ -176,7 +182,8 @@ def run(args: argparse.Namespace) -> int:
             "timing": timing.__dict__,
             "robot_mass_kg": TALOS_MASS,
             "environment": {"python": platform.python_version(), "machine": platform.machine(),
-                            "numpy": np.__version__},
+                            "numpy": np.__version__, "placo": _version("placo"),
+                            "scipy": _version("scipy")},
             "results": rows,
         }  # fmt: skip
         args.json.parent.mkdir(parents=True, exist_ok=True)
