@@ -63,6 +63,9 @@ def test_two_dimensional_limit_reaches_the_polygon_edge(seed: int) -> None:
 def test_hands_inside_the_support_never_tip() -> None:
     limit = load_limit(MASS, [0.0, 0.0, 0.9], [[0.05, 0.0, 0.3]], SUPPORT)
     assert limit.f_max_toe == np.inf
+    above = load_limit(MASS, [0.0, 0.0, 0.9], [[0.0, 0.0, 1.0]], SUPPORT)
+    assert above.f_max_toe == np.inf and above.f_max_heel == pytest.approx(MASS * 9.81)
+    assert above.l_t == np.inf
 
 
 def test_eq11_paper_numbers() -> None:

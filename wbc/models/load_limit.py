@@ -101,8 +101,8 @@ def load_limit(
     return LoadLimit(
         f_max_toe=f_toe,
         f_max_heel=f_heel,
-        l_t=s_toe * dist,
-        l_h=s_heel * dist,
+        l_t=s_toe * dist if dist > 0 else float("inf"),
+        l_h=s_heel * dist if dist > 0 else float("inf"),
         zmp_at_toe=p_G + min(s_toe, 1.0) * direction,
         zmp_at_heel=p_G - s_heel * direction,
     )
