@@ -104,7 +104,7 @@ def load_limit(
         l_t=s_toe * dist if dist > 0 else float("inf"),
         l_h=s_heel * dist if dist > 0 else float("inf"),
         zmp_at_toe=p_G + min(s_toe, 1.0) * direction,
-        zmp_at_heel=p_G - s_heel * direction,
+        zmp_at_heel=p_G - s_heel * direction if dist > 0 else p_G.copy(),
     )
 
 
