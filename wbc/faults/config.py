@@ -30,7 +30,8 @@ from pydantic import Field, field_validator
 
 from wbc.config.loader import StrictModel
 
-Vec3 = tuple[float, float, float]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Vec3 = tuple[Finite, Finite, Finite]
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
 Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 
@@ -63,7 +64,8 @@ class PushConfig(StrictModel):
         body: ``torso``, ``pelvis``, ``box`` or a MuJoCo body name.
         offset: application point in the body frame [m], shape (3,).
         force: magnitude [N].
-        direction: world-frame direction, a vector or a name of :data:`DIRECTIONS`.
+        direction: world-frame direction, shape (3,), or a name of :data:`DIRECTIONS`
+            (``forward``, ``left``, ...), stored as its vector.
         start: start time [s]: from the start of the run, or of ``phase`` when given.
         duration: length of the push [s].
         phase: name of the scenario phase the start time is counted from (None: the run).
@@ -72,23 +74,32 @@ class PushConfig(StrictModel):
     body: str = "torso"
     offset: Vec3 = (0.0, 0.0, 0.0)
     force: NonNegative = 0.0
-    direction: Vec3 | Literal["forward", "backward", "left", "right", "up", "down"] = "forward"
+    direction: Vec3 = DIRECTIONS["forward"]
     start: NonNegative = 0.0
     duration: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] = 0.1
     phase: str | None = None
 
+    @field_validator("direction", mode="before")
+    @classmethod
+    def _named(cls, value: object) -> object:
+        if isinstance(value, str):
+            if value not in DIRECTIONS:
+                raise ValueError(
+                    f"unknown direction '{value}': give [x, y, z] or one of "
+                    + ", ".join(DIRECTIONS)
+                )
+            return DIRECTIONS[value]
+        return value
+
     @field_validator("direction")
     @classmethod
-    def _nonzero(cls, value: Vec3 | str) -> Vec3 | str:
-        if not isinstance(value, str):
-            norm = math.sqrt(sum(c * c for c in value))
-            if not math.isfinite(norm) or norm < 1e-9:
-                raise ValueError("direction must be a finite non-zero vector")
+    def _nonzero(cls, value: Vec3) -> Vec3:
+        norm = math.sqrt(sum(c * c for c in value))
+        if not math.isfinite(norm) or norm < 1e-9:
+            raise ValueError("direction must be a finite non-zero vector")
         return value
 
     def unit_direction(self) -> Vec3:
-        if isinstance(self.direction, str):
-            return DIRECTIONS[self.direction]
         norm = math.sqrt(sum(c * c for c in self.direction))
         x, y, z = (c / norm for c in self.direction)
         return (x, y, z)
@@ -160,3 +171,8 @@ class FaultsConfig(StrictModel):
 
     def all_pushes(self) -> list[PushConfig]:
         return ([self.push] if self.push is not None else []) + list(self.pushes)
+
+    def push_keys(self) -> list[str]:
+        """Dotted key of each push of :meth:`all_pushes`, for error messages."""
+        first = ["faults.push"] if self.push is not None else []
+        return first + [f"faults.pushes[{i}]" for i in range(len(self.pushes))]

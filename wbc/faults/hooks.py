@@ -57,7 +57,9 @@ class FaultHooks:
         config = config or FaultsConfig()
         frames = mm.robot.config.frames
         aliases = {"torso": frames.torso, "pelvis": frames.pelvis, "box": OBJECT_BODY}
-        pushes = PushSchedule.build(config.all_pushes(), mm.model, aliases, file=file)
+        pushes = PushSchedule.build(
+            config.all_pushes(), mm.model, aliases, file=file, keys=config.push_keys()
+        )
         injector = FaultInjector(config.ft, seed=config.seed)
         limit = config.joint_velocity_limit
         saturation = JointVelocitySaturation(limit) if limit is not None else None

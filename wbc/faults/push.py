@@ -61,6 +61,7 @@ class PushSchedule:
         aliases: Mapping[str, str],
         *,
         file: str | None = None,
+        keys: Sequence[str] | None = None,
     ) -> PushSchedule:
         """Resolve body names (``torso``, ``pelvis``, ``box`` through ``aliases``) to ids.
 
@@ -70,6 +71,7 @@ class PushSchedule:
             aliases: MuJoCo body name of each alias, e.g. ``{"torso": "torso_2_link",
                 "pelvis": "base_link", "box": "object"}``.
             file: scenario file, for error messages.
+            keys: dotted key of each push in that file (default ``faults.pushes[i]``).
 
         Raises:
             ConfigError: unknown body (lists the aliases and the model's bodies).
@@ -86,7 +88,7 @@ class PushSchedule:
                 raise ConfigError(
                     what,
                     file=file,
-                    key=f"faults.pushes[{i}].body",
+                    key=f"{keys[i] if keys else f'faults.pushes[{i}]'}.body",
                     choices=[*BODY_ALIASES, *bodies],
                 )
             resolved.append(ResolvedPush(push, body_id, np.asarray(push.unit_direction())))
