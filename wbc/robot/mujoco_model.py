@@ -52,6 +52,11 @@ SOLE_ROLES = {"left": "left_sole", "right": "right_sole"}
 ANKLE_ROLES = {"left": "left_ankle_ft", "right": "right_ankle_ft"}
 OBJECT_BODY = "object"
 
+#: Contact stiffness of world geoms (time constant [s], damping ratio): MuJoCo's default
+#: (0.02, 1) lets a standing Talos sink 5 mm into the floor; 0.005 s keeps it below 1 mm
+#: and is still 5 physics steps at 1 kHz. World geoms have priority 1, so theirs is used.
+CONTACT_SOLREF = (0.005, 1.0)
+
 #: Minimum object mass [kg] in MuJoCo (a free body needs a positive mass).
 MIN_OBJECT_MASS = 0.05
 
@@ -413,6 +418,7 @@ def _add_world(spec: mujoco.MjSpec, world: WorldConfig) -> None:
         contype=WORLD_CONTYPE,
         conaffinity=WORLD_CONAFFINITY,
         priority=1,
+        solref=CONTACT_SOLREF,
         material="grid",
     )
     for stand in world.stands:
@@ -429,6 +435,7 @@ def _add_world(spec: mujoco.MjSpec, world: WorldConfig) -> None:
             contype=WORLD_CONTYPE,
             conaffinity=WORLD_CONAFFINITY,
             priority=1,
+            solref=CONTACT_SOLREF,
             rgba=[0.55, 0.45, 0.35, 1.0],
         )
     obj = world.object
@@ -459,6 +466,7 @@ def _add_world(spec: mujoco.MjSpec, world: WorldConfig) -> None:
             contype=WORLD_CONTYPE,
             conaffinity=WORLD_CONAFFINITY,
             priority=1,
+            solref=CONTACT_SOLREF,
             mass=0.0,
             rgba=[0.8, 0.6, 0.3, 1.0],
         )

@@ -27,6 +27,11 @@ from wbc.robot.world import WorldConfig
 from wbc.sim.ground_truth import GroundTruth
 from wbc.sim.sensors import SensorNoise, SensorReader, SensorReadings
 
+#: Longest pre-simulation of :meth:`Simulation.reset` to reach the standing equilibrium [s].
+SETTLE_S = 1.0
+#: Joint damping multiplier during that pre-simulation.
+SETTLE_DAMPING = 10.0
+
 
 class Simulation:
     """A robot in a MuJoCo world, stepped at the control period.
@@ -90,10 +95,14 @@ class Simulation:
 
         Args:
             q: configuration, shape (nq,), Pinocchio order.
-            settle: lower the robot into MuJoCo's soft contact layer (by the fraction of a
-                millimetre where the contacts carry its weight, found by bisection on the
-                base height), so the run does not start with a drop. Only when the robot
-                touches the ground at ``q``.
+            settle: start from rest at the static equilibrium instead of dropping into it:
+                lower the robot into MuJoCo's soft contact layer (the fraction of a
+                millimetre where the contacts carry its weight, by bisection on the base
+                height), then let the joints sag under gravity against the PD (simulated
+                before t = 0 with 10 times the joint damping, up to :data:`SETTLE_S`), and
+                zero all velocities. The joints then sit a little off their targets
+                (Talos knees about 0.02 rad), as they would on a real robot switched on
+                in that posture. Only when the robot touches the ground at ``q``.
 
         Returns:
             The sensor readings of the initial state.
@@ -108,25 +117,50 @@ class Simulation:
         mujoco.mj_forward(self.model, self.data)
         if settle and self.data.ncon > 0:
             self._settle()
+            self._sag()
         self._sensors.reset()
         return self.read_sensors()
 
-    def _settle(self, depth: float = 0.005, iterations: int = 30) -> None:
-        """Bisect the base height offset in [-depth, 0] [m] to zero its vertical acceleration."""
+    def _settle(self, depth: float = 0.02, iterations: int = 40) -> None:
+        """Bisect the base height offset in [-depth, 0] [m] until the contacts carry the weight."""
         z_index = self.mm.root_qpos + 2
-        az_index = self.mm.root_qvel + 2
+        weight = self.mm.mass * -float(self.model.opt.gravity[2])
         z0 = float(self.data.qpos[z_index])
         low, high = -depth, 0.0
         for _ in range(iterations):
             mid = 0.5 * (low + high)
             self.data.qpos[z_index] = z0 + mid
             mujoco.mj_forward(self.model, self.data)
-            if self.data.qacc[az_index] > 0.0:  # pushed up: too deep
+            if self._contact_fz() > weight:  # too deep
                 low = mid
             else:
                 high = mid
         self.data.qpos[z_index] = z0 + 0.5 * (low + high)
         mujoco.mj_forward(self.model, self.data)
+
+    def _sag(self) -> None:
+        """Simulate up to SETTLE_S with strong joint damping until at rest; time back to 0."""
+        bias = self.model.actuator_biasprm
+        kd = bias[:, 2].copy()
+        bias[:, 2] = SETTLE_DAMPING * kd
+        try:
+            for _ in range(round(SETTLE_S / self.model.opt.timestep)):
+                mujoco.mj_step(self.model, self.data)
+                if np.abs(self.data.qvel).max() < 1e-4:
+                    break
+        finally:
+            bias[:, 2] = kd
+        self.data.qvel[:] = 0.0
+        self.data.time = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
+    def _contact_fz(self) -> float:
+        """Total vertical force of the contacts on the robot [N]."""
+        return sum(
+            -float(c.force[2]) if c.body1 == 0 else float(c.force[2])  # force is on body1
+            for c in self._truth.contacts()
+            if 0 in (c.body1, c.body2)
+        )
 
     def _check(self, name: str, value: np.ndarray | None) -> np.ndarray | None:
         return None if value is None else self._joint_vector(name, value)
