@@ -75,3 +75,16 @@ def test_other_errors_are_not_swallowed() -> None:
 
     with pytest.raises(ValueError):
         policy.solve(bug, t=0.0, phase="squat")
+
+
+def test_without_lowest_levels_restores_the_stack() -> None:
+    from types import SimpleNamespace
+
+    from wbc.faults.recovery import without_lowest_levels
+
+    stack = SimpleNamespace(levels=[["contacts"], ["com"], ["posture"]])
+    assert without_lowest_levels(stack, 1, lambda: len(stack.levels)) == 2
+    assert without_lowest_levels(stack, 5, lambda: len(stack.levels)) == 1
+    with pytest.raises(QPError):
+        without_lowest_levels(stack, 2, lambda: (_ for _ in ()).throw(QPError("x")))
+    assert stack.levels == [["contacts"], ["com"], ["posture"]]

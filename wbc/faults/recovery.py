@@ -8,11 +8,13 @@ rows the solver named. Holding for too long ends the run with a
 :class:`~wbc.errors.SimulationError`, which the runner reports as a failure
 (metrics and log still written).
 
-Usage in the controller loop::
+Usage in the controller loop, with a :class:`wbc.ik.engine.TaskPrioritySolver`::
 
     policy = QPFailurePolicy(QPFailureConfig())
-    command = policy.solve(lambda n_dropped: solve_stack(stack, drop_lowest=n_dropped),
-                           t=t, phase=phase.name)
+    v = policy.solve(
+        lambda n: without_lowest_levels(ik.stack, n, lambda: ik.solve(q, dt)),
+        t=t, phase=phase.name,
+    )
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Annotated, Generic, TypeVar
+from typing import Annotated, Any, Generic, Protocol, TypeVar
 
 from pydantic import Field
 
@@ -30,6 +32,26 @@ from wbc.errors import QPError, SimulationError
 log = logging.getLogger(__name__)
 
 T = TypeVar("T")
+
+
+class _HasLevels(Protocol):
+    levels: list[Any]
+
+
+def without_lowest_levels(stack: _HasLevels, n_dropped: int, solve: Callable[[], T]) -> T:
+    """``solve()`` with the ``n_dropped`` lowest priority levels of ``stack`` removed.
+
+    The levels are put back afterwards, whatever ``solve`` raises. At least the
+    highest level is always kept.
+    """
+    if n_dropped <= 0:
+        return solve()
+    levels = stack.levels
+    stack.levels = levels[: max(1, len(levels) - n_dropped)]
+    try:
+        return solve()
+    finally:
+        stack.levels = levels
 
 
 class QPFailureConfig(StrictModel):
