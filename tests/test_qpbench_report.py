@@ -188,3 +188,19 @@ def test_cli_errors_name_the_choices(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert main(
         ["bench", "solvers", "--testset", "carry_box", "--results", str(tmp_path / "r.csv")]
     ) in (0, 2)
+
+
+def test_build_saves_a_builtin_set_that_loads_back(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import wbc.bench.solvers as bench
+    import wbc.qpbench.testsets as testsets
+
+    monkeypatch.setattr(bench, "TESTSET_DIR", tmp_path)
+    monkeypatch.setattr(testsets, "TESTSET_DIR", tmp_path)
+    assert main(["bench", "solvers", "--build", "g1_builtin"]) == 0
+    saved = get_testset(str(tmp_path / "g1_builtin.npz"))
+    fresh = get_testset("g1_builtin")
+    assert len(saved) == len(fresh) == 192
+    assert all(a.equals(b) for a, b in zip(saved, fresh, strict=True))
+    assert main(["bench", "solvers", "--build", "nope"]) == 2

@@ -28,6 +28,8 @@ from wbc.qpbench.settings import load_settings
 from wbc.qpbench.stats import (
     DEFAULT_PENALTY_US,
     SHIFT_US,
+    FastestEntry,
+    SolverSummary,
     counted,
     fastest_by_slice,
     summarize,
@@ -214,6 +216,7 @@ def markdown_report(rows: Sequence[ResultRow], testsets: Sequence[TestSet], comm
         "",
     ]
     summaries = summarize(rows, penalty_of)
+    out += _summary_section(summaries, fastest_by_slice(rows, penalty_of))
     for group in settings.groups:
         for warm in (False, True):
             sel = [s for s in summaries if s.settings == group and s.warm_start == warm]
@@ -256,6 +259,37 @@ def markdown_report(rows: Sequence[ResultRow], testsets: Sequence[TestSet], comm
     out += _worst_section(rows)
     out += _known_issues_section(rows)
     return "\n".join(out) + "\n"
+
+
+def _summary_section(summaries: list[SolverSummary], slices: list[FastestEntry]) -> list[str]:
+    """One line per settings group and start: who ranks first, who never fails."""
+    out = ["### Summary", ""]
+    for group in load_settings().groups:
+        for warm in (False, True):
+            sel = [s for s in summaries if s.settings == group and s.warm_start == warm]
+            if not sel:
+                continue
+            best = sel[0]  # summaries are sorted by shgeom
+            perfect = [s.name for s in sel if s.n_success == s.n_problems]
+            wins = Counter(
+                e.fastest for e in slices if e.settings == group and e.warm_start == warm
+            )
+            n_slices = sum(wins.values())
+            runner_up = (
+                f"; next: {sel[1].name} ({_fmt(sel[1].shgeom_ratio, 'ratio')}x)"
+                if len(sel) > 1
+                else ""
+            )
+            out.append(
+                f"* **{group}, {_start(warm)} start**: fastest {best.name} "
+                f"(shgeom {_fmt(best.shgeom_runtime_us, 'us')} us, "
+                f"success {100 * best.success_rate:.1f}%){runner_up}; fastest on "
+                + ", ".join(
+                    f"{n}/{n_slices} robot-phase slices for {s}" for s, n in wins.most_common()
+                )
+                + f"; 100% success: {', '.join(perfect) or 'none'}."
+            )
+    return [*out, ""]
 
 
 def _level_section(rows: Sequence[ResultRow], solvers: list[str]) -> list[str]:
