@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from wbc.cli import viewer
 from wbc.sim.runner import run_scenario
 from wbc.sim.scenario import load_scenario
 
@@ -59,6 +60,7 @@ def add_parser(subparsers: Any) -> None:
         help=f"output folder (default: a new timestamped folder under {RUNS_DIR}/)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress line and no summary")
+    viewer.add_arguments(p)  # --viewer meshcat, --video FILE.mp4 (wbc.cli.viewer)
     p.set_defaults(func=run)
 
 
@@ -76,7 +78,11 @@ def run(args: argparse.Namespace) -> int:
     """Load the scenario (with overrides), run it, write the outputs; the exit code."""
     scenario = load_scenario(args.scenario, args.overrides)
     out = args.out if args.out is not None else _default_out(scenario.name)
-    result = run_scenario(scenario, out, quiet=args.quiet)
+    observers = viewer.build_observers(args, scenario.robot, scenario.world)
+    try:
+        result = run_scenario(scenario, out, quiet=args.quiet, observers=observers)
+    finally:
+        viewer.close_observers(args, observers)
     if not args.quiet:
         summary = {k: result.metrics.get(k) for k in SUMMARY_KEYS}
         print(json.dumps(summary))

@@ -153,6 +153,7 @@ def run_scenario(
     robot: Robot | None = None,
     quiet: bool = False,
     stream: TextIO | None = None,
+    observers: Any = None,
 ) -> RunResult:
     """Run a scenario and write its outputs into ``out_dir`` (nothing written if None).
 
@@ -163,6 +164,8 @@ def run_scenario(
         robot: the robot, if already loaded (default from ``scenario.robot``).
         quiet: no progress line.
         stream: where progress goes (default stderr).
+        observers: viewers / recorders following the run (:class:`wbc.viz.observer.Observers`);
+            their loop time is reported as ``viewer_overhead_*`` metrics.
 
     Raises:
         ConfigError: the robot file is invalid (bad input).
@@ -211,6 +214,8 @@ def run_scenario(
     min_margin, cop_errors = float("inf"), []
     diverged: str | None = None
     stop_at = n_ticks
+    if observers is not None:
+        observers.on_start(sim)
     start = time.perf_counter()
     margin = 0.0
     for tick in range(n_ticks):
@@ -238,6 +243,8 @@ def run_scenario(
         except WbcError as exc:  # a failed run still writes its metrics and log
             diverged = f"{type(exc).__name__}: {exc}"
             break
+        if observers is not None:
+            observers.tick(readings, controller)
         progress.update(sim.time, time.perf_counter() - start, margin)
     wall = time.perf_counter() - start
     progress.update(sim.time, wall, margin, done=True)
@@ -262,6 +269,8 @@ def run_scenario(
         "faults": hooks.summary(),
         "sensor_rejections": dict(guard.rejections),
     }
+    if observers is not None:
+        metrics.update(observers.on_close(wall))
     result = RunResult(metrics=metrics, log=log.arrays())
     if out_dir is not None:
         out = Path(out_dir)

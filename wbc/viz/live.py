@@ -63,16 +63,16 @@ def _worker(
 ) -> None:
     """Worker process: load the scene, then draw each frame received; ``None`` stops."""
     from wbc.robot.model import load_robot
+    from wbc.viz.frame import VizFrame
     from wbc.viz.replay import load_scene
     from wbc.viz.sink import LiveSink
 
     robot = load_robot(robot_name)
     vis = meshcat.Visualizer(zmq_url=zmq_url)
-    first = frames.get()
-    if first is None:
-        return
     world_cfg = WorldConfig.model_validate(world) if world is not None else None
-    scene = load_scene(vis, robot, world_cfg, [first])
+    # the scene is loaded before the run starts (nominal posture); pools of overlay
+    # nodes (targets, footsteps, phase labels) grow as frames need them
+    scene = load_scene(vis, robot, world_cfg, [VizFrame(t=0.0, q=robot.q_nominal)])
     sink = LiveSink(vis)
     ready.set()
     while True:
@@ -122,12 +122,14 @@ class LiveViewer:
     def url(self) -> str:
         return self.server.web_url
 
-    def wait_ready(self, timeout: float = 60.0) -> bool:
-        """Block until the worker has loaded the scene (after the first frame)."""
+    def wait_ready(self, timeout: float = 120.0) -> bool:
+        """Block until the worker has loaded the scene."""
         return bool(self._ready.wait(timeout))
 
     def on_start(self, sim: Any) -> None:
-        pass
+        # loading meshes takes seconds of CPU: done before the control loop starts
+        if not self.wait_ready():
+            raise WbcError("the meshcat viewer did not load its scene within 120 s")
 
     def on_tick(self, t: float, frame: FrameFn) -> None:
         now = time.perf_counter()

@@ -42,21 +42,38 @@ class Observer(Protocol):
 
 
 class Observers:
-    """Several observers; measures the wall time [s] they take on the loop's thread."""
+    """Several observers; measures the wall time [s] they take on the loop's thread.
+
+    A runner calls :meth:`on_start` with its simulation, :meth:`tick` once per
+    control tick, and merges :meth:`on_close` into its metrics.
+    """
 
     def __init__(self, observers: Sequence[Observer] = ()) -> None:
         self.observers = list(observers)
         self.time_s = 0.0
         self.ticks = 0
+        self.startup_s = 0.0
+        self.sim: Any = None
+        self._data: pin.Data | None = None
 
     def __bool__(self) -> bool:
         return bool(self.observers)
 
     def on_start(self, sim: Any) -> None:
         t0 = time.perf_counter()
+        self.sim = sim
+        self._data = sim.robot.new_data()
         for o in self.observers:
             o.on_start(sim)
-        self.start_s = time.perf_counter() - t0
+        self.startup_s = time.perf_counter() - t0  # before the loop: not a per-tick cost
+
+    def tick(self, readings: Any, controller: Any = None) -> None:
+        """After a control tick: observers may build the frame from ``readings``."""
+        sim, data = self.sim, self._data
+        assert sim is not None and data is not None, "on_start() first"  # caller's bug
+        self.on_tick(
+            float(sim.time), lambda: frame_from_state(sim.robot, data, readings, sim, controller)
+        )
 
     def on_tick(self, t: float, frame: FrameFn) -> None:
         t0 = time.perf_counter()
@@ -73,10 +90,16 @@ class Observers:
         self.ticks += 1
 
     def on_close(self, wall_time_s: float | None = None) -> dict[str, Any]:
-        """Close all; the merged metrics plus ``viewer_overhead_*`` (loop time spent here)."""
+        """Close all; the merged metrics plus ``viewer_overhead_*``.
+
+        ``viewer_overhead_s`` is the loop time spent in the observers' ticks [s],
+        ``viewer_overhead_per_tick_us`` its mean per tick [us] and
+        ``viewer_overhead_fraction`` its share of the run's wall time ``wall_time_s``.
+        """
         metrics: dict[str, Any] = {}
         for o in self.observers:
             metrics.update(o.on_close())
+        metrics["viewer_startup_s"] = self.startup_s
         metrics["viewer_overhead_s"] = self.time_s
         metrics["viewer_overhead_per_tick_us"] = 1e6 * self.time_s / max(self.ticks, 1)
         if wall_time_s:
