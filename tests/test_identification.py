@@ -77,7 +77,7 @@ def _identify(
     for sample in pre:
         ident.tare(sample)
     for sample in lift:
-        ident.update(sample)
+        ident.push(sample)
     return ident
 
 
@@ -157,6 +157,13 @@ def test_samples_on_the_table_are_excluded() -> None:
     assert ident.estimate.mass == pytest.approx(10.0, rel=0.02)
     ramp_only = _identify(pre, lift[: int(0.9 / 0.002)])
     assert not ramp_only.estimate.lifted and np.isnan(ramp_only.estimate.mass)
+
+
+def test_update_returns_the_estimate() -> None:
+    pre, lift = _lift(5.0, np.zeros(3), np.random.default_rng(4))
+    ident = _identify(pre, lift[:-1])
+    est = ident.update(lift[-1])
+    assert est.n_samples == ident.estimate.n_samples and est.mass == ident.estimate.mass
 
 
 def test_lift_off_detector_plateau() -> None:

@@ -232,8 +232,13 @@ class ObjectIdentifier:
         return np.hstack([f_H, tau_H])
 
     # -- streaming ----------------------------------------------------------
-    def update(self, sample: WristSample) -> None:
-        """Process one tick (cheap); read :attr:`estimate` when needed."""
+    def update(self, sample: WristSample) -> ObjectEstimate:
+        """Process one tick and return the estimate (:meth:`push` is the cheap form)."""
+        self.push(sample)
+        return self.estimate
+
+    def push(self, sample: WristSample) -> None:
+        """Process one tick without building the estimate (~50 us); read :attr:`estimate` later."""
         wrench = self._without_hands(sample)
         if self._tare_sum is not None:
             if self._tare_sum.shape != wrench.shape:
