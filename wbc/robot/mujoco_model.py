@@ -29,6 +29,7 @@ Sensor values are read and converted (sign, frame) in one place only:
 from __future__ import annotations
 
 import re
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
 import mujoco
@@ -241,6 +242,41 @@ def _urdf_text(robot: Robot, visual: bool) -> str:
     return text
 
 
+def _hand_collisions(robot: Robot, spec: mujoco.MjSpec, bodies: dict[str, mujoco.MjsBody]) -> None:
+    """Give a hand link without collision geometry its visual mesh (convex hull) to grasp with.
+
+    The G1 URDF's rubber hands have none; a box could not be squeezed by friction.
+    """
+    root = ET.fromstring(robot.urdf_path.read_text())
+    links = {link.get("name"): link for link in root.iter("link")}
+    for role in ("left_hand", "right_hand"):
+        name, _ = _body_of_frame(robot, set(bodies), robot.frame(role))
+        body = bodies[name]
+        if any(g.contype or g.conaffinity for g in body.geoms) or name not in links:
+            continue
+        for i, visual in enumerate(links[name].iter("visual")):
+            mesh = visual.find("geometry/mesh")
+            if mesh is None or not mesh.get("filename"):
+                continue
+            origin = visual.find("origin")
+            xyz = [0.0, 0.0, 0.0] if origin is None else origin.get("xyz", "0 0 0").split()
+            rpy = [0.0, 0.0, 0.0] if origin is None else origin.get("rpy", "0 0 0").split()
+            R = pin.rpy.rpyToMatrix(*(float(a) for a in rpy))
+            mesh_name = f"{name}_grasp_hull_{i}"
+            spec.add_mesh(name=mesh_name, file=str(resolve_package_uri(mesh.get("filename", ""))))
+            geom = body.add_geom(
+                name=mesh_name,
+                type=mujoco.mjtGeom.mjGEOM_MESH,
+                meshname=mesh_name,
+                pos=[float(a) for a in xyz],
+                quat=_quat_wxyz(R),
+                contype=ROBOT_CONTYPE,
+                conaffinity=ROBOT_CONAFFINITY,
+                group=3,
+            )
+            geom.mass = 0.0
+
+
 def _body_of_frame(robot: Robot, body_names: set[str], frame: str) -> tuple[str, pin.SE3]:
     """The MuJoCo body holding a Pinocchio frame, and the frame's pose in that body."""
     model = robot.model
@@ -337,6 +373,8 @@ def build_mujoco(
             )
             geom.mass = 0.0
             sole_names[side] = geom.name
+
+    _hand_collisions(robot, spec, bodies)
 
     # A site on every frame role; the F/T and IMU sensors sit on theirs.
     for role, frame in robot.config.frames.model_dump().items():
