@@ -10,7 +10,13 @@ from wbc.errors import WbcError
 
 #: Sub-command modules; each exposes ``add_parser(subparsers) -> None`` and sets
 #: ``func`` on its parser, a callable ``(args) -> int`` returning the exit code.
-SUBCOMMANDS = ("wbc.cli.run", "wbc.cli.validate", "wbc.cli.bench", "wbc.cli.sweep")
+SUBCOMMANDS = (
+    "wbc.cli.run",
+    "wbc.cli.validate",
+    "wbc.cli.bench",
+    "wbc.cli.sweep",
+    "wbc.cli.replay",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
