@@ -1,0 +1,78 @@
+"""The constraint interface: rows of ``lb <= v <= ub``, ``G v <= h`` or ``A v = b``.
+
+A constraint is linearised at the current configuration for one time step
+``dt`` [s]. Each row carries a name such as ``joint_limits[leg_left_4_joint upper]``
+so that a failed QP can say which rows conflict.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from wbc.ik.configuration import Configuration
+
+
+@dataclass
+class Bounds:
+    """Box rows on velocity coordinates: ``lower <= v[indices] <= upper``.
+
+    Attributes:
+        indices: velocity indices, shape (k,).
+        lower: lower bounds [rad/s], shape (k,) (may be -inf).
+        upper: upper bounds [rad/s], shape (k,) (may be +inf).
+        labels: one name per index, e.g. the joint name.
+    """
+
+    indices: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    labels: list[str]
+
+
+@dataclass
+class Inequalities:
+    """Rows ``G v <= h``: G shape (m, nv), h shape (m,), one label per row."""
+
+    G: np.ndarray
+    h: np.ndarray
+    labels: list[str]
+
+
+@dataclass
+class Equalities:
+    """Rows ``A v = b``: A shape (m, nv), b shape (m,), one label per row."""
+
+    A: np.ndarray
+    b: np.ndarray
+    labels: list[str]
+
+
+ConstraintRows = Bounds | Inequalities | Equalities
+
+
+class Constraint(ABC):
+    """A hard constraint of the stack; every priority level must satisfy it.
+
+    Args:
+        name: unique name in the stack, used in row names (``name[label]``).
+    """
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def initialize(self, configuration: Configuration) -> None:  # noqa: B027 - optional hook
+        """Capture references (e.g. contact placements) at the first tick."""
+
+    @abstractmethod
+    def compute(self, configuration: Configuration, dt: float) -> ConstraintRows | None:
+        """Rows at this configuration for a step of ``dt`` [s]; None if inactive."""
+
+    def row_names(self, rows: ConstraintRows) -> list[str]:
+        """Full names of the rows, e.g. ``contact[left_sole z]``."""
+        return [f"{self.name}[{label}]" for label in rows.labels]
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(name={self.name!r})"

@@ -1,0 +1,133 @@
+"""Support polygon: the (augmented) CoM projected inside the hull of the soles.
+
+The hull of the sole rectangles (``robots/*.yaml`` ``sole:``) at their current
+placements is shrunk by ``margin`` [m]; for each hull edge with outward normal
+``n`` and offset ``d`` the linearised row is
+
+    n^T J_xy v dt <= gain * (d - margin - n^T c_xy)
+
+so the CoM may close only a fraction ``gain`` of its distance to an edge per tick.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from pydantic import Field
+
+from wbc.errors import ConfigError
+from wbc.ik.configuration import Configuration
+from wbc.ik.constraint import Constraint, Inequalities
+from wbc.ik.naming import resolve_frame
+from wbc.ik.params import BuildContext, ConstraintParams
+from wbc.ik.payload import Payload, augmented_com
+from wbc.ik.registry import CONSTRAINTS
+
+if TYPE_CHECKING:
+    from wbc.robot import Robot
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """Counter-clockwise convex hull of 2-D points (shape (k, 2)), monotone chain."""
+    pts = sorted(map(tuple, np.asarray(points, dtype=float)))
+
+    def cross(o: tuple, a: tuple, b: tuple) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 1e-12:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 1e-12:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def hull_halfspaces(hull: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Outward unit normals (shape (k, 2)) and offsets (shape (k,)) with ``n^T x <= d`` inside."""
+    edges = np.roll(hull, -1, axis=0) - hull
+    normals = np.stack((edges[:, 1], -edges[:, 0]), axis=1)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    return normals, np.einsum("ij,ij->i", normals, hull)
+
+
+@CONSTRAINTS.register("support_polygon")
+class SupportPolygon(Constraint):
+    """Keep the CoM (or augmented CoM) over the sole hull, ``margin`` [m] inside it.
+
+    Args:
+        name: constraint name.
+        frames: sole frame indices whose rectangles form the polygon.
+        corners: sole rectangle corners in the sole frame [m], shape (4, 3).
+        margin: distance kept from each edge [m].
+        gain: fraction of the distance to an edge the CoM may close per tick, in (0, 1].
+        payload: held-object model, used when ``augmented``.
+        augmented: constrain the augmented CoM of eq. 16.
+    """
+
+    class Params(ConstraintParams):
+        frames: list[str] = Field(default_factory=lambda: ["left_sole", "right_sole"])
+        margin: float = Field(0.02, ge=0.0)  # [m]
+        gain: float = Field(0.5, gt=0.0, le=1.0)
+        augmented: bool = False
+
+    def __init__(
+        self,
+        name: str,
+        frames: list[int],
+        corners: np.ndarray,
+        *,
+        margin: float = 0.02,
+        gain: float = 0.5,
+        payload: Payload | None = None,
+        augmented: bool = False,
+    ) -> None:
+        super().__init__(name)
+        self.frames = list(frames)
+        self.corners = np.asarray(corners, dtype=float)
+        self.margin = margin
+        self.gain = gain
+        self.payload = payload
+        self.augmented = augmented
+
+    def polygon(self, configuration: Configuration) -> np.ndarray:
+        """Hull of the soles in the world xy-plane [m], shape (k, 2), counter-clockwise."""
+        pts = [
+            (configuration.T_world_frame(f).rotation @ self.corners.T).T
+            + configuration.T_world_frame(f).translation
+            for f in self.frames
+        ]
+        return convex_hull(np.vstack(pts)[:, :2])
+
+    def compute(self, configuration: Configuration, dt: float) -> Inequalities:
+        normals, offsets = hull_halfspaces(self.polygon(configuration))
+        c, J = augmented_com(configuration, self.payload if self.augmented else None)
+        G = dt * (normals @ J[:2])
+        h = self.gain * (offsets - self.margin - normals @ c[:2])
+        return Inequalities(G, h, [f"edge {i}" for i in range(len(offsets))])
+
+    @classmethod
+    def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> SupportPolygon:
+        if not params.frames:
+            raise ConfigError("support_polygon needs at least one sole frame", key="frames")
+        ids = [resolve_frame(robot, f, key=f"frames[{i}]")[1] for i, f in enumerate(params.frames)]
+        sole = robot.config.sole
+        hx, hy = sole.length / 2.0, sole.width / 2.0
+        cx, cy = sole.center
+        corners = np.array(
+            [[cx + sx * hx, cy + sy * hy, 0.0] for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+        )
+        return cls(
+            params.name,
+            ids,
+            corners,
+            margin=params.margin,
+            gain=params.gain,
+            payload=context.payload,
+            augmented=params.augmented,
+        )

@@ -1,0 +1,66 @@
+"""Joint velocity limits: ``|v_j| <= scale * v_max_j``."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from pydantic import Field
+
+from wbc.ik.configuration import Configuration
+from wbc.ik.constraint import Bounds, Constraint
+from wbc.ik.naming import resolve_joints
+from wbc.ik.params import BuildContext, ConstraintParams
+from wbc.ik.registry import CONSTRAINTS
+
+if TYPE_CHECKING:
+    from wbc.robot import Robot
+
+
+@CONSTRAINTS.register("velocity_limits")
+class VelocityLimits(Constraint):
+    """Velocity bounds [rad/s] on actuated joints, from the URDF times ``scale``.
+
+    Args:
+        name: constraint name.
+        robot: the robot.
+        joints: actuated joint indices (into ``v[6:]``), default all with a positive limit.
+        scale: fraction of the URDF limit allowed, > 0.
+        default: limit [rad/s] for joints whose URDF limit is 0 or missing (None: skip them).
+    """
+
+    class Params(ConstraintParams):
+        joints: list[str] | None = None
+        scale: float = Field(1.0, gt=0.0)
+        default: float | None = Field(None, gt=0.0)  # [rad/s]
+
+    def __init__(
+        self,
+        name: str,
+        robot: Robot,
+        *,
+        joints: list[int] | None = None,
+        scale: float = 1.0,
+        default: float | None = None,
+    ) -> None:
+        super().__init__(name)
+        vmax = np.asarray(robot.model.velocityLimit[6:], dtype=float).copy()
+        if default is not None:
+            vmax[~(vmax > 0.0) | ~np.isfinite(vmax)] = default
+        idx = np.arange(vmax.size) if joints is None else np.asarray(joints, dtype=int)
+        keep = (vmax[idx] > 0.0) & np.isfinite(vmax[idx])
+        self.joints = idx[keep]
+        self.vmax = scale * vmax[self.joints]
+        self.labels = [robot.joint_names[j] for j in self.joints]
+        self._indices = 6 + self.joints
+        self._bounds = Bounds(self._indices, -self.vmax, self.vmax, self.labels)
+
+    def compute(self, configuration: Configuration, dt: float) -> Bounds:
+        return self._bounds
+
+    @classmethod
+    def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> VelocityLimits:
+        joints = (
+            None if params.joints is None else resolve_joints(robot, params.joints, key="joints")
+        )
+        return cls(params.name, robot, joints=joints, scale=params.scale, default=params.default)

@@ -1,0 +1,172 @@
+"""The task-priority IK solver: one call per control tick.
+
+solver = TaskPrioritySolver(robot, load_stack("carry", robot))
+v = solver.solve(q, dt)                  # joint velocity, shape (nv,)
+q_next = pin.integrate(robot.model, q, v * dt)
+print(solver.report())
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from wbc.ik.configuration import Configuration
+from wbc.ik.hard import HardConstraints
+from wbc.ik.hierarchy import Cascade, Level, LevelResult, Recorder
+from wbc.ik.solvers import QPSolver
+from wbc.ik.stack import Stack
+from wbc.robot import Robot
+
+
+@dataclass
+class TaskReport:
+    """One task's state after a tick: priority level, weight, error with units."""
+
+    name: str
+    type: str
+    level: int
+    weight: float
+    gain: float
+    error: np.ndarray
+    units: list[str]
+
+    @property
+    def norm(self) -> float:
+        return float(np.linalg.norm(self.error))
+
+
+@dataclass
+class Report:
+    """Per-task errors and per-level results of the last tick."""
+
+    tasks: list[TaskReport]
+    levels: list[LevelResult]
+    solve_time: float  # [s] whole tick
+
+    def __str__(self) -> str:
+        lines = [f"{'level':>5} {'task':<18} {'type':<14} {'weight':>9} {'|error|':>11}  unit"]
+        for t in self.tasks:
+            unit = "/".join(dict.fromkeys(t.units))
+            lines.append(
+                f"{t.level:>5} {t.name:<18} {t.type:<14} {t.weight:>9.3g} {t.norm:>11.3e}  {unit}"
+            )
+        lines.append(
+            f"{'level':>5} {'method':<10} {'free':>5} {'rank':>5} {'residual':>11} {'time':>9}"
+        )
+        for lv in self.levels:
+            lines.append(
+                f"{lv.level:>5} {lv.method:<10} {lv.n_free:>5} {lv.rank:>5} {lv.residual:>11.3e} "
+                f"{lv.solve_time * 1e6:>7.0f}us  active: {', '.join(lv.active) or '-'}"
+            )
+        return "\n".join(lines)
+
+
+class TaskPrioritySolver:
+    """Strict task-priority differential IK over a :class:`Stack`.
+
+    Args:
+        robot: the robot.
+        stack: levels of tasks and hard constraints.
+        solver: QP backend name (default: the stack's, usually ``"proxqp"``).
+        shortcut: skip the QP of levels whose least-squares optimum is feasible (exact).
+        recorder: optional callback receiving each level's QP every tick.
+        settings: backend settings passed to qpsolvers.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        stack: Stack,
+        solver: str | None = None,
+        *,
+        shortcut: bool = True,
+        recorder: Recorder | None = None,
+        **settings: Any,
+    ) -> None:
+        self.robot = robot
+        self.stack = stack
+        self.qp = QPSolver(solver or stack.solver, **settings)
+        self.cascade = Cascade(self.qp, shortcut=shortcut, recorder=recorder)
+        self.cascade.tags = {"robot": robot.name}
+        self.configuration = Configuration(robot)
+        self.tick = 0
+        self._initialized = False
+        self._last: Report | None = None
+        self._last_levels: list[LevelResult] = []
+        self._last_time = 0.0
+
+    @property
+    def recorder(self) -> Recorder | None:
+        return self.cascade.recorder
+
+    @recorder.setter
+    def recorder(self, value: Recorder | None) -> None:
+        self.cascade.recorder = value
+
+    def solve(self, q: np.ndarray, dt: float) -> np.ndarray:
+        """Joint velocity for this tick [m/s, rad/s], shape (nv,).
+
+        Args:
+            q: current configuration, shape (nq,).
+            dt: time step [s], > 0.
+
+        Raises:
+            InfeasibleQP: the hard constraints conflict (names the rows).
+            QPError: the backend failed.
+        """
+        if dt <= 0.0:
+            raise ValueError(f"dt must be > 0, got {dt}")
+        t0 = time.perf_counter()
+        cfg = self.configuration
+        cfg.update(q)
+        if not self._initialized:
+            items: list[Any] = [*self.stack.tasks, *self.stack.constraints]
+            for item in items:
+                item.initialize(cfg)
+            self._initialized = True
+        hard = HardConstraints.assemble(self.stack.constraints, cfg, dt)
+        levels = [_stack_level(level, cfg, dt) for level in self.stack.levels]
+        v, self._last_levels = self.cascade.solve(levels, hard, tick=self.tick)
+        self.tick += 1
+        self._last_time = time.perf_counter() - t0
+        return v
+
+    def step(self, q: np.ndarray, dt: float) -> np.ndarray:
+        """Configuration after one tick: ``integrate(q, solve(q, dt) dt)``, shape (nq,)."""
+        return pin.integrate(self.robot.model, q, self.solve(q, dt) * dt)
+
+    def report(self) -> Report:
+        """Task errors at the current configuration and the last tick's level results."""
+        cfg = self.configuration
+        tasks = [
+            TaskReport(
+                t.name,
+                type(t).__name__,
+                k,
+                t.weight,
+                t.gain,
+                t.masked_error(cfg),
+                t.masked_units(),
+            )
+            for k, level in enumerate(self.stack.levels)
+            for t in level
+        ]
+        return Report(tasks, list(self._last_levels), self._last_time)
+
+
+def _stack_level(tasks: list[Any], cfg: Configuration, dt: float) -> Level:
+    rows = [t.compute_qp_objective(cfg, dt) for t in tasks]
+    spans, start = [], 0
+    for t, r in zip(tasks, rows, strict=True):
+        spans.append((t.name, start, start + r.A.shape[0]))
+        start += r.A.shape[0]
+    if len(rows) == 1:
+        return Level(rows[0].A, rows[0].b, spans)
+    if not rows:
+        return Level(np.zeros((0, cfg.nv)), np.zeros(0), spans)
+    return Level(np.vstack([r.A for r in rows]), np.concatenate([r.b for r in rows]), spans)

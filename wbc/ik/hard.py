@@ -1,0 +1,154 @@
+"""The hard constraints of one tick, stacked, and the slack analysis of a failure.
+
+:func:`find_conflicts` re-solves with a slack on every constraint row,
+``min ||s||^2`` with ``A v - b = s_eq``, ``G v - h <= s_in``, ``s_in >= 0`` (bounds
+alike); the rows whose slack stays nonzero are the ones that conflict.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wbc.errors import QPError
+from wbc.ik.configuration import Configuration
+from wbc.ik.constraint import Bounds, Constraint, Equalities, Inequalities
+from wbc.ik.solvers import QPSolver
+
+
+@dataclass
+class HardConstraints:
+    """Stacked rows of all hard constraints: ``A v = b``, ``G v <= h``, ``lb <= v <= ub``.
+
+    Attributes:
+        nv: number of velocity variables.
+        A, b: equality rows, shapes (m_eq, nv), (m_eq,); eq_names one per row.
+        G, h: inequality rows, shapes (m_in, nv), (m_in,); in_names one per row.
+        lb, ub: bounds, shape (nv,), +-inf where unbounded; lb_names / ub_names the
+            constraint row that sets each finite bound (the tightest).
+    """
+
+    nv: int
+    A: np.ndarray
+    b: np.ndarray
+    eq_names: list[str]
+    G: np.ndarray
+    h: np.ndarray
+    in_names: list[str]
+    lb: np.ndarray
+    ub: np.ndarray
+    lb_names: list[str] = field(default_factory=list)
+    ub_names: list[str] = field(default_factory=list)
+    _rows: tuple[np.ndarray, np.ndarray, list[str]] | None = field(default=None, repr=False)
+
+    @property
+    def n_eq(self) -> int:
+        return int(self.A.shape[0])
+
+    @classmethod
+    def assemble(
+        cls, constraints: Sequence[Constraint], configuration: Configuration, dt: float
+    ) -> HardConstraints:
+        """Compute and stack every constraint at this configuration for step ``dt`` [s]."""
+        nv = configuration.nv
+        A, b, eq_names, G, h, in_names = [], [], [], [], [], []
+        lb, ub = np.full(nv, -np.inf), np.full(nv, np.inf)
+        lb_names, ub_names = [""] * nv, [""] * nv
+        for c in constraints:
+            rows = c.compute(configuration, dt)
+            if rows is None:
+                continue
+            if isinstance(rows, Equalities):
+                A.append(rows.A)
+                b.append(rows.b)
+                eq_names.extend(c.row_names(rows))
+            elif isinstance(rows, Inequalities):
+                G.append(rows.G)
+                h.append(rows.h)
+                in_names.extend(c.row_names(rows))
+            elif isinstance(rows, Bounds):
+                for i, lo, up, label in zip(
+                    rows.indices, rows.lower, rows.upper, rows.labels, strict=True
+                ):
+                    if lo > lb[i]:
+                        lb[i], lb_names[i] = lo, f"{c.name}[{label} lower]"
+                    if up < ub[i]:
+                        ub[i], ub_names[i] = up, f"{c.name}[{label} upper]"
+        return cls(
+            nv,
+            np.vstack(A) if A else np.zeros((0, nv)),
+            np.concatenate(b) if b else np.zeros(0),
+            eq_names,
+            np.vstack(G) if G else np.zeros((0, nv)),
+            np.concatenate(h) if h else np.zeros(0),
+            in_names,
+            lb,
+            ub,
+            lb_names,
+            ub_names,
+        )
+
+    def inequality_rows(self) -> tuple[np.ndarray, np.ndarray]:
+        """Inequalities and finite bounds as one ``G v <= h`` (cached)."""
+        if self._rows is None:
+            up = np.flatnonzero(np.isfinite(self.ub))
+            lo = np.flatnonzero(np.isfinite(self.lb))
+            eye = np.eye(self.nv)
+            G = np.vstack((self.G, eye[up], -eye[lo]))
+            h = np.concatenate((self.h, self.ub[up], -self.lb[lo]))
+            names = self.in_names + [self.ub_names[i] for i in up] + [self.lb_names[i] for i in lo]
+            self._rows = (G, h, names)
+        return self._rows[0], self._rows[1]
+
+    def inequality_names(self) -> list[str]:
+        self.inequality_rows()
+        assert self._rows is not None
+        return self._rows[2]
+
+    def active_rows(self, v: np.ndarray, tol: float) -> list[str]:
+        """Names of the inequality rows (bounds included) active at ``v`` [shape (nv,)]."""
+        G, h = self.inequality_rows()
+        if G.shape[0] == 0:
+            return []
+        active = np.flatnonzero(G @ v >= h - tol * (1.0 + np.abs(h)))
+        names = self.inequality_names()
+        return [names[i] for i in active]
+
+
+def find_conflicts(hard: HardConstraints, solver: QPSolver, tol: float = 1e-6) -> list[str]:
+    """Names of the constraint rows that cannot all hold (slack analysis).
+
+    Solves, over ``y = [v; s_eq; s_in]``, ``min ||s||^2 + 1e-8 ||v||^2`` with
+    ``A v - s_eq = b`` and ``G v - s_in <= h``, ``s_in >= 0``, and returns the rows
+    whose slack exceeds ``tol``. Returns [] if the slack problem itself fails.
+    """
+    nv = hard.nv
+    G, h = hard.inequality_rows()
+    names = hard.eq_names + hard.inequality_names()
+    m_eq, m_in = hard.n_eq, G.shape[0]
+    n = nv + m_eq + m_in
+    P = np.eye(n)
+    P[:nv, :nv] *= 1e-8
+    q = np.zeros(n)
+    A = np.hstack((hard.A, -np.eye(m_eq), np.zeros((m_eq, m_in)))) if m_eq else None
+    b = hard.b if m_eq else None
+    Gs = np.vstack(
+        (
+            np.hstack((G, np.zeros((m_in, m_eq)), -np.eye(m_in))),
+            np.hstack((np.zeros((m_in, nv + m_eq)), -np.eye(m_in))),
+        )
+    )
+    hs = np.concatenate((h, np.zeros(m_in)))
+    for backend in dict.fromkeys((solver.name, "proxqp", "clarabel")):
+        try:
+            y = QPSolver(backend).solve(P, q, Gs, hs, A, b)
+        except Exception:  # try the next backend; analysis is best effort
+            continue
+        slack = np.abs(y[nv:])
+        return [names[i] for i in np.flatnonzero(slack > tol)]
+    return []
+
+
+__all__ = ["HardConstraints", "QPError", "find_conflicts"]

@@ -1,0 +1,368 @@
+"""The strict lexicographic cascade, by null-space elimination.
+
+Hard equalities (contacts) are solved first: ``v = x_0 + N_0 z`` with ``N_0`` an
+orthonormal basis of their kernel. Level ``k`` then solves, in the reduced
+variable ``z`` (shape (r_k,)),
+
+    min ||M_k z - r_k||^2 + eps ||z||^2   s.t.  G (x_k + N_k z) <= h,  lb <= x_k + N_k z <= ub
+
+with ``M_k = A_k N_k`` and ``r_k = b_k - A_k x_k``. Its optimal ``A_k v`` is unique
+(the cost is strictly convex in ``A_k v``), so the set of level-k optima is the
+feasible set intersected with ``M_k z = M_k z*``: the next level moves only in
+``ker(M_k)``, ``N_{k+1} = N_k ker(M_k)``, and can never change level k's residual.
+
+Shortcut (exact): a level first tries its unconstrained minimum-norm solution,
+then a few active-set guesses (rows it violates, rows active last tick), each
+solved as an equality-constrained least squares. A guess is accepted only if it
+passes the KKT test (feasible, multipliers >= 0), which makes it an optimum of
+the constrained level; otherwise the QP backend solves the level.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from wbc.errors import InfeasibleQP, QPError
+from wbc.ik.hard import HardConstraints, find_conflicts
+from wbc.ik.linalg import lstsq_nullspace
+from wbc.ik.solvers import QPSolver
+
+try:  # the QP recorder's record type, when the qpbench package is present
+    from wbc.qpbench.problem import QPRecord
+except ImportError:  # pragma: no cover - recorded as plain dicts then
+    QPRecord = None  # type: ignore[assignment,misc]
+
+
+@dataclass
+class Level:
+    """Stacked weighted rows of one priority level: minimise ``||A v - b||^2``.
+
+    Attributes:
+        A: shape (m, nv). b: shape (m,).
+        tasks: ``(name, start_row, stop_row)`` of each task, for reports.
+    """
+
+    A: np.ndarray
+    b: np.ndarray
+    tasks: list[tuple[str, int, int]] = field(default_factory=list)
+
+
+@dataclass
+class LevelResult:
+    """What one level did this tick.
+
+    Attributes:
+        level: index, 0 = highest.
+        n_free: dimension of the free space it optimised over.
+        rank: rank of its rows in that space (what it fixed for lower levels).
+        residual: weighted residual ``||A v - b||`` at its own optimum.
+        method: ``"ls"`` (the shortcut sufficed) or the QP backend name.
+        active: names of the constraint rows active at its optimum.
+        solve_time: wall time of the level [s].
+    """
+
+    level: int
+    n_free: int
+    rank: int
+    residual: float
+    method: str
+    active: list[str]
+    solve_time: float
+
+
+Recorder = Callable[[Any], None]
+
+
+class Cascade:
+    """Solves a list of levels lexicographically under hard constraints.
+
+    Args:
+        solver: the QP backend for levels where inequalities are active.
+        shortcut: try the least-squares solution and a few active-set guesses before the QP
+            backend; a guess is used only if it passes the KKT test (exact, see module doc).
+        regularization: ``eps`` of the level QPs [1], tiny; makes P definite.
+        rank_tol: relative rank threshold of the null-space updates.
+        feas_tol: tolerance on constraint rows when checking a solution [same units as rows].
+        recorder: called once per level per tick with the level's QP
+            (a :class:`~wbc.qpbench.problem.QPRecord`, or a dict if that module is absent).
+    """
+
+    def __init__(
+        self,
+        solver: QPSolver,
+        *,
+        shortcut: bool = True,
+        regularization: float = 1e-9,
+        rank_tol: float = 1e-9,
+        feas_tol: float = 1e-9,
+        recorder: Recorder | None = None,
+    ) -> None:
+        self.solver = solver
+        self.shortcut = shortcut
+        self.regularization = regularization
+        self.rank_tol = rank_tol
+        self.feas_tol = feas_tol
+        self.recorder = recorder
+        self.active_tol = 1e-7
+        self.relax_tol = 1e-6  # violations below this are backend tolerance, not infeasibility
+        self.active_set_iterations = 4
+        self.tags: dict[str, Any] = {}
+        self._warm: dict[int, np.ndarray] = {}
+        self._active: dict[int, np.ndarray] = {}
+
+    def solve(
+        self, levels: Sequence[Level], hard: HardConstraints, tick: int = -1
+    ) -> tuple[np.ndarray, list[LevelResult]]:
+        """Velocity ``v`` (shape (nv,)) and one :class:`LevelResult` per level.
+
+        Raises:
+            InfeasibleQP: hard constraints conflict; ``conflicts`` names the rows.
+            QPError: a backend failed for another reason.
+        """
+        nv = hard.nv
+        x, N, _ = (
+            lstsq_nullspace(hard.A, hard.b, self.rank_tol)
+            if hard.n_eq
+            else (
+                np.zeros(nv),
+                np.eye(nv),
+                0,
+            )
+        )
+        if hard.n_eq:
+            bad = np.abs(hard.A @ x - hard.b) > 1e-7 * (1.0 + np.abs(hard.b))
+            if bad.any():
+                raise InfeasibleQP(
+                    "contact equalities are inconsistent (rank-deficient contact Jacobian)",
+                    problem=hard,
+                    conflicts=[n for n, k in zip(hard.eq_names, bad, strict=True) if k],
+                )
+        results: list[LevelResult] = []
+        n_levels = len(levels)
+        Gf, hf = hard.inequality_rows()
+        names = hard.inequality_names()
+        for k, level in enumerate(levels):
+            t0 = time.perf_counter()
+            n_free = N.shape[1]
+            if n_free == 0 or level.A.shape[0] == 0:
+                res = float(np.linalg.norm(level.A @ x - level.b))
+                results.append(LevelResult(k, n_free, 0, res, "none", [], time.perf_counter() - t0))
+                continue
+            M = level.A @ N
+            r = level.b - level.A @ x
+            z, ker, rank = lstsq_nullspace(M, r, self.rank_tol)
+            Cz = Gf @ N
+            # rows constant on this subspace hold already (checked at the level that fixed them)
+            rows = (
+                np.flatnonzero(np.abs(Cz).max(axis=1) > 1e-10) if Cz.shape[0] else np.zeros(0, int)
+            )
+            if rows.size < Cz.shape[0]:
+                self._check_constant_rows(Gf, hf, x, rows, hard, k)
+            Cz = Cz[rows]
+            # rows that x already violates (backend tolerance of a higher level) may not get worse
+            gap = hf[rows] - Gf[rows] @ x
+            dz = np.where(gap > -self.relax_tol, np.maximum(gap, 0.0), gap) + self.feas_tol
+            method = "ls"
+            z_acc = self._active_set(M, r, z, Cz, dz, k) if self.shortcut else None
+            if self.recorder is not None:
+                P, q = self._level_cost(M, r)
+                self._record(P, q, Cz, dz, k, n_levels, tick, "ls" if z_acc is not None else "qp")
+            if z_acc is None:
+                P, q = self._level_cost(M, r)
+                z = self._solve_level(P, q, Cz, dz, k, hard)
+                method = self.solver.name
+                self._active[k] = np.flatnonzero(Cz @ z >= dz - self.active_tol)
+            else:
+                z = z_acc
+            self._warm[k] = z
+            active_local = self._active[k]
+            fixed = self._strictly_active(M, r, z, Cz, active_local)
+            if fixed.size:
+                # a row with a positive multiplier is active at every optimum of this level
+                # (complementary slackness holds for any primal-dual optimal pair): fix it
+                _, ker, _ = lstsq_nullspace(
+                    np.vstack((M, Cz[fixed])), np.zeros(M.shape[0] + fixed.size), self.rank_tol
+                )
+            # the level's optimal set is {M z = M z*}: lower levels move in ker(M) only
+            x = x + N @ z
+            N = N @ ker
+            self._active[k] = active_local
+            active_names = [names[rows[i]] for i in active_local]
+            res = float(np.linalg.norm(level.A @ x - level.b))
+            results.append(
+                LevelResult(k, n_free, rank, res, method, active_names, time.perf_counter() - t0)
+            )
+        if n_levels == 0 and not _feasible(Gf, hf, x, 1e-6):
+            conflicts = find_conflicts(hard, self.solver)
+            raise InfeasibleQP("hard constraints are infeasible", problem=hard, conflicts=conflicts)
+        return x, results
+
+    def _active_set(
+        self,
+        M: np.ndarray,
+        r: np.ndarray,
+        z: np.ndarray,
+        C: np.ndarray,
+        d: np.ndarray,
+        k: int,
+    ) -> np.ndarray | None:
+        """Exact optimum of ``min ||M z - r||^2 s.t. C z <= d`` by a few active-set guesses.
+
+        Starts from the unconstrained minimum-norm ``z`` and the rows active at this
+        level last tick. A guess ``W`` is accepted only if it passes the KKT test:
+        ``z`` minimises the cost on ``C_W z = d_W``, every row holds, and the
+        multipliers of ``W`` are >= 0. Returns None when no guess passes (use a QP).
+        """
+        slack = 1e-12 * (1.0 + np.abs(d))  # rounding only: d already holds feas_tol
+        viol = C @ z > d + slack
+        if not viol.any():
+            self._active[k] = np.zeros(0, dtype=int)
+            return z
+        work = set(np.flatnonzero(viol).tolist()) | set(self._active.get(k, np.zeros(0)).tolist())
+        for _ in range(self.active_set_iterations):
+            idx = np.array(sorted(work), dtype=int)
+            Cw, dw = C[idx], d[idx]
+            zp, K, _ = lstsq_nullspace(Cw, dw, self.rank_tol)
+            if np.abs(Cw @ zp - dw).max() > self.feas_tol:
+                return None  # dependent, inconsistent guess
+            w, _, _ = lstsq_nullspace(M @ K, r - M @ zp, self.rank_tol)
+            zc = zp + K @ w
+            g = M.T @ (M @ zc - r)
+            lam, _, _ = lstsq_nullspace(Cw.T, -g, self.rank_tol)
+            scale = 1.0 + float(np.abs(g).max())
+            if np.abs(Cw.T @ lam + g).max() > 1e-9 * scale:
+                return None
+            negative = idx[lam < -1e-10 * scale]
+            violated = np.flatnonzero(C @ zc > d + slack)
+            if negative.size == 0 and violated.size == 0:
+                self._active[k] = idx
+                return zc
+            work = (work - set(negative.tolist())) | set(violated.tolist())
+            if not work:
+                return None
+        return None
+
+    def _check_constant_rows(
+        self,
+        G: np.ndarray,
+        h: np.ndarray,
+        x: np.ndarray,
+        kept: np.ndarray,
+        hard: HardConstraints,
+        k: int,
+    ) -> None:
+        """Rows no free direction can change must already hold; else the problem is infeasible."""
+        const = np.setdiff1d(np.arange(G.shape[0]), kept)
+        if np.any(G[const] @ x - h[const] > self.relax_tol):
+            conflicts = find_conflicts(hard, self.solver)
+            raise InfeasibleQP(
+                "hard constraints are infeasible", problem=hard, level=k, conflicts=conflicts
+            )
+
+    def _strictly_active(
+        self, M: np.ndarray, r: np.ndarray, z: np.ndarray, C: np.ndarray, active: np.ndarray
+    ) -> np.ndarray:
+        """Active rows with a positive multiplier at ``z``, or none if no valid multiplier is found.
+
+        Multipliers solve the stationarity ``M^T (M z - r) + C_A^T lam = 0`` in least squares;
+        they count only if that holds and ``lam >= 0``.
+        """
+        if active.size == 0:
+            return active
+        g = M.T @ (M @ z - r)
+        Ca = C[active]
+        lam, _, _ = lstsq_nullspace(Ca.T, -g, self.rank_tol)
+        scale = 1.0 + float(np.abs(g).max())
+        if np.abs(Ca.T @ lam + g).max() > 1e-7 * scale or lam.min() < -1e-7 * scale:
+            return np.zeros(0, dtype=int)
+        return active[lam > 1e-6 * scale]
+
+    def _level_cost(self, M: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Cost of the level QP in ``z``: ``1/2 z^T P z + q^T z``."""
+        P = M.T @ M
+        P[np.diag_indices_from(P)] += self.regularization
+        return P, -(M.T @ r)
+
+    def _solve_level(
+        self,
+        P: np.ndarray,
+        q: np.ndarray,
+        Gz: np.ndarray,
+        hz: np.ndarray,
+        k: int,
+        hard: HardConstraints,
+    ) -> np.ndarray:
+        warm = self._warm.get(k)
+        init = warm if warm is not None and warm.shape == q.shape else None
+        G = Gz if Gz.shape[0] else None
+        h = hz if Gz.shape[0] else None
+        try:
+            return self.solver.solve(P, q, G, h, initvals=init, level=k)
+        except QPError as exc:
+            conflicts = find_conflicts(hard, self.solver)
+            if conflicts:
+                raise InfeasibleQP(
+                    "hard constraints are infeasible",
+                    problem=exc.problem,
+                    level=k,
+                    conflicts=conflicts,
+                ) from exc
+            raise
+
+    def _record(
+        self,
+        P: np.ndarray,
+        q: np.ndarray,
+        G: np.ndarray,
+        h: np.ndarray,
+        level: int,
+        n_levels: int,
+        tick: int,
+        method: str,
+    ) -> None:
+        assert self.recorder is not None
+        warm = self._warm.get(level)
+        x0 = warm if warm is not None and warm.shape == q.shape else None
+        Gr, hr = (G, h) if G.shape[0] else (None, None)
+        tags = {k: v for k, v in self.tags.items() if k in ("robot", "scenario", "phase")}
+        meta: dict[str, str | int | float | bool] = {"method": method, "solver": self.solver.name}
+        if QPRecord is not None:
+            rec: Any = QPRecord(
+                P=P.copy(),
+                q=q.copy(),
+                G=None if Gr is None else Gr.copy(),
+                h=None if hr is None else hr.copy(),
+                x0=None if x0 is None else x0.copy(),
+                tick=tick,
+                level=level,
+                n_levels=n_levels,
+                meta=meta,
+                **tags,
+            )
+        else:
+            rec = {
+                "P": P,
+                "q": q,
+                "G": Gr,
+                "h": hr,
+                "A": None,
+                "b": None,
+                "lb": None,
+                "ub": None,
+                "x0": x0,
+                "tick": tick,
+                "level": level,
+                "n_levels": n_levels,
+                "meta": meta,
+                **tags,
+            }
+        self.recorder(rec)
+
+
+def _feasible(G: np.ndarray, h: np.ndarray, x: np.ndarray, tol: float) -> bool:
+    return bool(G.shape[0] == 0 or np.all(G @ x <= h + tol))

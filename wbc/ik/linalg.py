@@ -1,0 +1,69 @@
+"""Small dense linear algebra for the null-space cascade, on LAPACK directly.
+
+``numpy.linalg.svd``/``lstsq`` cost 30-40 us on the 12x38 matrices of one IK
+tick; column-pivoted QR through ``scipy.linalg.lapack`` costs a few us and
+reveals the rank just as well for this use (rank-revealing, not singular values).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import lapack
+
+
+def _full_q(qr: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Full orthogonal factor (shape (n, n)) of a Householder QR of an (n, m) matrix."""
+    n, m = qr.shape
+    if m >= n:
+        a, t = qr[:, :n], tau[:n]
+    else:
+        a = np.zeros((n, n), order="F")
+        a[:, :m] = qr
+        t = np.zeros(n)
+        t[: tau.size] = tau
+    q, _, info = lapack.dorgqr(a, t, lwork=max(1, 64 * n))
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dorgqr failed (info={info})")
+    return np.asarray(q)
+
+
+def lstsq_nullspace(
+    M: np.ndarray, r: np.ndarray, rank_tol: float
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Minimum-norm least-squares solution of ``M z = r`` and an orthonormal basis of ker(M).
+
+    Uses a column-pivoted QR of ``M^T`` (``M^T P = Q R``); rows of ``R`` whose
+    diagonal is below ``rank_tol * |R_00|`` are treated as zero.
+
+    Args:
+        M: matrix, shape (m, n).
+        r: right-hand side, shape (m,).
+        rank_tol: relative rank threshold.
+
+    Returns:
+        z: shape (n,); N: shape (n, n - rank), ``M N = 0``, ``N^T N = I``; rank.
+    """
+    m, n = M.shape
+    if m == 0 or n == 0:
+        return np.zeros(n), np.eye(n), 0
+    qr, jpvt, tau, _, info = lapack.dgeqp3(np.asfortranarray(M.T))
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
+    k = min(m, n)
+    diag = np.abs(np.diag(qr)[:k])
+    if diag[0] == 0.0:
+        return np.zeros(n), np.eye(n), 0
+    rank = int(np.count_nonzero(diag > rank_tol * diag[0]))
+    Q = _full_q(qr, tau)
+    rp = r[jpvt - 1]  # P^T r
+    if rank == m:
+        # M^T P = Q1 R1 with R1 square upper triangular (dtrtrs reads the upper part only)
+        y, info = lapack.dtrtrs(qr[:rank, :rank], rp, lower=0, trans=1)
+    else:
+        # least squares on R1^T (m, rank), full column rank
+        R1 = np.triu(qr[:rank, :])
+        qr2, tau2, _, _ = lapack.dgeqrf(np.asfortranarray(R1.T))
+        qtr, _, _ = lapack.dormqr("L", "T", qr2, tau2, rp.reshape(-1, 1), lwork=max(1, 64 * m))
+        y, info = lapack.dtrtrs(np.triu(qr2[:rank, :rank]), qtr[:rank, 0], lower=0)
+    z = Q[:, :rank] @ y
+    return z, Q[:, rank:], rank

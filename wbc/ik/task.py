@@ -1,0 +1,143 @@
+"""The task interface: an error to drive to zero and its Jacobian.
+
+A task ``i`` of a priority level asks for the joint velocity ``v`` [shape (nv,)]
+to satisfy, over one time step ``dt`` [s],
+
+    J_i v = -gain_i * e_i / dt
+
+on the rows its mask keeps. Inside a level, tasks are traded off by their
+weights: the level minimises ``sum_i weight_i * ||J_i v + gain_i e_i / dt||^2``.
+``gain`` is dimensionless: the fraction of the error removed per tick (1 removes
+a linear error in one tick).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from wbc.errors import ConfigError
+from wbc.ik.configuration import Configuration
+
+
+class TaskRows(NamedTuple):
+    """Weighted, masked rows of one task for the least-squares objective ``||A v - b||^2``.
+
+    Attributes:
+        A: ``sqrt(weight) * J[mask]``, shape (m, nv).
+        b: ``-sqrt(weight) * gain * e[mask] / dt``, shape (m,).
+    """
+
+    A: np.ndarray
+    b: np.ndarray
+
+
+class Task(ABC):
+    """A task: error ``e(q)`` [shape (m,)], Jacobian ``de/dq`` [shape (m, nv)], gain, weight, mask.
+
+    Args:
+        name: unique name of the task in its stack, e.g. ``"com"``.
+        gain: fraction of the error removed per tick, >= 0 (dimensionless).
+        weight: relative weight inside the priority level, >= 0.
+        mask: which error rows are controlled, shape (m,), or None for all.
+
+    Subclasses set :attr:`error_units` (one unit string per error row) and
+    implement :meth:`compute_error` and :meth:`compute_jacobian`.
+    """
+
+    #: unit of each error row, e.g. ``("m", "m", "m")``
+    error_units: tuple[str, ...] = ()
+    #: label of each error row, e.g. ``("x", "y", "z")``
+    row_labels: tuple[str, ...] = ()
+
+    def __init__(
+        self,
+        name: str,
+        *,
+        gain: float = 1.0,
+        weight: float = 1.0,
+        mask: Sequence[bool] | np.ndarray | None = None,
+    ) -> None:
+        self.name = name
+        if gain < 0.0:
+            raise ConfigError(f"task '{name}': gain must be >= 0, got {gain}", key="gain")
+        if weight < 0.0:
+            raise ConfigError(f"task '{name}': weight must be >= 0, got {weight}", key="weight")
+        self.gain = float(gain)
+        self.weight = float(weight)
+        self._mask: np.ndarray | None = None
+        self.mask = mask
+
+    @property
+    def dim(self) -> int:
+        """Number of error rows before masking."""
+        return len(self.error_units)
+
+    @property
+    def mask(self) -> np.ndarray | None:
+        """Boolean mask of the controlled rows, shape (m,), or None (all rows)."""
+        return self._mask
+
+    @mask.setter
+    def mask(self, mask: Sequence[bool] | np.ndarray | None) -> None:
+        if mask is None:
+            self._mask = None
+            return
+        arr = np.asarray(mask, dtype=bool).reshape(-1)
+        if arr.shape != (self.dim,):
+            raise ConfigError(
+                f"task '{self.name}': mask must have {self.dim} entries "
+                f"({', '.join(self.row_labels)}), got {arr.size}",
+                key="mask",
+            )
+        self._mask = None if bool(arr.all()) else arr
+
+    def initialize(self, configuration: Configuration) -> None:  # noqa: B027 - optional hook
+        """Set targets left unset (None) from the current state; called before the first tick."""
+
+    @abstractmethod
+    def compute_error(self, configuration: Configuration) -> np.ndarray:
+        """Task error ``e(q)``, shape (m,), in :attr:`error_units`."""
+
+    @abstractmethod
+    def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
+        """Jacobian ``de/dq`` (derivative along the velocity), shape (m, nv)."""
+
+    def compute_error_and_jacobian(
+        self, configuration: Configuration
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Both at once; tasks override it when they share intermediate results."""
+        return self.compute_error(configuration), self.compute_jacobian(configuration)
+
+    def compute_qp_objective(self, configuration: Configuration, dt: float) -> TaskRows:
+        """Weighted masked rows ``(A, b)`` of this task's least-squares objective.
+
+        Args:
+            configuration: kinematic state of this tick.
+            dt: time step [s], > 0.
+        """
+        e, J = self.compute_error_and_jacobian(configuration)
+        scale = np.sqrt(self.weight)
+        if self._mask is not None:
+            e, J = e[self._mask], J[self._mask]
+        return TaskRows(scale * J, (-scale * self.gain / dt) * e)
+
+    def masked_error(self, configuration: Configuration) -> np.ndarray:
+        """Error on the controlled rows only, shape (m_masked,)."""
+        e = self.compute_error(configuration)
+        return e if self._mask is None else e[self._mask]
+
+    def masked_units(self) -> list[str]:
+        """Units of the controlled rows."""
+        units = list(self.error_units)
+        return (
+            units
+            if self._mask is None
+            else [u for u, k in zip(units, self._mask, strict=True) if k]
+        )
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}(name={self.name!r}, gain={self.gain}, weight={self.weight})"
