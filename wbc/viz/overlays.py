@@ -146,6 +146,9 @@ class Overlays:
             self._marker(f"{base}/shaft", g.Cylinder(1.0, ARROW_RADIUS), color)
             cone = g.Cylinder(HEAD_LENGTH, radiusTop=0.0, radiusBottom=2.5 * ARROW_RADIUS)
             self._marker(f"{base}/head", cone, color)
+        for folder in ("footsteps", "targets", "phase"):
+            # the folders exist (and can be toggled) even before they hold anything
+            vis[f"{ROOT}/{folder}"].set_property("visible", True)
         for frame in frames:
             self.ensure(frame)
 

@@ -1,0 +1,84 @@
+"""A live meshcat session on loopback: the scene a browser receives (wbc.viz.live)."""
+
+from __future__ import annotations
+
+import asyncio
+import time
+from urllib.parse import urlparse
+
+import pinocchio as pin
+import pytest
+import umsgpack
+import websockets
+
+from wbc.robot import load_robot
+from wbc.robot.assets import package_dirs
+from wbc.robot.world import ObjectConfig, StandConfig, WorldConfig
+from wbc.viz.frame import synthetic_frames
+from wbc.viz.live import LiveViewer
+from wbc.viz.overlays import OVERLAY_NODES
+
+WORLD = WorldConfig(
+    stands=[StandConfig(name="pick", size=(0.3, 0.3, 0.4), position=(0.6, 0.0, 0.2))],
+    object=ObjectConfig(position=(0.6, 0.0, 0.55)),
+)
+
+
+async def _scene(url: str, quiet_s: float = 2.0) -> list[dict]:
+    """Connect as a browser does and collect the commands the server replays."""
+    commands = []
+    async with websockets.connect(url, max_size=None) as ws:
+        try:
+            while True:
+                commands.append(umsgpack.unpackb(await asyncio.wait_for(ws.recv(), quiet_s)))
+        except asyncio.TimeoutError:
+            pass
+    return commands
+
+
+@pytest.fixture(scope="module")
+def session():
+    robot = load_robot("talos")
+    viewer = LiveViewer("talos", WORLD, rate_hz=1000.0)
+    try:
+        viewer.on_start(None)  # waits until the worker has loaded the scene
+        for frame in synthetic_frames(robot, duration=1.0, rate_hz=20):
+            deadline = time.monotonic() + 10.0
+            while not viewer.push(frame) and time.monotonic() < deadline:
+                time.sleep(0.01)
+        time.sleep(1.0)  # let the worker draw the last frame
+        yield robot, viewer, asyncio.run(_scene(viewer.server.ws_url))
+    finally:
+        viewer.close()
+
+
+def test_server_listens_on_loopback_only(session):
+    _, viewer, _ = session
+    assert urlparse(viewer.url).hostname == "127.0.0.1"
+    assert urlparse(viewer.server.zmq_url).hostname == "127.0.0.1"
+
+
+def test_scene_tree_holds_robot_world_and_every_overlay(session):
+    robot, _, commands = session
+    objects = {c["path"] for c in commands if c["type"] == "set_object"}
+    touched = {c["path"] for c in commands}
+    geometry = pin.buildGeomFromUrdf(
+        robot.model, str(robot.urdf_path), pin.GeometryType.VISUAL, package_dirs=package_dirs()
+    )
+    for g in geometry.geometryObjects:
+        assert f"/meshcat/robot/{g.name}/shape" in objects, g.name
+    for node in ("world/floor", "world/stands/pick", "world/box"):
+        assert f"/meshcat/{node}" in objects
+    for overlay in OVERLAY_NODES:
+        assert any(p.startswith(f"/meshcat/overlays/{overlay}") for p in touched), overlay
+    # the frames' pools were created on the fly: both phase labels, three footsteps, targets
+    for node in ("phase/squat", "phase/stand_up", "footsteps/2/left", "targets/left_hand"):
+        assert any(p.startswith(f"/meshcat/overlays/{node}/") for p in objects), node
+
+
+def test_frames_reached_the_server(session):
+    _, viewer, commands = session
+    assert viewer.sent >= 2
+    poses = {c["path"] for c in commands if c["type"] == "set_transform"}
+    assert "/meshcat/robot/base_link_0" in poses
+    assert "/meshcat/overlays/com" in poses
