@@ -36,9 +36,8 @@ def _shot(browser, path, hide=()):
     browser.evaluate("viewer.animator.pause(); viewer.animator.seek(0.3)")
     for node in ("robot", "overlays"):
         visible = "false" if node in hide else "true"
-        browser.evaluate(
-            f"viewer.scene_tree.find(['meshcat', '{node}']).object.visible = {visible}"
-        )
+        find = f"viewer.scene_tree.find(['meshcat', '{node}'])"
+        browser.evaluate(f"{find}.object.visible = {visible}")
     browser.evaluate("viewer.set_dirty()")
     time.sleep(0.5)
     browser.screenshot(path)
