@@ -13,7 +13,7 @@ from wbc.ik.engine import Report, TaskPrioritySolver, TaskReport
 from wbc.ik.hierarchy import Cascade, Level, LevelResult
 from wbc.ik.payload import Payload
 from wbc.ik.solvers import QPSolver, available_solvers
-from wbc.ik.stack import Stack
+from wbc.ik.stack import Stack, load_stack
 from wbc.ik.task import Task
 
 __all__ = [
@@ -31,5 +31,6 @@ __all__ = [
     "TaskReport",
     "available_solvers",
     "constraints",
+    "load_stack",
     "tasks",
 ]

@@ -1,17 +1,32 @@
 """A task stack: priority levels of tasks, hard constraints, and the shared payload.
 
-Built in code or loaded from YAML with :func:`wbc.ik.stack_yaml.load_stack`.
+Built in code, or loaded from ``tasks/*.yaml`` with :func:`load_stack` (file
+format in :mod:`wbc.ik.stack_file` and ``docs/tasks.md``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
+import numpy as np
+
+from wbc.config.loader import validate
 from wbc.errors import ConfigError
+from wbc.ik import constraints as _constraints  # noqa: F401 - registers constraint types
+from wbc.ik import tasks as _tasks  # noqa: F401 - registers task types
 from wbc.ik.constraint import Constraint
+from wbc.ik.naming import resolve_frame
+from wbc.ik.params import BuildContext
 from wbc.ik.payload import Payload
+from wbc.ik.registry import CONSTRAINTS, TASKS
+from wbc.ik.solvers import available_solvers
+from wbc.ik.stack_file import Entry, MergedStack, apply_changes, read_stack
 from wbc.ik.task import Task
+from wbc.paths import resolve
+from wbc.registry import Registry
+from wbc.robot import Robot
 
 
 class Stack:
@@ -88,3 +103,81 @@ class Stack:
     def __repr__(self) -> str:
         sizes = "/".join(str(len(level)) for level in self.levels)
         return f"Stack({self.name!r}, levels={sizes}, constraints={len(self.constraints)})"
+
+
+def load_stack(
+    name_or_path: str | Path,
+    robot: Robot,
+    *,
+    overrides: dict[str, dict[str, Any]] | None = None,
+) -> Stack:
+    """Load a stack file (``"carry"`` or a path), resolve ``extends:``, build its tasks.
+
+    Args:
+        name_or_path: stack name in ``tasks/`` or path of a YAML file.
+        robot: the robot whose frames and joints the stack names.
+        overrides: ``{entry_name: {key: value}}`` merged like the file's ``override:``
+            (``level`` moves a task).
+
+    Raises:
+        ConfigError: (or FrameNotFound, JointNotFound, UnknownTypeError) naming the file,
+            the dotted key and the valid choices.
+    """
+    path = resolve("tasks", name_or_path)
+    merged = read_stack(path)
+    if overrides:
+        apply_changes(merged, overrides, [], [], "<overrides>")
+    solver = merged.solver
+    if solver not in available_solvers():
+        raise ConfigError(
+            f"QP solver '{solver}' is not installed",
+            file=merged.file,
+            key="solver",
+            choices=available_solvers(),
+        )
+    context = BuildContext(payload=_payload(merged, robot))
+    constraints = [_build(CONSTRAINTS, e, robot, context) for e in merged.constraints]
+    levels = [[_build(TASKS, e, robot, context) for e in level] for level in merged.levels]
+    return Stack(
+        levels,
+        constraints,
+        payload=context.payload,
+        name=merged.name,
+        solver=solver,
+        source=merged.file,
+    )
+
+
+def _payload(merged: MergedStack, robot: Robot) -> Payload:
+    p = merged.payload
+    frame_id = None
+    if p.frame is not None:
+        try:
+            frame_id = resolve_frame(robot, p.frame)[1]
+        except ConfigError as exc:
+            raise _located(exc, merged.file, "payload.frame") from None
+    return Payload(mass=p.mass, point=np.array(p.point, dtype=float), frame_id=frame_id)
+
+
+def _build(registry: Registry[Any], entry: Entry, robot: Robot, context: BuildContext) -> Any:
+    data = entry.data
+    kind = data.get("type")
+    if not isinstance(kind, str):
+        raise ConfigError(
+            "every entry needs a 'type'",
+            file=entry.file,
+            key=f"{entry.key}.type",
+            choices=registry.names(),
+        )
+    cls = registry.get(kind, file=entry.file, key=f"{entry.key}.type")
+    params = validate(cls.Params, data, file=entry.file, prefix=entry.key)
+    try:
+        return cls.from_params(robot, params, context)
+    except ConfigError as exc:
+        raise _located(exc, entry.file, entry.key) from None
+
+
+def _located(exc: ConfigError, file: str, prefix: str) -> ConfigError:
+    """The same error, with the file and the entry's key prefixed."""
+    key = f"{prefix}.{exc.key}" if exc.key else prefix
+    return type(exc)(exc.reason, file=file, key=key, choices=exc.choices)
