@@ -34,7 +34,7 @@ from wbc.paths import resolve
 class PayloadParams(StrictModel):
     frame: str | None = None  # frame role or name the object CoG is fixed to; None: world
     point: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [m] CoG in that frame
-    mass: float = Field(0.0, ge=0.0)  # [kg] initial estimate
+    mass: float = Field(default=0.0, ge=0.0)  # [kg] initial estimate
 
 
 class StackFile(StrictModel):
