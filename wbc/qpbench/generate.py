@@ -64,9 +64,11 @@ class Targets:
     right_hand: pin.SE3
 
 
-def _reference_solve(rec: QPRecord) -> tuple[np.ndarray | None, str]:
+def _reference_solve(
+    rec: QPRecord, solvers: tuple[str, ...] = REFERENCE_SOLVERS
+) -> tuple[np.ndarray | None, str]:
     """A level's optimum (clipped to the box) and the solver that found it ("failed": none)."""
-    for solver in REFERENCE_SOLVERS:
+    for solver in solvers:
         if solver not in qpsolvers.available_solvers:
             continue
         options: dict[str, Any] = {}
@@ -159,9 +161,17 @@ def _tick_levels(
 
 
 def generate_sequence(
-    robot: Robot, phase: str, seed: int, n_ticks: int = 8, scenario: str = "builtin"
+    robot: Robot,
+    phase: str,
+    seed: int,
+    n_ticks: int = 8,
+    scenario: str = "builtin",
+    reference: tuple[str, ...] = REFERENCE_SOLVERS,
 ) -> Iterator[QPRecord]:
-    """The QPs of ``n_ticks`` ticks of one seeded sequence, three levels per tick."""
+    """The QPs of ``n_ticks`` ticks of one seeded sequence, three levels per tick.
+
+    ``reference``: solvers tried in turn for each level's optimum (it shapes the lower levels).
+    """
     if phase not in PHASES:
         raise ValueError(f"unknown phase '{phase}', expected one of {', '.join(PHASES)}")
     rng = np.random.default_rng(seed)
@@ -204,8 +214,8 @@ def generate_sequence(
                 n_levels=3,
                 meta={"seed": seed, "task": task, "generator_version": GENERATOR_VERSION},
             )
-            x, reference = _reference_solve(rec)
-            rec.meta["reference"] = reference
+            x, used = _reference_solve(rec, reference)
+            rec.meta["reference"] = used
             yield rec
             if x is None:
                 return  # the cascade broke down here (all reference solvers failed): end it
@@ -225,11 +235,13 @@ def generate_builtin(
     n_sequences: int = 2,
     n_ticks: int = 8,
     phases: tuple[str, ...] = PHASES,
+    reference: tuple[str, ...] = REFERENCE_SOLVERS,
 ) -> list[QPRecord]:
     """All QPs of the built-in test set of one robot (``"talos"`` or ``"g1"``)."""
     robot = load_robot(robot_name)
     records: list[QPRecord] = []
     for p, phase in enumerate(phases):
         for s in range(n_sequences):
-            records.extend(generate_sequence(robot, phase, seed * 1000 + 10 * p + s, n_ticks))
+            seq_seed = seed * 1000 + 10 * p + s
+            records.extend(generate_sequence(robot, phase, seq_seed, n_ticks, reference=reference))
     return records

@@ -25,6 +25,8 @@ from wbc.qpbench.record import load_records
 
 #: Where ``--build`` writes recorded test sets (override with WBC_QPBENCH_DIR).
 TESTSET_DIR = Path(os.environ.get("WBC_QPBENCH_DIR", "runs/qpbench")) / "testsets"
+#: Reference solvers of the ``builtin_piqp_reference`` variant (see generate.py).
+PIQP_REFERENCE = ("piqp", "clarabel")
 #: Scenarios whose recorded runs make test sets.
 RECORDED_SCENARIOS = ("stand", "squat", "carry_box", "carry_box_g1")
 
@@ -132,6 +134,15 @@ def builtin_testsets() -> dict[str, TestSet]:
             {"source": "builtin"},
         ),
     }
+    sets["builtin_piqp_reference"] = TestSet(
+        "builtin_piqp_reference",
+        "as builtin, but with PIQP (interior point) computing the optima bound into lower levels",
+        lambda: (
+            generate_builtin("talos", reference=PIQP_REFERENCE)
+            + generate_builtin("g1", reference=PIQP_REFERENCE)
+        ),
+        {"source": "builtin", "reference": "piqp"},
+    )
     for robot, label in (("talos", "Talos (nv = 38)"), ("g1", "Unitree G1 (nv = 35)")):
         sets[f"{robot}_builtin"] = TestSet(
             f"{robot}_builtin",
