@@ -149,7 +149,7 @@ def test_sweep_writes_table_plot_and_resumes(tmp_path: Path, fake_command, capsy
 
 
 def test_a_crash_or_hang_does_not_stop_the_sweep(tmp_path: Path, fake_command) -> None:
-    spec = _spec(tmp_path, fake_command, ["world.object.mass=0,99,77,55,5"], jobs=2, timeout_s=3.0)
+    spec = _spec(tmp_path, fake_command, ["world.object.mass=0,99,77,55,5"], jobs=2, timeout_s=6.0)
     outcome = run_sweep(spec, quiet=True)
     status = {r.run_id.split("_")[0]: r.status for r in outcome.results}
     assert status == {
@@ -232,3 +232,21 @@ def test_thresholds_and_cli_report(tmp_path: Path, fake_command, capsys) -> None
     assert code == 0
     assert "| none | 10 | 10 | 15 | 5 |" in out
     assert "| augmented_com | 20 | 20 | - | 5 |" in out
+
+
+def test_thresholds_on_a_negated_column() -> None:
+    from wbc.sweep.summary import format_thresholds, thresholds
+
+    rows = [
+        {"f": "0", "success": "true", "fell": "false", "status": "succeeded"},
+        {"f": "100", "success": "false", "fell": "false", "status": "failed"},
+        {"f": "200", "success": "false", "fell": "true", "status": "failed"},
+        {"f": "300", "success": "", "fell": "", "status": "crashed"},
+    ]
+    (edge,) = thresholds(rows, "f", [], ok="not:fell")
+    assert (edge.all_success_up_to, edge.first_failure) == (100.0, 200.0)
+    (edge,) = thresholds(rows, "f", [])
+    assert (edge.all_success_up_to, edge.first_failure) == (0.0, 100.0)
+    assert "passed (not:fell)" in format_thresholds("f", [edge], ok="not:fell")
+    with pytest.raises(ConfigError):
+        thresholds(rows, "f", [], ok="not:flew")

@@ -72,6 +72,13 @@ def add_parser(subparsers: Any) -> None:
         metavar="KEY",
         help="print the largest KEY that succeeded, per value of the other swept keys",
     )
+    parser.add_argument(
+        "--report-ok",
+        default="success",
+        metavar="COLUMN",
+        help="boolean column a run must have true to pass in --report, or not:COLUMN "
+        "(e.g. not:fell: survived); default success",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
 
@@ -111,7 +118,8 @@ def run(args: argparse.Namespace) -> int:
     if args.report:
         others = [a.key for a in axes if a.key != args.report and len(set(a.values)) != 1]
         rows = read_rows(outcome.csv_path)
-        print(format_thresholds(args.report, thresholds(rows, args.report, others)))
+        edges = thresholds(rows, args.report, others, ok=args.report_ok)
+        print(format_thresholds(args.report, edges, ok=args.report_ok))
     for result in outcome.results:
         if result.status not in ("succeeded", "failed"):
             print(f"  {result.run_id}: {result.status}: {result.message}", file=sys.stderr)

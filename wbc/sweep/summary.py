@@ -47,25 +47,37 @@ def _number(text: str, key: str) -> float:
 
 
 def thresholds(
-    rows: Sequence[Mapping[str, str]], key: str, group_by: Sequence[str]
+    rows: Sequence[Mapping[str, str]],
+    key: str,
+    group_by: Sequence[str],
+    ok: str = "success",
 ) -> list[Threshold]:
     """The success edge along ``key`` for each combination of ``group_by`` values.
 
-    A row succeeded when its ``success`` column is ``true``; a run that crashed or
-    timed out counts as a failure.
+    Args:
+        rows: rows of ``sweep.csv``.
+        key: the numeric swept key.
+        group_by: the other swept keys.
+        ok: the boolean column that says a run passed (``success``), or ``not:COLUMN``
+            for its negation (``not:fell``: survived). A run that crashed or timed
+            out counts as a failure.
 
     Raises:
-        ConfigError: ``key`` or a ``group_by`` key is not a column, or ``key`` is not numeric.
+        ConfigError: ``key``, ``ok`` or a ``group_by`` key is not a column, or ``key``
+            is not numeric.
     """
+    negate = ok.startswith("not:")
+    ok_column = ok.removeprefix("not:")
     columns = set(rows[0]) if rows else set()
-    for name in (key, *group_by):
+    for name in (key, ok_column, *group_by):
         if rows and name not in columns:
             raise ConfigError(f"'{name}' is not a column of the sweep", key=name, choices=columns)
     groups: dict[tuple[tuple[str, str], ...], list[tuple[float, bool]]] = {}
     for row in rows:
         group = tuple((g, row[g]) for g in group_by)
-        ok = row.get("success", "").lower() == "true"
-        groups.setdefault(group, []).append((_number(row[key], key), ok))
+        finished = row.get("status") in ("succeeded", "failed")
+        passed = finished and row.get(ok_column, "").lower() == ("false" if negate else "true")
+        groups.setdefault(group, []).append((_number(row[key], key), passed))
     out = []
     for group, runs in sorted(groups.items()):
         runs.sort()
@@ -85,14 +97,15 @@ def thresholds(
     return out
 
 
-def format_thresholds(key: str, items: Sequence[Threshold]) -> str:
-    """A Markdown table of :func:`thresholds`."""
+def format_thresholds(key: str, items: Sequence[Threshold], ok: str = "success") -> str:
+    """A Markdown table of :func:`thresholds` (``ok``: the pass criterion, for the header)."""
 
     def cell(v: float | None) -> str:
         return "-" if v is None else f"{v:g}"
 
     group_keys = [g for g, _ in items[0].group] if items else []
-    head = [*group_keys, f"largest {key} succeeded", "all succeeded up to", "first failure", "runs"]
+    passed = "succeeded" if ok == "success" else f"passed ({ok})"
+    head = [*group_keys, f"largest {key} {passed}", f"all {passed} up to", "first failure", "runs"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for t in items:
         values = [v for _, v in t.group]
