@@ -55,10 +55,9 @@ def build_observers(args: argparse.Namespace, robot_name: str, world: Any) -> An
 
         observers.append(LiveViewer(robot_name, world, rate_hz=args.viewer_rate, host=DEFAULT_HOST))
     if getattr(args, "video", None) is not None:
-        from wbc.robot.model import load_robot
         from wbc.viz.video import VideoRecorder
 
-        observers.append(VideoRecorder(args.video, load_robot(robot_name), world, args.video_fps))
+        observers.append(VideoRecorder(args.video, robot_name, world, args.video_fps))
     return Observers(observers) if observers else None
 
 

@@ -131,7 +131,8 @@ def frame_from_state(
     Controller attributes are optional and read if present: ``phase_name``,
     ``refs.zmp_ref``, ``refs.feet`` (sole targets, (4, 4)), ``com_target``,
     ``refs.hand_target(side)``, ``estimator.object_model()`` (mass [kg], CoG [m]),
-    ``footsteps`` (plan: objects with ``side``, ``position``, ``yaw``).
+    ``walk_plan.footsteps`` (``(side, position)`` pairs) or ``footsteps`` (objects with
+    ``side``, ``position``, ``yaw``).
     """
     q = np.asarray(readings.q, dtype=float)
     pin.framesForwardKinematics(robot.model, data, q)
@@ -182,14 +183,12 @@ def _controller_fields(frame: VizFrame, c: Any, robot: Robot) -> None:
     feet = getattr(refs, "feet", None) or {}
     for side, T in feet.items():
         frame.targets[f"{side}_foot"] = np.asarray(T, dtype=float)
-    for side in ("left", "right"):
-        if refs is not None and getattr(refs, "hands_active", False):
-            frame.targets[f"{side}_hand"] = np.asarray(refs.hand_target(side), dtype=float)
+    if refs is not None and hasattr(refs, "hand_target"):
+        for side in ("left", "right"):
+            frame.targets[f"{side}_hand"] = _as_pose(refs.hand_target(side))
     com_target = getattr(c, "com_target", None)
     if com_target is not None:
-        T = np.eye(4)
-        T[:3, 3] = com_target
-        frame.targets["com"] = T
+        frame.targets["com"] = _as_pose(com_target)
     estimator = getattr(c, "estimator", None)
     if estimator is not None and getattr(c, "holding", False):
         m_o, p_o = estimator.object_model()
@@ -197,7 +196,39 @@ def _controller_fields(frame: VizFrame, c: Any, robot: Robot) -> None:
             frame.com_augmented = (robot.mass * frame.com + m_o * np.asarray(p_o)) / (
                 robot.mass + m_o
             )
-    for step in getattr(c, "footsteps", None) or []:
-        frame.footsteps.append(
-            Footstep(str(step.side), np.asarray(step.position, dtype=float), float(step.yaw))
-        )
+    plan = getattr(c, "walk_plan", None)
+    for step in getattr(plan, "footsteps", None) or getattr(c, "footsteps", None) or []:
+        if isinstance(step, tuple):  # (side, position) of wbc.control.walking.WalkPlan
+            frame.footsteps.append(Footstep(str(step[0]), np.asarray(step[1], dtype=float)))
+        else:
+            position = np.asarray(step.position, dtype=float)
+            frame.footsteps.append(Footstep(str(step.side), position, float(step.yaw)))
+
+
+def _as_pose(target: Any) -> np.ndarray:
+    """A target as a (4, 4) pose: poses pass, positions (3,) get the identity rotation."""
+    a = np.asarray(target, dtype=float)
+    if a.shape == (4, 4):
+        return a
+    T = np.eye(4)
+    T[:3, 3] = a[:3]
+    return T
+
+
+def log_columns(readings: Any, sim: Any) -> dict[str, Any]:
+    """Log columns a replay needs, for runners whose rows lack them (format: :mod:`wbc.viz.runlog`).
+
+    ``q`` (Pinocchio order), the four F/T wrenches in the world frame as
+    ``f_<sensor>``, ``tau_<sensor>``, ``p_<sensor>`` (``left_wrist`` ... ``right_ankle``,
+    as :mod:`wbc.sim.runner` logs them) and the box orientation ``true_object_quat``
+    (xyzw, simulator truth: for display and evaluation only).
+    """
+    row: dict[str, Any] = {"q": np.asarray(readings.q, dtype=float).copy()}
+    for role, w in getattr(readings, "wrenches", {}).items():
+        name = role.removesuffix("_ft")
+        row[f"f_{name}"], row[f"tau_{name}"], row[f"p_{name}"] = w.force, w.torque, w.point
+    pose = sim.ground_truth.object_pose() if sim is not None else None
+    if pose is not None:
+        quat = pin.Quaternion(np.asarray(pose[1], dtype=float)).normalized()
+        row["true_object_quat"] = np.array([quat.x, quat.y, quat.z, quat.w])
+    return row

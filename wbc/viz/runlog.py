@@ -17,8 +17,9 @@ column                    VizFrame field
 ``f_<sensor>``,           wrenches (``left_wrist`` ... ``right_ankle``; ``f_left_hand``
 ``tau_<sensor>``          is read for ``left_wrist``)
 ``phase``                 index into ``_meta["phases"]`` (the phase names)
-``left_foot`` ...,        frame-task targets: (T, 3) positions, (T, 7) position +
-``com_target``,           quaternion xyzw, or (T, 16) row-major transforms
+``<side>_foot``,          frame-task targets: (T, 3) positions, (T, 7) position +
+``hand_target_<side>``,   quaternion xyzw, or (T, 16) row-major transforms
+``com_target``,
 ``target_<task>``
 ========================  ===========================================================
 
@@ -139,7 +140,8 @@ def frames_from_run(
     plan = _footsteps(run, cols)
     data = robot.new_data()
     weight = robot.mass * 9.81
-    targets = {n: n for n in ("left_foot", "right_foot", "left_hand_target", "right_hand_target")}
+    targets = {n: n for n in ("left_foot", "right_foot")}
+    targets.update(left_hand="hand_target_left", right_hand="hand_target_right")
     targets.update({n[len("target_") :]: n for n in cols if n.startswith("target_")})
     if "com_target" in cols:
         targets["com"] = "com_target"

@@ -134,9 +134,13 @@ class _Renderer:
         self._mujoco = mujoco
 
     def render(self) -> np.ndarray:
-        self._mujoco.mj_kinematics(self.mm.model, self.data)
+        mj = self._mujoco
+        mj.mj_kinematics(self.mm.model, self.data)
         base = self.data.xpos[self.mm.root_body_id]
         self.renderer.update_scene(self.data, camera=self.camera.follow(base[:2]))
+        # without a GPU, EGL renders in software: shadows and reflections halve the speed
+        self.renderer.scene.flags[mj.mjtRndFlag.mjRND_SHADOW] = 0
+        self.renderer.scene.flags[mj.mjtRndFlag.mjRND_REFLECTION] = 0
         return np.asarray(self.renderer.render())
 
     def set_frame(self, frame: VizFrame) -> None:
@@ -154,12 +158,38 @@ class _Renderer:
         self.renderer.close()
 
 
+def _render_worker(
+    path: str, robot_name: str, world: dict[str, Any] | None, fps: float, size: tuple[int, int],
+    states: Any, result: Any,
+) -> None:  # fmt: skip
+    """Worker process of :class:`VideoRecorder`: render each ``(q, box_pose)``; None ends."""
+    from wbc.robot.model import load_robot
+
+    world_cfg = WorldConfig.model_validate(world) if world is not None else None
+    renderer = _Renderer(load_robot(robot_name), world_cfg, *size)
+    writer = Mp4Writer(path, size[0], size[1], fps)
+    try:
+        while (state := states.get()) is not None:
+            q, box_pose = state
+            renderer.set_frame(VizFrame(t=0.0, q=q, box_pose=box_pose))
+            writer.write(renderer.render())
+    finally:
+        writer.close()
+        renderer.close()
+        result.put(writer.frames)
+
+
 class VideoRecorder:
     """Observer writing an MP4 of a live run, one frame per ``1 / fps`` of simulated time.
 
+    The control loop only queues the state (configuration, box pose) of each video
+    frame; a worker process renders and encodes them, so the recording does not
+    slow the controller down (it may finish after the run: :meth:`on_close` waits).
+    No frame is dropped.
+
     Args:
         path: the ``.mp4`` file.
-        robot: the robot; ``world``: its world (stands, box).
+        robot_name: robot file name; ``world``: its world (stands, box).
         fps: frames per second of the video [Hz] (and per simulated second).
         width, height: image size [px].
     """
@@ -167,44 +197,57 @@ class VideoRecorder:
     def __init__(
         self,
         path: str | os.PathLike[str],
-        robot: Robot,
+        robot_name: str,
         world: WorldConfig | None = None,
         fps: float = 30.0,
         width: int = 640,
         height: int = 480,
     ) -> None:
-        self.path, self.robot, self.world, self.fps = Path(path), robot, world, fps
-        self.width, self.height = width, height
+        import multiprocessing as mp
+
+        self.path, self.fps = Path(path), fps
+        ctx = mp.get_context("spawn")  # no fork of a process that holds MuJoCo/threads
+        self._states: Any = ctx.Queue()
+        self._result: Any = ctx.Queue()
+        world_dict = world.model_dump(mode="json") if world is not None else None
+        self._proc = ctx.Process(
+            target=_render_worker,
+            args=(str(self.path), robot_name, world_dict, fps, (width, height),
+                  self._states, self._result),
+            daemon=True,
+        )  # fmt: skip
+        self._proc.start()
         self._sim: Any = None
-        self._renderer: _Renderer | None = None
-        self._writer: Mp4Writer | None = None
         self._next_t = 0.0
+        self.queued = 0
 
     def on_start(self, sim: Any) -> None:
         self._sim = sim
-        self._renderer = _Renderer(self.robot, self.world, self.width, self.height)
-        self._writer = Mp4Writer(self.path, self.width, self.height, self.fps)
         self._next_t = float(sim.time) if sim is not None else 0.0
-        self._same_layout = sim is not None and sim.model.nq == self._renderer.mm.model.nq
 
     def on_tick(self, t: float, frame: FrameFn) -> None:
-        if self._renderer is None or self._writer is None or t + 1e-9 < self._next_t:
+        if t + 1e-9 < self._next_t:
             return
         self._next_t += 1.0 / self.fps
-        if self._same_layout:
-            self._renderer.data.qpos[:] = self._sim.data.qpos
+        sim = self._sim
+        if sim is not None:
+            q = sim.mm.q_from_qpos(sim.data.qpos)
+            box_pose = None
+            pose = sim.ground_truth.object_pose()
+            if pose is not None:
+                box_pose = np.eye(4)
+                box_pose[:3, 3], box_pose[:3, :3] = pose
         else:
-            self._renderer.set_frame(frame())
-        self._writer.write(self._renderer.render())
+            f = frame()
+            q, box_pose = f.q, f.box_pose
+        self._states.put((q, box_pose))
+        self.queued += 1
 
     def on_close(self) -> dict[str, Any]:
-        frames = 0
-        if self._writer is not None:
-            self._writer.close()
-            frames = self._writer.frames
-        if self._renderer is not None:
-            self._renderer.close()
-        self._writer, self._renderer = None, None
+        """Wait for the worker to encode every queued frame."""
+        self._states.put(None)
+        frames = int(self._result.get(timeout=600 + self.queued))
+        self._proc.join(30)
         return {"video_file": str(self.path), "video_frames": frames, "video_fps": self.fps}
 
 
