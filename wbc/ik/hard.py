@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +42,20 @@ class HardConstraints:
     ub: np.ndarray
     lb_names: list[str] = field(default_factory=list)
     ub_names: list[str] = field(default_factory=list)
-    _rows: tuple[np.ndarray, np.ndarray, list[str]] | None = field(default=None, repr=False)
+    _rows: tuple[np.ndarray, np.ndarray, list[str] | None] | None = field(default=None, repr=False)
+    _sources: tuple[dict[int, Any], dict[int, Any]] | None = field(default=None, repr=False)
+
+    def _bound_names(self) -> None:
+        """Fill lb_names / ub_names from the constraint that set each bound."""
+        if self._sources is None:
+            return
+        names: list[list[str]] = [[""] * self.nv, [""] * self.nv]
+        for out, sources in zip(names, self._sources, strict=True):
+            for i, (c, rows, side) in sources.items():
+                label = rows.labels[int(np.flatnonzero(rows.indices == i)[0])]
+                out[i] = f"{c.name}[{label} {side}]"
+        self.lb_names, self.ub_names = names
+        self._sources = None
 
     @property
     def n_eq(self) -> int:
@@ -55,7 +69,8 @@ class HardConstraints:
         nv = configuration.nv
         A, b, eq_names, G, h, in_names = [], [], [], [], [], []
         lb, ub = np.full(nv, -np.inf), np.full(nv, np.inf)
-        lb_names, ub_names = [""] * nv, [""] * nv
+        lb_src: dict[int, tuple[Constraint, Bounds, str]] = {}
+        ub_src: dict[int, tuple[Constraint, Bounds, str]] = {}
         for c in constraints:
             rows = c.compute(configuration, dt)
             if rows is None:
@@ -69,13 +84,16 @@ class HardConstraints:
                 h.append(rows.h)
                 in_names.extend(c.row_names(rows))
             elif isinstance(rows, Bounds):
-                for i, lo, up, label in zip(
-                    rows.indices, rows.lower, rows.upper, rows.labels, strict=True
-                ):
-                    if lo > lb[i]:
-                        lb[i], lb_names[i] = lo, f"{c.name}[{label} lower]"
-                    if up < ub[i]:
-                        ub[i], ub_names[i] = up, f"{c.name}[{label} upper]"
+                idx = rows.indices
+                tighter_lo = rows.lower > lb[idx]
+                tighter_up = rows.upper < ub[idx]
+                lb[idx] = np.where(tighter_lo, rows.lower, lb[idx])
+                ub[idx] = np.where(tighter_up, rows.upper, ub[idx])
+                # row names are built lazily (only for reports and errors)
+                for i in idx[tighter_lo]:
+                    lb_src[i] = (c, rows, "lower")
+                for i in idx[tighter_up]:
+                    ub_src[i] = (c, rows, "upper")
         return cls(
             nv,
             np.vstack(A) if A else np.zeros((0, nv)),
@@ -86,8 +104,7 @@ class HardConstraints:
             in_names,
             lb,
             ub,
-            lb_names,
-            ub_names,
+            _sources=(lb_src, ub_src),
         )
 
     def inequality_rows(self) -> tuple[np.ndarray, np.ndarray]:
@@ -98,13 +115,20 @@ class HardConstraints:
             eye = np.eye(self.nv)
             G = np.vstack((self.G, eye[up], -eye[lo]))
             h = np.concatenate((self.h, self.ub[up], -self.lb[lo]))
-            names = self.in_names + [self.ub_names[i] for i in up] + [self.lb_names[i] for i in lo]
-            self._rows = (G, h, names)
+            self._rows = (G, h, None)
         return self._rows[0], self._rows[1]
 
     def inequality_names(self) -> list[str]:
-        self.inequality_rows()
+        """Names of the rows of :meth:`inequality_rows`, e.g. ``joint_limits[j upper]``."""
+        G, h = self.inequality_rows()
         assert self._rows is not None
+        if self._rows[2] is None:
+            self._bound_names()
+            up = np.flatnonzero(np.isfinite(self.ub))
+            lo = np.flatnonzero(np.isfinite(self.lb))
+            names = self.in_names + [self.ub_names[i] for i in up] + [self.lb_names[i] for i in lo]
+            self._rows = (G, h, names)
+            return names
         return self._rows[2]
 
     def active_rows(self, v: np.ndarray, tol: float) -> list[str]:

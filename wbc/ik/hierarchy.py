@@ -113,7 +113,8 @@ class Cascade:
         self.active_set_iterations = 4
         self.tags: dict[str, Any] = {}
         self._warm: dict[int, np.ndarray] = {}
-        self._active: dict[int, np.ndarray] = {}
+        self._active: dict[int, np.ndarray] = {}  # per level, rows of hard.inequality_rows()
+        self._local_active = np.zeros(0, dtype=int)
 
     def solve(
         self, levels: Sequence[Level], hard: HardConstraints, tick: int = -1
@@ -143,9 +144,9 @@ class Cascade:
                     conflicts=[n for n, k in zip(hard.eq_names, bad, strict=True) if k],
                 )
         results: list[LevelResult] = []
+        active_rows: list[np.ndarray] = []
         n_levels = len(levels)
         Gf, hf = hard.inequality_rows()
-        names = hard.inequality_names()
         for k, level in enumerate(levels):
             t0 = time.perf_counter()
             n_free = N.shape[1]
@@ -168,7 +169,12 @@ class Cascade:
             gap = hf[rows] - Gf[rows] @ x
             dz = np.where(gap > -self.relax_tol, np.maximum(gap, 0.0), gap) + self.feas_tol
             method = "ls"
-            z_acc = self._active_set(M, r, z, Cz, dz, k) if self.shortcut else None
+            # last tick's active rows of this level, as local row indices
+            was = np.zeros(Gf.shape[0], dtype=bool)
+            last = self._active.get(k, np.zeros(0, dtype=int))
+            was[last[last < was.size]] = True  # the polygon's edge count may change
+            prev = np.flatnonzero(was[rows])
+            z_acc = self._active_set(M, r, z, Cz, dz, prev) if self.shortcut else None
             if self.recorder is not None:
                 P, q = self._level_cost(M, r)
                 self._record(P, q, Cz, dz, k, n_levels, tick, "ls" if z_acc is not None else "qp")
@@ -176,11 +182,11 @@ class Cascade:
                 P, q = self._level_cost(M, r)
                 z = self._solve_level(P, q, Cz, dz, k, hard)
                 method = self.solver.name
-                self._active[k] = np.flatnonzero(Cz @ z >= dz - self.active_tol)
+                self._local_active = np.flatnonzero(Cz @ z >= dz - self.active_tol)
             else:
                 z = z_acc
             self._warm[k] = z
-            active_local = self._active[k]
+            active_local = self._local_active
             fixed = self._strictly_active(M, r, z, Cz, active_local)
             if fixed.size:
                 # a row with a positive multiplier is active at every optimum of this level
@@ -191,12 +197,16 @@ class Cascade:
             # the level's optimal set is {M z = M z*}: lower levels move in ker(M) only
             x = x + N @ z
             N = N @ ker
-            self._active[k] = active_local
-            active_names = [names[rows[i]] for i in active_local]
+            self._active[k] = rows[active_local]
+            active_rows.append(rows[active_local])
             res = float(np.linalg.norm(level.A @ x - level.b))
-            results.append(
-                LevelResult(k, n_free, rank, res, method, active_names, time.perf_counter() - t0)
-            )
+            results.append(LevelResult(k, n_free, rank, res, method, [], time.perf_counter() - t0))
+        if active_rows and any(a.size for a in active_rows):
+            names = hard.inequality_names()  # built only when a row is active
+            for res_k, a in zip(
+                (r for r in results if r.method != "none"), active_rows, strict=True
+            ):
+                res_k.active = [names[i] for i in a]
         if n_levels == 0 and not _feasible(Gf, hf, x, 1e-6):
             conflicts = find_conflicts(hard, self.solver)
             raise InfeasibleQP("hard constraints are infeasible", problem=hard, conflicts=conflicts)
@@ -209,7 +219,7 @@ class Cascade:
         z: np.ndarray,
         C: np.ndarray,
         d: np.ndarray,
-        k: int,
+        prev: np.ndarray,
     ) -> np.ndarray | None:
         """Exact optimum of ``min ||M z - r||^2 s.t. C z <= d`` by a few active-set guesses.
 
@@ -221,9 +231,9 @@ class Cascade:
         slack = 1e-12 * (1.0 + np.abs(d))  # rounding only: d already holds feas_tol
         viol = C @ z > d + slack
         if not viol.any():
-            self._active[k] = np.zeros(0, dtype=int)
+            self._local_active = np.zeros(0, dtype=int)
             return z
-        work = set(np.flatnonzero(viol).tolist()) | set(self._active.get(k, np.zeros(0)).tolist())
+        work = set(np.flatnonzero(viol).tolist()) | set(prev.tolist())
         for _ in range(self.active_set_iterations):
             idx = np.array(sorted(work), dtype=int)
             Cw, dw = C[idx], d[idx]
@@ -240,7 +250,7 @@ class Cascade:
             negative = idx[lam < -1e-10 * scale]
             violated = np.flatnonzero(C @ zc > d + slack)
             if negative.size == 0 and violated.size == 0:
-                self._active[k] = idx
+                self._local_active = idx
                 return zc
             work = (work - set(negative.tolist())) | set(violated.tolist())
             if not work:

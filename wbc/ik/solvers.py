@@ -159,9 +159,16 @@ class _ProxQPDense:
             qp.solve(initvals, None, None)
         else:
             qp.solve(np.zeros(n), None, None)
-        status = qp.results.info.status
+        info = qp.results.info
+        status = info.status
         x = np.array(qp.results.x)
-        if status != self._proxqp.QPSolverOutput.PROXQP_SOLVED or not np.all(np.isfinite(x)):
+        out = self._proxqp.QPSolverOutput
+        # at the iteration limit a primal-feasible point is still usable: the cascade fixes
+        # what a level achieved, so only feasibility matters for the levels below
+        usable = status == out.PROXQP_SOLVED or (
+            status == out.PROXQP_MAX_ITER_REACHED and info.pri_res <= 1e-7
+        )
+        if not usable or not np.all(np.isfinite(x)):
             problem = qpsolvers.Problem(P, q, G, h, A, b, lb, ub)
             raise QPError(f"proxqp found no solution ({status.name})", problem=problem, level=level)
         return x

@@ -1,0 +1,210 @@
+"""The same stack solved by placo's ``KinematicsSolver``, for comparison and benchmarks.
+
+placo has two priorities, hard and soft: level 0 tasks and contacts become hard
+equality tasks, level ``k >= 1`` tasks soft with weight
+``task.weight * level_scale ** (k - 1)``. Targets are read from the wbc task
+objects every tick, so one script drives both engines with the same targets.
+
+Differences (by construction, not by bug): placo has no augmented CoM, so an
+augmented CoM target is converted to a robot-CoM target each tick with the
+current object point, ``c* = ((M + m) c~* - m p_o) / M``; placo's support-polygon
+constraint acts on the robot CoM; frames that wbc adds to the model (e.g. the
+grasp frames) are driven through their parent frame with the fixed offset.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from wbc.errors import ConfigError
+from wbc.ik.constraints import Contact, JointLimits, SupportPolygon, VelocityLimits
+from wbc.ik.payload import Payload
+from wbc.ik.stack import Stack
+from wbc.ik.task import Task
+from wbc.ik.tasks import (
+    CoMTask,
+    DampingTask,
+    OrientationTask,
+    PoseTask,
+    PositionTask,
+    PostureTask,
+    RelativePoseTask,
+    WaistTask,
+)
+from wbc.robot import Robot
+
+_AXES = "xyz"
+
+
+def _axes(mask: np.ndarray | None, start: int = 0) -> str:
+    if mask is None:
+        return _AXES
+    return "".join(a for a, keep in zip(_AXES, mask[start : start + 3], strict=True) if keep)
+
+
+class PlacoEngine:
+    """Solve a :class:`Stack` with placo; ``solve(q, dt)`` like :class:`TaskPrioritySolver`.
+
+    Args:
+        robot: the robot (its URDF is loaded into placo).
+        stack: the stack; its task targets are read every tick.
+        level_scale: weight factor between consecutive soft levels.
+    """
+
+    def __init__(self, robot: Robot, stack: Stack, *, level_scale: float = 1e-3) -> None:
+        import placo
+
+        self.robot = robot
+        self.stack = stack
+        self.placo = placo.RobotWrapper(str(robot.urdf_path), placo.Flags.ignore_collisions)
+        if list(self.placo.model.names) != list(robot.model.names):
+            raise ConfigError(
+                "placo's model has other joints than wbc's", file=str(robot.urdf_path)
+            )
+        self.solver = placo.KinematicsSolver(self.placo)
+        self.solver.mask_fbase(False)
+        self.solver.enable_joint_limits(False)
+        self.solver.enable_velocity_limits(False)
+        self._names = set(self.placo.frame_names())
+        self._sync: list[Callable[[], None]] = []
+        self._polygons: list[tuple[Any, SupportPolygon]] = []
+        self._initialized = False
+        self.level_scale = level_scale
+
+    def _build(self) -> None:
+        self.placo.state.q = self.robot.q_nominal.copy()
+        for c in self.stack.constraints:
+            self._add_constraint(c)
+        for k, level in enumerate(self.stack.levels):
+            for task in level:
+                weight = task.weight * self.level_scale ** max(k - 1, 0)
+                self._add_task(task, "hard" if k == 0 else "soft", weight)
+
+    def _frame(self, frame_id: int) -> tuple[str, pin.SE3]:
+        """placo frame name for a wbc frame, and ``T_frame_placoframe`` (identity if the same)."""
+        frame = self.robot.model.frames[frame_id]
+        if frame.name in self._names:
+            return frame.name, pin.SE3.Identity()
+        parent = self.robot.model.frames[frame.parentFrame]
+        T_parent_frame = parent.placement.actInv(frame.placement)
+        return parent.name, T_parent_frame.inverse()
+
+    def _add_constraint(self, c: Any) -> None:
+        if isinstance(c, Contact):
+            for label, fid in c.frames:
+                name, T_f_p = self._frame(fid)
+                ref = c.placements[fid] * T_f_p
+                task = self.solver.add_frame_task(name, ref.homogeneous)
+                task.configure(f"{c.name}_{label}", "hard", 1.0, 1.0)
+        elif isinstance(c, JointLimits):
+            self.solver.enable_joint_limits(True)
+        elif isinstance(c, VelocityLimits):
+            self.solver.enable_velocity_limits(True)
+        elif isinstance(c, SupportPolygon):
+            cons = self.solver.add_com_polygon_constraint([np.zeros(2)] * 3, c.margin)
+            cons.configure(c.name, "hard", 1.0)
+            self._polygons.append((cons, c))
+        else:
+            raise ConfigError(f"placo engine has no equivalent of constraint '{c.name}'")
+
+    def _add_task(self, t: Task, priority: str, weight: float) -> None:
+        s = self.solver
+        if isinstance(t, CoMTask):
+            task = s.add_com_task(np.zeros(3))
+            task.configure(t.name, priority, weight)
+            task.mask.set_axises(_axes(t.mask))
+            self._sync.append(lambda: setattr(task, "target_world", self._com_target(t)))
+        elif isinstance(t, PoseTask):
+            name, T_f_p = self._frame(t.frame_id)
+            task = s.add_frame_task(name, np.eye(4))
+            task.configure(t.name, priority, weight, weight)
+            task.position().mask.set_axises(_axes(t.mask, 0))
+            task.orientation().mask.set_axises(_axes(t.mask, 3), "world")
+            self._sync.append(
+                lambda: setattr(task, "T_world_frame", (t.target * T_f_p).homogeneous)
+            )
+        elif isinstance(t, PositionTask | WaistTask):
+            name, T_f_p = self._frame(t.frame_id)
+            task = s.add_position_task(name, np.zeros(3))
+            task.configure(t.name, priority, weight)
+            task.mask.set_axises(_axes(t.mask))
+            offset = T_f_p.translation
+
+            def sync_position(
+                t: Any = t, task: Any = task, offset: np.ndarray = offset, name: str = name
+            ) -> None:
+                target = t.target + t.offset if isinstance(t, WaistTask) else t.target
+                R = self.placo.get_T_world_frame(name)[:3, :3]
+                task.target_world = target + R @ offset
+
+            self._sync.append(sync_position)
+        elif isinstance(t, OrientationTask):
+            name, T_f_p = self._frame(t.frame_id)
+            task = s.add_orientation_task(name, np.eye(3))
+            task.configure(t.name, priority, weight)
+            task.mask.set_axises(_axes(t.mask), "world")
+            self._sync.append(lambda: setattr(task, "R_world_frame", t.target @ T_f_p.rotation))
+        elif isinstance(t, RelativePoseTask):
+            a, T_a = self._frame(t.frame_a_id)
+            b, T_b = self._frame(t.frame_b_id)
+            task = s.add_relative_frame_task(a, b, np.eye(4))
+            task.configure(t.name, priority, weight, weight)
+            self._sync.append(
+                lambda: setattr(task, "T_a_b", (T_a.inverse() * t.target * T_b).homogeneous)
+            )
+        elif isinstance(t, PostureTask):
+            task = s.add_joints_task()
+            task.configure(t.name, priority, weight)
+            names = t.joint_names
+            self._sync.append(
+                lambda: task.set_joints(dict(zip(names, map(float, t.target), strict=True)))
+            )
+        elif isinstance(t, DampingTask):
+            s.add_regularization_task(t.weight)
+        else:
+            raise ConfigError(f"placo engine has no equivalent of task '{t.name}'")
+
+    def _com_target(self, t: CoMTask) -> np.ndarray:
+        assert t.target is not None
+        p: Payload = t.payload
+        if not t.augmented or p.mass <= 0.0:
+            return t.target
+        M = self.robot.mass
+        if p.frame_id is None:
+            p_o = p.point
+        else:
+            name, T_f_p = self._frame(p.frame_id)
+            T = pin.SE3(self.placo.get_T_world_frame(name)) * T_f_p.inverse()
+            p_o = T.act(p.point)
+        return ((M + p.mass) * t.target - p.mass * p_o) / M
+
+    def solve(self, q: np.ndarray, dt: float) -> np.ndarray:
+        """Joint velocity [shape (nv,)] placo computes for this tick from ``q`` [shape (nq,)]."""
+        if not self._initialized:
+            self._build()
+            self._initialized = True
+        self.solver.dt = dt
+        self.placo.state.q = np.array(q, dtype=float)
+        self.placo.update_kinematics()
+        for sync in self._sync:
+            sync()
+        for cons, c in self._polygons:
+            # placo wants the polygon clockwise; wbc builds it counter-clockwise
+            hull = c.polygon(_Placed(self.placo))  # type: ignore[arg-type]
+            cons.polygon = [np.array(p) for p in hull[::-1]]
+        return np.array(self.solver.solve(False)) / dt
+
+
+class _Placed:
+    """Adapter giving :meth:`SupportPolygon.polygon` placo's frame placements."""
+
+    def __init__(self, placo_robot: Any) -> None:
+        self._robot = placo_robot
+        self._names = {i: f.name for i, f in enumerate(placo_robot.model.frames)}
+
+    def T_world_frame(self, frame_id: int) -> pin.SE3:
+        return pin.SE3(self._robot.get_T_world_frame(self._names[frame_id]))
