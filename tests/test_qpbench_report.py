@@ -12,10 +12,11 @@ import pytest
 from wbc.cli.main import main
 from wbc.errors import ConfigError
 from wbc.qpbench.known_issues import load_known_issues
-from wbc.qpbench.report import markdown_report, summary_json, write_report
+from wbc.qpbench.report import markdown_report, write_report
 from wbc.qpbench.results import ResultRow
 from wbc.qpbench.settings import load_settings, solver_options
 from wbc.qpbench.stats import fastest_by_slice, shifted_geometric_mean, summarize
+from wbc.qpbench.summary import summary_json
 from wbc.qpbench.testsets import get_testset
 
 PENALTY = 1e6

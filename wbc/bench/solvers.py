@@ -17,16 +17,11 @@ import qpsolvers
 from wbc.errors import ConfigError
 from wbc.qpbench.harness import check_solvers, run_benchmark
 from wbc.qpbench.record import save_records
-from wbc.qpbench.report import (
-    markdown_report,
-    penalty_of,
-    summary_json,
-    write_json,
-    write_report,
-)
+from wbc.qpbench.report import markdown_report, write_report
 from wbc.qpbench.results import ResultRow, ResultsWriter
 from wbc.qpbench.settings import load_settings
 from wbc.qpbench.stats import summarize
+from wbc.qpbench.summary import penalty_of, summary_json, write_json
 from wbc.qpbench.testsets import (
     RECORDED_SCENARIOS,
     TESTSET_DIR,
