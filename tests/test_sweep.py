@@ -250,3 +250,14 @@ def test_thresholds_on_a_negated_column() -> None:
     assert "passed (not:fell)" in format_thresholds("f", [edge], ok="not:fell")
     with pytest.raises(ConfigError):
         thresholds(rows, "f", [], ok="not:flew")
+
+
+def test_a_misspelt_key_fails_the_sweep_before_any_run(tmp_path: Path) -> None:
+    import importlib.util
+
+    if importlib.util.find_spec("wbc.cli.validate") is None:
+        pytest.skip("wbc validate not written yet")
+    spec = SweepSpec(scenario="stand", axes=[parse_axis("durtion=1,2")], out_dir=tmp_path / "s")
+    with pytest.raises(ConfigError, match="durtion"):
+        run_sweep(spec, quiet=True)
+    assert not any((tmp_path / "s").glob("*/sweep_params.json"))

@@ -11,7 +11,10 @@ Layout of the output folder::
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import subprocess
+import sys
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -24,7 +27,7 @@ from wbc.sweep.grid import Axis, Value, format_value, grid_points, random_points
 from wbc.sweep.plot import plot_success_map, varying_keys
 from wbc.sweep.progress import Progress
 from wbc.sweep.table import write_csv
-from wbc.sweep.task import RunResult, RunTask
+from wbc.sweep.task import RunResult, RunTask, finished_result
 
 
 @dataclass
@@ -122,6 +125,8 @@ def run_sweep(
     if spec.timeout_s <= 0:
         raise ConfigError(f"--timeout must be positive, got {spec.timeout_s:g}", key="--timeout")
     points, tasks = spec.tasks()
+    if tasks and spec.command is None and not all(finished_result(t) for t in tasks):
+        preflight(tasks[0])
     if spec.plot_keys:
         swept = {k for p in points for k in p}
         for key in spec.plot_keys:
@@ -161,6 +166,30 @@ def run_sweep(
     counts = Counter(r.status for r in results)
     _write_summary(spec, points, results, counts)
     return SweepOutcome(results, csv_path, plot_path, counts)
+
+
+def preflight(task: RunTask, timeout_s: float = 300.0) -> None:
+    """Check the first point with ``wbc validate`` before starting every run.
+
+    A misspelt ``--grid`` or ``--set`` key would otherwise fail every run the same
+    way; here it fails the sweep at once with the loader's message. Skipped when
+    there is no ``wbc validate``.
+
+    Raises:
+        ConfigError: ``wbc validate`` refuses the point (exit code 2).
+    """
+    if importlib.util.find_spec("wbc.cli.validate") is None:
+        return
+    args = [sys.executable, "-m", "wbc.cli.main", "validate", task.scenario]
+    for key, value in task.overrides.items():
+        args += ["--set", f"{key}={format_value(value)}"]
+    try:
+        proc = subprocess.run(args, capture_output=True, text=True, timeout=timeout_s, check=False)
+    except (OSError, subprocess.TimeoutExpired):
+        return  # the runs themselves will tell
+    if proc.returncode == 2:
+        message = " ".join(proc.stderr.strip().removeprefix("wbc: error: ").split())
+        raise ConfigError(f"the first point is refused by wbc validate: {message}")
 
 
 def _write_summary(
