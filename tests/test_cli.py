@@ -110,3 +110,37 @@ def test_bad_input_is_exit_code_2(args, words, tmp_path):
     assert out.returncode == 2, out.stderr
     for word in words:
         assert word in out.stderr, (word, out.stderr)
+
+
+def test_overrides_reach_nested_keys_and_list_items():
+    from wbc.sim.scenario import load_scenario
+
+    s = load_scenario(
+        "stand",
+        [
+            "world.stands=[{name: a, size: [0.3, 0.3, 0.4], position: [0.6, 0, 0.2]}]",
+            "world.stands.0.position=[0.7, 0.1, 0.2]",
+            "world.object.mass=12.5",
+            "sensors.force_std=0.5",
+        ],
+    )
+    assert s.world.stands[0].position == (0.7, 0.1, 0.2)
+    assert s.world.object is not None and s.world.object.mass == 12.5
+    assert s.sensors.force_std == 0.5
+
+
+def test_log_and_metrics_files(tmp_path):
+    from wbc.errors import SimulationError
+    from wbc.sim.log import LogWriter, write_metrics
+
+    log = LogWriter({"robot": "x"})
+    log.record(time=0.0, zmp=np.array([1.0, 2.0, 0.0]))
+    log.record(time=0.001, zmp=np.array([1.5, 2.5, 0.0]))
+    with pytest.raises(SimulationError, match="columns"):
+        log.record(time=0.002)
+    log.save(tmp_path / "log.npz")
+    columns, meta = load_log(tmp_path / "log.npz")
+    assert columns["zmp"].shape == (2, 3) and columns["zmp"][1, 1] == 2.5
+    assert meta["robot"] == "x" and meta["columns"]["zmp"] == [3]
+    write_metrics(tmp_path / "m.json", {"a": float("inf"), "b": np.float64(2.0), "c": [np.nan]})
+    assert json.loads((tmp_path / "m.json").read_text()) == {"a": None, "b": 2.0, "c": [None]}
