@@ -20,6 +20,10 @@ The controller reads only :class:`SensorReadings`. Conventions:
   comes from the simulator's free joint. It stands in for a state estimator
   (IMU + leg odometry), which this project does not implement.
 
+Timing: MuJoCo computes its sensors inside ``mj_step`` *before* integrating, so
+after a step the F/T and IMU values (and the sensor points) belong to the state
+one physics step earlier than ``q``, ``v``: a 1 ms sensor delay at 1 kHz.
+
 Noise, bias and dropout are optional (:class:`SensorNoise`, default off).
 """
 
