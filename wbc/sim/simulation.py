@@ -76,6 +76,7 @@ class Simulation:
         self._truth = GroundTruth(self.mm, self.data)
         self.n_joints = len(robot.joint_names)
         self.q_target = robot.q_nominal[7:].copy()
+        self._settled: dict[bytes, np.ndarray] = {}
         self.reset()
 
     @property
@@ -116,8 +117,14 @@ class Simulation:
         self.data.ctrl[:] = self.mm.ctrl(self.q_target)
         mujoco.mj_forward(self.model, self.data)
         if settle and self.data.ncon > 0:
-            self._settle()
-            self._sag()
+            key = q.tobytes()
+            if key in self._settled:  # deterministic: reuse the equilibrium found before
+                self.data.qpos[:] = self._settled[key]
+                mujoco.mj_forward(self.model, self.data)
+            else:
+                self._settle()
+                self._sag()
+                self._settled[key] = self.data.qpos.copy()
         self._sensors.reset()
         return self.read_sensors()
 
