@@ -165,13 +165,16 @@ def find_conflicts(hard: HardConstraints, solver: QPSolver, tol: float = 1e-6) -
         )
     )
     hs = np.concatenate((h, np.zeros(m_in)))
-    for backend in dict.fromkeys((solver.name, "proxqp", "clarabel")):
+    # accurate backends first: loose ones leave small slacks everywhere
+    for backend in dict.fromkeys(("clarabel", "proxqp", solver.name)):
         try:
             y = QPSolver(backend).solve(P, q, Gs, hs, A, b)
         except Exception:  # try the next backend; analysis is best effort
             continue
         slack = np.abs(y[nv:])
-        return [names[i] for i in np.flatnonzero(slack > tol)]
+        if slack.max(initial=0.0) <= tol:
+            return []  # the hard constraints are feasible: the level QP failed for another reason
+        return [names[i] for i in np.flatnonzero(slack > max(tol, 1e-3 * slack.max()))]
     return []
 
 

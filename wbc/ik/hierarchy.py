@@ -62,7 +62,8 @@ class LevelResult:
         rank: rank of its rows in that space (what it fixed for lower levels).
         residual: weighted residual ``||A v - b||`` at its own optimum.
         method: ``"ls"`` (the shortcut sufficed) or the QP backend name.
-        active: names of the constraint rows active at its optimum.
+        active_rows: indices of its active rows in ``hard.inequality_rows()``; ``active``
+            gives their names.
         solve_time: wall time of the level [s].
     """
 
@@ -71,11 +72,21 @@ class LevelResult:
     rank: int
     residual: float
     method: str
-    active: list[str]
+    active_rows: np.ndarray
     solve_time: float
+    hard: HardConstraints | None = field(default=None, repr=False)
+
+    @property
+    def active(self) -> list[str]:
+        """Names of the active rows (built on demand: names cost more than the solve)."""
+        if self.hard is None or self.active_rows.size == 0:
+            return []
+        names = self.hard.inequality_names()
+        return [names[i] for i in self.active_rows]
 
 
 Recorder = Callable[[Any], None]
+_NONE = np.zeros(0, dtype=int)
 
 
 class Cascade:
@@ -104,13 +115,14 @@ class Cascade:
     ) -> None:
         self.solver = solver
         self.shortcut = shortcut
+        self.polish = True
         self.regularization = regularization
         self.rank_tol = rank_tol
         self.feas_tol = feas_tol
         self.recorder = recorder
         self.active_tol = 1e-7
         self.relax_tol = 1e-6  # violations below this are backend tolerance, not infeasibility
-        self.active_set_iterations = 4
+        self.active_set_iterations = 8
         self.tags: dict[str, Any] = {}
         self._warm: dict[int, np.ndarray] = {}
         self._active: dict[int, np.ndarray] = {}  # per level, rows of hard.inequality_rows()
@@ -144,7 +156,6 @@ class Cascade:
                     conflicts=[n for n, k in zip(hard.eq_names, bad, strict=True) if k],
                 )
         results: list[LevelResult] = []
-        active_rows: list[np.ndarray] = []
         n_levels = len(levels)
         Gf, hf = hard.inequality_rows()
         for k, level in enumerate(levels):
@@ -152,7 +163,9 @@ class Cascade:
             n_free = N.shape[1]
             if n_free == 0 or level.A.shape[0] == 0:
                 res = float(np.linalg.norm(level.A @ x - level.b))
-                results.append(LevelResult(k, n_free, 0, res, "none", [], time.perf_counter() - t0))
+                results.append(
+                    LevelResult(k, n_free, 0, res, "none", _NONE, time.perf_counter() - t0, hard)
+                )
                 continue
             M = level.A @ N
             r = level.b - level.A @ x
@@ -180,9 +193,17 @@ class Cascade:
                 self._record(P, q, Cz, dz, k, n_levels, tick, "ls" if z_acc is not None else "qp")
             if z_acc is None:
                 P, q = self._level_cost(M, r)
-                z = self._solve_level(P, q, Cz, dz, k, hard)
+                z_qp = self._solve_level(P, q, Cz, dz, k, hard)
                 method = self.solver.name
-                self._local_active = np.flatnonzero(Cz @ z >= dz - self.active_tol)
+                qp_active = np.flatnonzero(Cz @ z_qp >= dz - self.active_tol)
+                # polish: the exact KKT point on the backend's active set, free of the
+                # regularisation and of the backend's tolerance (same answer for every backend)
+                z_pol = self._active_set(M, r, z, Cz, dz, qp_active) if self.polish else None
+                if z_pol is None:
+                    z = z_qp
+                    self._local_active = qp_active
+                else:
+                    z = z_pol
             else:
                 z = z_acc
             self._warm[k] = z
@@ -198,15 +219,12 @@ class Cascade:
             x = x + N @ z
             N = N @ ker
             self._active[k] = rows[active_local]
-            active_rows.append(rows[active_local])
             res = float(np.linalg.norm(level.A @ x - level.b))
-            results.append(LevelResult(k, n_free, rank, res, method, [], time.perf_counter() - t0))
-        if active_rows and any(a.size for a in active_rows):
-            names = hard.inequality_names()  # built only when a row is active
-            for res_k, a in zip(
-                (r for r in results if r.method != "none"), active_rows, strict=True
-            ):
-                res_k.active = [names[i] for i in a]
+            results.append(
+                LevelResult(
+                    k, n_free, rank, res, method, self._active[k], time.perf_counter() - t0, hard
+                )
+            )
         if n_levels == 0 and not _feasible(Gf, hf, x, 1e-6):
             conflicts = find_conflicts(hard, self.solver)
             raise InfeasibleQP("hard constraints are infeasible", problem=hard, conflicts=conflicts)
@@ -233,26 +251,36 @@ class Cascade:
         if not viol.any():
             self._local_active = np.zeros(0, dtype=int)
             return z
-        work = set(np.flatnonzero(viol).tolist()) | set(prev.tolist())
+        # start from last tick's active rows plus the most violated one; then add the most
+        # violated row / drop negative multipliers per step (a primal active-set method)
+        work = set(prev.tolist()) | {int(np.argmax(C @ z - d))}
+        retried = False
         for _ in range(self.active_set_iterations):
             idx = np.array(sorted(work), dtype=int)
             Cw, dw = C[idx], d[idx]
             zp, K, _ = lstsq_nullspace(Cw, dw, self.rank_tol)
             if np.abs(Cw @ zp - dw).max() > self.feas_tol:
-                return None  # dependent, inconsistent guess
+                if retried:
+                    return None  # dependent, inconsistent guess
+                # last tick's rows may no longer fit with today's: restart from the worst row
+                retried = True
+                work = {int(np.argmax(C @ z - d))}
+                continue
             w, _, _ = lstsq_nullspace(M @ K, r - M @ zp, self.rank_tol)
             zc = zp + K @ w
             g = M.T @ (M @ zc - r)
             lam, _, _ = lstsq_nullspace(Cw.T, -g, self.rank_tol)
             scale = 1.0 + float(np.abs(g).max())
-            if np.abs(Cw.T @ lam + g).max() > 1e-9 * scale:
+            if np.abs(Cw.T @ lam + g).max() > 1e-8 * scale:
                 return None
             negative = idx[lam < -1e-10 * scale]
-            violated = np.flatnonzero(C @ zc > d + slack)
-            if negative.size == 0 and violated.size == 0:
+            excess = C @ zc - d - slack
+            if negative.size == 0 and excess.max() <= 0.0:
                 self._local_active = idx
                 return zc
-            work = (work - set(negative.tolist())) | set(violated.tolist())
+            work -= set(negative.tolist())
+            if excess.max() > 0.0:
+                work.add(int(np.argmax(excess)))
             if not work:
                 return None
         return None
@@ -267,7 +295,8 @@ class Cascade:
         k: int,
     ) -> None:
         """Rows no free direction can change must already hold; else the problem is infeasible."""
-        const = np.setdiff1d(np.arange(G.shape[0]), kept)
+        const = np.ones(G.shape[0], dtype=bool)
+        const[kept] = False
         if np.any(G[const] @ x - h[const] > self.relax_tol):
             conflicts = find_conflicts(hard, self.solver)
             raise InfeasibleQP(

@@ -46,6 +46,10 @@ def lstsq_nullspace(
     m, n = M.shape
     if m == 0 or n == 0:
         return np.zeros(n), np.eye(n), 0
+    if m > n:
+        tall = _tall_full_rank(M, r, rank_tol)
+        if tall is not None:
+            return tall, np.zeros((n, 0)), n
     qr, jpvt, tau, _, info = lapack.dgeqp3(np.asfortranarray(M.T))
     if info != 0:
         raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
@@ -67,3 +71,22 @@ def lstsq_nullspace(
         y, info = lapack.dtrtrs(np.triu(qr2[:rank, :rank]), qtr[:rank, 0], lower=0)
     z = Q[:, :rank] @ y
     return z, Q[:, rank:], rank
+
+
+def _tall_full_rank(M: np.ndarray, r: np.ndarray, rank_tol: float) -> np.ndarray | None:
+    """Least squares of a tall (m > n) matrix of full column rank; None if rank-deficient.
+
+    Pivoted QR of ``M`` itself (``M P = Q R``): ``z = P R^-1 (Q^T r)[:n]``, no kernel.
+    """
+    n = M.shape[1]
+    qr, jpvt, tau, _, info = lapack.dgeqp3(np.asfortranarray(M))
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
+    diag = np.abs(np.diag(qr)[:n])
+    if diag[0] == 0.0 or diag[-1] <= rank_tol * diag[0]:
+        return None
+    qtr, _, _ = lapack.dormqr("L", "T", qr, tau, r.reshape(-1, 1), lwork=max(1, 64 * M.shape[0]))
+    y, _ = lapack.dtrtrs(qr[:n, :n], qtr[:n, 0], lower=0)
+    z = np.empty(n)
+    z[jpvt - 1] = y
+    return z

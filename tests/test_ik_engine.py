@@ -1,0 +1,130 @@
+"""The task-priority solver on real robots: convergence, backends agree, reports, errors."""
+
+from __future__ import annotations
+
+from functools import cache
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from wbc.errors import InfeasibleQP, SolverNotFound
+from wbc.ik import Configuration, TaskPrioritySolver, load_stack
+from wbc.ik.solvers import available_solvers
+from wbc.robot import Robot, load_robot
+
+DT = 0.01
+
+
+@cache
+def robot(name: str) -> Robot:
+    return load_robot(name)
+
+
+@pytest.mark.parametrize("robot_name", ["talos", "g1"])
+def test_repeated_ticks_drive_reachable_errors_below_1e_6(robot_name: str) -> None:
+    r = robot(robot_name)
+    stack = load_stack("carry", r)
+    solver = TaskPrioritySolver(r, stack)
+    q = solver.step(r.q_nominal, DT)  # first tick sets the targets from q_nominal
+    com, hand = stack.task("com"), stack.task("left_hand")
+    com.target = com.target + np.array([0.01, -0.005, 0.0])
+    T = pin.SE3(hand.target)
+    T.translation = T.translation + np.array([0.02, 0.0, 0.03])
+    hand.target = T
+    for _ in range(150):
+        q = solver.step(q, DT)
+    cfg = Configuration(r, q)
+    assert np.linalg.norm(com.masked_error(cfg)) < 1e-6
+    assert np.linalg.norm(hand.masked_error(cfg)) < 1e-6
+    # the contacts held throughout
+    assert np.linalg.norm(solver.stack.constraint("contact").compute(cfg, DT).b) < 1e-6
+
+
+def carry_motion(backend: str, shortcut: bool, ticks: int = 40) -> np.ndarray:
+    r = robot("talos")
+    stack = load_stack("carry", r)
+    solver = TaskPrioritySolver(r, stack, solver=backend, shortcut=shortcut)
+    q = solver.step(r.q_nominal, DT)
+    com, hands = stack.task("com"), [stack.task("left_hand"), stack.task("right_hand")]
+    c0, T0 = com.target.copy(), [pin.SE3(h.target) for h in hands]
+    for i in range(ticks):
+        t = i * DT
+        com.target = c0 + 0.02 * np.array([np.sin(3 * t), np.sin(2 * t), 0.0])
+        for h, T in zip(hands, T0, strict=True):
+            Tt = pin.SE3(T)
+            Tt.translation = T.translation + np.array([0.0, 0.0, 0.3 * t])  # lift, into limits
+            h.target = Tt
+        q = solver.step(q, DT)
+    return q
+
+
+# piqp, clarabel, osqp, highs, scs, ecos, cvxopt: too loose or failing on the lowest level here
+AGREEING = [s for s in ("quadprog", "daqp", "qpalm") if s in available_solvers()]
+
+
+def test_backends_give_the_same_motion() -> None:
+    assert len(AGREEING) >= 3
+    reference = carry_motion("proxqp", shortcut=False)
+    model = robot("talos").model
+    for backend in AGREEING:
+        q = carry_motion(backend, shortcut=False)
+        assert np.abs(pin.difference(model, reference, q)).max() < 1e-5, backend
+    q = carry_motion("proxqp", shortcut=True)
+    assert np.abs(pin.difference(model, reference, q)).max() < 1e-5, "shortcut"
+
+
+def test_report_lists_levels_weights_and_units() -> None:
+    r = robot("talos")
+    solver = TaskPrioritySolver(r, load_stack("carry", r))
+    solver.solve(r.q_nominal, DT)
+    report = solver.report()
+    by_name = {t.name: t for t in report.tasks}
+    assert by_name["com"].level == 0 and by_name["left_hand"].level == 1
+    assert by_name["posture"].weight == pytest.approx(0.01)
+    assert by_name["left_hand"].units == ["m", "m", "m", "rad", "rad", "rad"]
+    assert len(report.levels) == 3
+    text = str(report)
+    assert "left_hand" in text and "m/rad" in text and "residual" in text
+
+
+def test_recorder_sees_one_qp_per_level_per_tick() -> None:
+    r = robot("talos")
+    records: list[Any] = []
+    solver = TaskPrioritySolver(r, load_stack("carry", r), recorder=records.append)
+    q = r.q_nominal
+    for _ in range(3):
+        q = solver.step(q, DT)
+    assert len(records) == 9
+    rec = records[4]
+    tags = rec.tags if hasattr(rec, "tags") else rec
+    assert (tags["tick"], tags["level"], tags["n_levels"]) == (1, 1, 3)
+    P = rec.P if hasattr(rec, "P") else rec["P"]
+    assert P.shape[0] == P.shape[1] and np.allclose(P, P.T)
+
+
+def test_unknown_solver_lists_the_installed_ones() -> None:
+    r = robot("talos")
+    with pytest.raises(SolverNotFound) as info:
+        TaskPrioritySolver(r, load_stack("stand", r), solver="not_a_solver")
+    assert "proxqp" in str(info.value)
+
+
+def test_infeasible_contacts_name_the_conflicting_rows() -> None:
+    r = robot("talos")
+    stack = load_stack(
+        "stand", r, overrides={"velocity_limits": {"scale": 0.001}, "contact": {"gain": 1.0}}
+    )
+    solver = TaskPrioritySolver(r, stack)
+    solver.solve(r.q_nominal, DT)
+    contact = stack.constraint("contact")
+    fid = contact.frames[0][1]
+    moved = pin.SE3(contact.placements[fid])
+    moved.translation = moved.translation + np.array([0.0, 0.0, 0.05])
+    contact.set_placement(fid, moved)  # 5 cm in one tick with almost no joint speed
+    with pytest.raises(InfeasibleQP) as info:
+        solver.solve(r.q_nominal, DT)
+    conflicts = info.value.conflicts
+    assert any(c.startswith("contact[left_sole") for c in conflicts), conflicts
+    assert any(c.startswith("velocity_limits[") for c in conflicts), conflicts

@@ -1,0 +1,227 @@
+"""``wbc bench ik``: per-tick time of the carry stack, wbc's engine vs placo vs pink.
+
+Every engine runs the same ``tasks/carry.yaml`` stack on the same robot with the
+same moving targets (CoM xy sinusoids, both hands moving up/down and forward),
+from the nominal posture, integrating its own solution. The time of one tick is
+the engine's ``solve(q, dt)`` call (kinematics update included). wbc runs once
+per installed QP backend with a QP on every level (``mode: qp``), plus its
+default mode (``mode: shortcut``: exact least-squares / active-set shortcut,
+QP backend only where inequalities need it). Tracking errors are reported so
+the engines are seen to do the same job.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import time
+import warnings
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from wbc.errors import WbcError
+from wbc.ik import TaskPrioritySolver, load_stack
+from wbc.ik.pink_engine import PinkEngine
+from wbc.ik.placo_engine import PlacoEngine
+from wbc.ik.solvers import available_solvers
+from wbc.ik.stack import Stack
+from wbc.ik.tasks import CoMTask, PoseTask
+from wbc.robot import Robot, load_robot
+
+DT = 0.01  # [s] control period of the benchmark
+
+
+@dataclass
+class EngineResult:
+    """One row of the table and of the JSON ``engines`` list (times in microseconds)."""
+
+    name: str
+    solver: str
+    mode: str
+    median_us: float | None = None
+    p90_us: float | None = None
+    p99_us: float | None = None
+    ratio_to_placo: float | None = None
+    ticks: int = 0
+    failures: int = 0
+    qp_levels: float | None = None  # mean number of levels per tick solved by the QP backend
+    com_rms_mm: float | None = None
+    hands_rms_mm: float | None = None
+    error: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+class Targets:
+    """Moving targets of the benchmark, applied to the stack's task objects."""
+
+    def __init__(self, stack: Stack, robot: Robot) -> None:
+        com = stack.task("com")
+        hands = [stack.task("left_hand"), stack.task("right_hand")]
+        if not isinstance(com, CoMTask) or not all(isinstance(h, PoseTask) for h in hands):
+            raise WbcError("the ik benchmark needs com (com) and left/right_hand (pose) tasks")
+        self.com: CoMTask = com
+        self.hands: list[PoseTask] = [h for h in hands if isinstance(h, PoseTask)]
+        solver = TaskPrioritySolver(robot, stack)  # initialises the targets from q_nominal
+        solver.solve(robot.q_nominal, DT)
+        assert self.com.target is not None
+        self.com0 = self.com.target.copy()
+        self.hands0 = [pin.SE3(h.target) for h in self.hands]
+
+    def apply(self, t: float) -> None:
+        """Set the targets for time ``t`` [s]."""
+        w = 2 * np.pi * 0.5
+        self.com.target = self.com0 + np.array(
+            [0.02 * np.sin(w * t), 0.02 * np.sin(w * t / 2), 0.0]
+        )
+        for hand, T0 in zip(self.hands, self.hands0, strict=True):
+            T = pin.SE3(T0)
+            T.translation = T0.translation + 0.03 * np.array([np.sin(w * t), 0.0, np.sin(w * t)])
+            hand.target = T
+
+    def errors(self, robot: Robot, q: np.ndarray) -> tuple[float, float]:
+        """CoM xy error and worst hand position error [m] at ``q``."""
+        from wbc.ik import Configuration
+
+        cfg = Configuration(robot, q)
+        e_com = float(np.linalg.norm(self.com.compute_error(cfg)[:2]))
+        e_hand = max(float(np.linalg.norm(h.compute_error(cfg)[:3])) for h in self.hands)
+        return e_com, e_hand
+
+
+def _run(
+    robot: Robot,
+    stack: Stack,
+    targets: Targets,
+    solve: Callable[[np.ndarray, float], np.ndarray],
+    ticks: int,
+    result: EngineResult,
+    qp_levels: Callable[[], int] | None = None,
+) -> EngineResult:
+    q = robot.q_nominal.copy()
+    times, e_com, e_hand, n_qp = [], [], [], 0
+    for i in range(ticks):
+        targets.apply(i * DT)
+        t0 = time.perf_counter()
+        try:
+            v = solve(q, DT)
+        except (WbcError, RuntimeError, ValueError) as exc:
+            result.failures += 1
+            result.error = f"{type(exc).__name__}: {exc}"[:200]
+            continue
+        times.append(time.perf_counter() - t0)
+        if qp_levels is not None:
+            n_qp += qp_levels()
+        q = pin.integrate(robot.model, q, v * DT)
+        if i >= ticks // 5:  # after the start-up transient
+            ec, eh = targets.errors(robot, q)
+            e_com.append(ec)
+            e_hand.append(eh)
+    result.ticks = len(times)
+    if times and result.failures <= ticks // 10:
+        us = np.array(times) * 1e6
+        result.median_us = float(np.median(us))
+        result.p90_us = float(np.percentile(us, 90))
+        result.p99_us = float(np.percentile(us, 99))
+        result.com_rms_mm = float(np.sqrt(np.mean(np.square(e_com))) * 1e3) if e_com else None
+        result.hands_rms_mm = float(np.sqrt(np.mean(np.square(e_hand))) * 1e3) if e_hand else None
+        if qp_levels is not None:
+            result.qp_levels = n_qp / len(times)
+    return result
+
+
+def bench_wbc(robot: Robot, solver: str, shortcut: bool, ticks: int) -> EngineResult:
+    stack = load_stack("carry", robot)
+    targets = Targets(stack, robot)
+    engine = TaskPrioritySolver(robot, stack, solver=solver, shortcut=shortcut)
+    result = EngineResult("wbc", solver, "shortcut" if shortcut else "qp")
+
+    def qp_levels() -> int:
+        return sum(lv.method == solver for lv in engine.report().levels)
+
+    return _run(robot, stack, targets, engine.solve, ticks, result, qp_levels)
+
+
+def bench_placo(robot: Robot, ticks: int) -> EngineResult:
+    stack = load_stack("carry", robot)
+    targets = Targets(stack, robot)
+    engine = PlacoEngine(robot, stack)
+    return _run(
+        robot, stack, targets, engine.solve, ticks, EngineResult("placo", "placo", "hard+soft")
+    )
+
+
+def bench_pink(robot: Robot, ticks: int, solver: str = "proxqp") -> EngineResult:
+    stack = load_stack("carry", robot)
+    targets = Targets(stack, robot)
+    engine = PinkEngine(robot, stack, solver=solver)
+    return _run(
+        robot, stack, targets, engine.solve, ticks, EngineResult("pink", solver, "weighted")
+    )
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--robot", default="talos", choices=["talos", "g1"])
+    parser.add_argument("--ticks", type=int, default=500, help="control ticks per engine")
+    parser.add_argument("--json", type=Path, default=None, help="save the results as JSON")
+    parser.add_argument(
+        "--solvers", nargs="*", default=None, help="QP backends for wbc (default: all installed)"
+    )
+    parser.add_argument("--no-qp-mode", action="store_true", help="skip wbc's QP-every-level rows")
+
+
+def run(args: argparse.Namespace) -> int:
+    logging.getLogger().setLevel(logging.ERROR)  # pink logs every limit violation
+    warnings.filterwarnings("ignore")  # qpsolvers' dense-to-sparse conversion notes
+    robot = load_robot(args.robot)
+    solvers = args.solvers if args.solvers else available_solvers()
+    results = [bench_placo(robot, args.ticks), bench_wbc(robot, "proxqp", True, args.ticks)]
+    if "daqp" in available_solvers():
+        results.append(bench_wbc(robot, "daqp", True, args.ticks))
+    if not args.no_qp_mode:
+        results += [bench_wbc(robot, s, False, args.ticks) for s in solvers]
+    results.append(bench_pink(robot, args.ticks))
+    placo = results[0].median_us
+    for r in results:
+        if r.median_us is not None and placo:
+            r.ratio_to_placo = r.median_us / placo
+    print(_table(results, robot.name, args.ticks))
+    if args.json is not None:
+        payload = {
+            "benchmark": "ik",
+            "robot": robot.name,
+            "stack": "carry",
+            "ticks": args.ticks,
+            "dt": DT,
+            "engines": [asdict(r) for r in results],
+        }
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(payload, indent=2))
+        print(f"saved {args.json}")
+    return 0
+
+
+def _fmt(x: float | None, spec: str = ".0f") -> str:
+    return "-" if x is None else format(x, spec)
+
+
+def _table(results: list[EngineResult], robot: str, ticks: int) -> str:
+    head = (
+        f"carry stack on {robot}, {ticks} ticks, dt = {DT} s; times per tick [us]\n"
+        f"{'engine':<7} {'solver':<9} {'mode':<9} {'median':>7} {'p90':>7} {'p99':>7} "
+        f"{'/placo':>7} {'QP lv':>6} {'CoM mm':>7} {'hand mm':>8}  notes"
+    )
+    rows = [head]
+    for r in results:
+        note = f"{r.failures} failed: {r.error}" if r.failures else ""
+        rows.append(
+            f"{r.name:<7} {r.solver:<9} {r.mode:<9} {_fmt(r.median_us):>7} {_fmt(r.p90_us):>7} "
+            f"{_fmt(r.p99_us):>7} {_fmt(r.ratio_to_placo, '.2f'):>7} {_fmt(r.qp_levels, '.2f'):>6} "
+            f"{_fmt(r.com_rms_mm, '.2f'):>7} {_fmt(r.hands_rms_mm, '.2f'):>8}  {note}"
+        )
+    return "\n".join(rows)
