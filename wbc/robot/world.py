@@ -23,14 +23,18 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from wbc.config.loader import StrictModel
 
-Vec3 = tuple[float, float, float]
-Positive = Annotated[float, Field(gt=0.0)]
+# NaN and infinity are refused (YAML reads .nan and .inf as floats); sizes are bounded
+# so that a typo (1e9) is an error, not an unstable simulation.
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Vec3 = tuple[Finite, Finite, Finite]
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+Length = Annotated[float, Field(gt=0.0, le=100.0)]
 Friction = Annotated[float, Field(gt=0.0, le=10.0)]
-Size3 = tuple[Positive, Positive, Positive]
+Size3 = tuple[Length, Length, Length]
 
 
 class StandConfig(StrictModel):
@@ -47,7 +51,7 @@ class StandConfig(StrictModel):
     name: str
     size: Size3
     position: Vec3
-    yaw: float = 0.0
+    yaw: Finite = 0.0
     friction: Friction = 1.0
 
     @property
@@ -69,11 +73,11 @@ class ObjectConfig(StrictModel):
     """
 
     size: Size3 = (0.3, 0.4, 0.3)
-    mass: Annotated[float, Field(ge=0.0)] = 10.0
+    mass: Annotated[float, Field(ge=0.0, allow_inf_nan=False)] = 10.0
     com_offset: Vec3 = (0.0, 0.0, 0.0)
     friction: Friction = 1.0
     position: Vec3 = (0.6, 0.0, 0.15)
-    yaw: float = 0.0
+    yaw: Finite = 0.0
 
 
 class WorldConfig(StrictModel):
@@ -88,3 +92,12 @@ class WorldConfig(StrictModel):
     floor_friction: Friction = 1.0
     stands: list[StandConfig] = Field(default_factory=list)
     object: ObjectConfig | None = None
+
+    @field_validator("stands")
+    @classmethod
+    def _unique_names(cls, stands: list[StandConfig]) -> list[StandConfig]:
+        names = [s.name for s in stands]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"stand names must be unique, repeated: {', '.join(dup)}")
+        return stands
