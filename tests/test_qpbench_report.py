@@ -205,3 +205,15 @@ def test_build_saves_a_builtin_set_that_loads_back(
     assert len(saved) == len(fresh) == 192
     assert all(a.equals(b) for a, b in zip(saved, fresh, strict=True))
     assert main(["bench", "solvers", "--build", "nope"]) == 2
+
+
+def test_named_report_blocks_are_replaced_or_appended(tmp_path: Path) -> None:
+    path = tmp_path / "doc.md"
+    path.write_text("# Doc\n\nhand-written\n")
+    write_report(path, "first\n", block="ik")
+    write_report(path, "main\n")
+    write_report(path, "second\n", block="ik")
+    text = path.read_text()
+    assert text.startswith("# Doc\n\nhand-written\n")
+    assert "first" not in text and text.count("second") == 1 and text.count("main") == 1
+    assert "<!-- qpbench-report:ik:begin -->\nsecond\n<!-- qpbench-report:ik:end -->" in text

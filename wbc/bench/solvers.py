@@ -72,6 +72,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", type=Path, default=None, metavar="FILE", help="JSON summary")
     parser.add_argument("--report", type=Path, default=None, metavar="FILE", help="Markdown report")
     parser.add_argument(
+        "--report-block",
+        default="",
+        metavar="NAME",
+        help="with --report: replace only the block between <!-- qpbench-report:NAME:begin/end "
+        "--> (default: the unnamed block), keeping the rest of the file",
+    )
+    parser.add_argument(
         "--repeat", type=int, default=1, help="calls per solve; the minimum runtime is kept"
     )
     parser.add_argument(
@@ -120,6 +127,8 @@ def _command(
         parts.append(f"--json {args.json}")
     if args.report:
         parts.append(f"--report {args.report}")
+    if args.report_block:
+        parts.append(f"--report-block {args.report_block}")
     return " ".join(parts)
 
 
@@ -181,7 +190,7 @@ def run(args: argparse.Namespace) -> int:
         write_json(args.json, summary_json(rows, testsets, command))
         print(f"JSON summary: {args.json}")
     if args.report:
-        write_report(args.report, markdown_report(rows, testsets, command))
+        write_report(args.report, markdown_report(rows, testsets, command), args.report_block)
         print(f"report: {args.report}")
     print(f"results: {args.results} ({len(rows)} rows)")
     return 0

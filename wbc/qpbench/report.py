@@ -26,8 +26,6 @@ from wbc.qpbench.stats import SHIFT_US, counted, fastest_by_slice, summarize
 from wbc.qpbench.summary import penalty_of
 from wbc.qpbench.testsets import TestSet
 
-BEGIN, END = "<!-- qpbench-report:begin -->", "<!-- qpbench-report:end -->"
-
 
 def markdown_report(rows: Sequence[ResultRow], testsets: Sequence[TestSet], command: str) -> str:
     """The Markdown report of a run."""
@@ -150,17 +148,30 @@ def markdown_report(rows: Sequence[ResultRow], testsets: Sequence[TestSet], comm
     return "\n".join(out) + "\n"
 
 
-def write_report(path: str | Path, text: str) -> Path:
-    """Write ``text`` between the report markers of ``path`` (or as a new file)."""
+def markers(block: str = "") -> tuple[str, str]:
+    """Begin and end markers of a report block (``block`` names one of several in a file)."""
+    name = f"qpbench-report:{block}" if block else "qpbench-report"
+    return f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+
+
+def write_report(path: str | Path, text: str, block: str = "") -> Path:
+    """Write ``text`` between the markers of ``block`` in ``path``.
+
+    The rest of an existing file is kept; a file without these markers gets the
+    block appended at its end; a missing file is created.
+    """
     path = Path(path)
-    block = f"{BEGIN}\n{text}{END}\n"
+    begin, end = markers(block)
+    section = f"{begin}\n{text}{end}\n"
     if path.exists():
         old = path.read_text()
-        if BEGIN in old and END in old:
-            head, rest = old.split(BEGIN, 1)
-            tail = rest.split(END, 1)[1].lstrip("\n")
-            path.write_text(head + block + tail)
-            return path
+        if begin in old and end in old:
+            head, rest = old.split(begin, 1)
+            tail = rest.split(end, 1)[1].lstrip("\n")
+            path.write_text(head + section + tail)
+        else:
+            path.write_text(old.rstrip("\n") + "\n\n" + section)
+        return path
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("# QP solver benchmark\n\n" + block)
+    path.write_text("# QP solver benchmark\n\n" + section)
     return path

@@ -62,10 +62,10 @@ solvers:
     eps_rel: []
     time_limit: time_limit
     matrix: sparse
+    # HiGHS regularises P by qp_regularization_value = 1e-7, which caps its dual residual
+    # near 1e-7; it is an algorithm parameter, not a tolerance, so no group lowers it
+    # (at 1e-9 and below HiGHS runs to the time limit on near-singular P, e.g. the ik sets).
     fixed: {output_flag: false}
-    group_options:
-      # HiGHS regularises P by 1e-7 by default, which caps the dual residual at 1e-7.
-      high_accuracy: {qp_regularization_value: 1.0e-11}
   osqp:
     package: osqp
     eps_abs: [eps_abs]

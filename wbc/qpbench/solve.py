@@ -19,6 +19,9 @@ import scipy.sparse as sp
 
 from wbc.qpbench.problem import QPRecord
 
+#: Solves slower than this [s] are not repeated: timer noise does not matter there.
+REPEAT_ABOVE_S = 0.05
+
 
 @dataclass
 class SolveOutput:
@@ -97,6 +100,8 @@ def timed_solve(
             first = sol
             if caught:
                 message = str(caught[0].message).splitlines()[0][:200]
+        if not sol.found or elapsed > REPEAT_ABOVE_S:
+            break  # a failure or a slow solve is not worth timing again
     assert first is not None  # repeat >= 1
     found = bool(first.found)
     if not found:

@@ -20,6 +20,7 @@ import numpy as np
 
 from wbc.errors import ConfigError, WbcError
 from wbc.qpbench.generate import generate_builtin
+from wbc.qpbench.ik_replay import replay_builtin
 from wbc.qpbench.problem import QPRecord
 from wbc.qpbench.record import load_records
 
@@ -143,12 +144,24 @@ def builtin_testsets() -> dict[str, TestSet]:
         ),
         {"source": "builtin", "reference": "piqp"},
     )
+    sets["ik"] = TestSet(
+        "ik",
+        "QPs of the wbc.ik cascade (stand, squat, carry stacks), kinematic replay, Talos and G1",
+        lambda: replay_builtin("talos") + replay_builtin("g1"),
+        {"source": "ik_replay"},
+    )
     for robot, label in (("talos", "Talos (nv = 38)"), ("g1", "Unitree G1 (nv = 35)")):
         sets[f"{robot}_builtin"] = TestSet(
             f"{robot}_builtin",
             f"whole-body IK cascades on {label}: stand, squat, reach, carry; 3 levels",
             lambda robot=robot: generate_builtin(robot),  # type: ignore[misc]
             {"source": "builtin", "robot": robot},
+        )
+        sets[f"ik_{robot}"] = TestSet(
+            f"ik_{robot}",
+            f"QPs of the wbc.ik cascade on {label}: stand, squat, carry stacks, kinematic replay",
+            lambda robot=robot: replay_builtin(robot),  # type: ignore[misc]
+            {"source": "ik_replay", "robot": robot},
         )
     return sets
 
