@@ -75,7 +75,15 @@ def _default_out(name: str) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Load the scenario (with overrides), run it, write the outputs; the exit code."""
+    """Load the scenario (with overrides), run it, write the outputs; the exit code.
+
+    A task scenario (one with ``phases:``, :mod:`wbc.scenario`) runs the carry controller
+    (:func:`wbc.control.runner.run_carry`); a plain one (``stand``) the foundation runner.
+    """
+    from wbc.scenario.load import is_task_scenario
+
+    if is_task_scenario(args.scenario):
+        return _run_task(args)
     scenario = load_scenario(args.scenario, args.overrides)
     out = args.out if args.out is not None else _default_out(scenario.name)
     observers = viewer.build_observers(args, scenario.robot, scenario.world)
@@ -86,5 +94,26 @@ def run(args: argparse.Namespace) -> int:
     if not args.quiet:
         summary = {k: result.metrics.get(k) for k in SUMMARY_KEYS}
         print(json.dumps(summary))
+        print(f"outputs in {out}/")
+    return 0 if result.success else 1
+
+
+#: Metrics printed at the end of a task run.
+TASK_SUMMARY_KEYS = (
+    "success", "failed_phase", "identified_object_mass_kg", "mass_error_pct",
+    "min_zmp_margin_m", "walked_distance_m", "place_error_m", "object_slip_m",
+    "realtime_factor", "sim_time_s",
+)  # fmt: skip
+
+
+def _run_task(args: argparse.Namespace) -> int:
+    from wbc.control.runner import run_carry
+    from wbc.scenario.load import load_scenario as load_task_scenario
+
+    task = load_task_scenario(args.scenario, args.overrides)
+    out = args.out if args.out is not None else _default_out(task.name)
+    result = run_carry(task, out, quiet=args.quiet)
+    if not args.quiet:
+        print(json.dumps({k: result.metrics.get(k) for k in TASK_SUMMARY_KEYS}))
         print(f"outputs in {out}/")
     return 0 if result.success else 1

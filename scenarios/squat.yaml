@@ -1,0 +1,20 @@
+# Talos squats by 18 cm (CoM height), holds, and stands up again; no object.
+#   wbc run squat
+name: squat
+description: lower the CoM by 18 cm, hold, stand up (ZMP regulated on the support centre)
+robot: talos
+world:
+  floor_friction: 1.0
+controller:
+  rate_hz: 200.0
+  physics_dt: 0.001
+  engine: placo
+  compensation: augmented_com
+  identification: false
+  stabilizer: {enabled: false}
+phases:
+  - {name: stand, action: stand, stack: stand, duration: 0.5}
+  - {name: squat, action: squat, stack: squat, duration: 3.0, targets: {com_drop: 0.18, com_shift: -0.02}}
+  - {name: hold, action: stand, stack: squat, duration: 1.0}
+  - {name: stand_up, action: stand_up, stack: stand, duration: 3.0, targets: {com_drop: 0.0}}
+settle_time: 1.0

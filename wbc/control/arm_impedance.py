@@ -1,0 +1,144 @@
+"""Cartesian impedance of the arms while they hold the box, through position-controlled joints.
+
+While grasping, each arm is driven by joint torques ``tau = g(q) + J^T w``: gravity of
+the arm (RNEA at the measured configuration), and a wrench at the grasp point
+
+``w = [K_t (p* - p) - D_t pdot + f_push n + f_load + K_m e_mid;  K_r e_R - D_r omega]``
+
+with ``n`` the palm normal (into the box), ``f_push`` the squeeze force, ``f_load`` the
+box's weight share measured by the wrist sensor (held up), ``e_R`` the misalignment of
+the palm normal and wrist axis. Position-controlled joints realise it exactly by
+``q* = q_measured`` and a feed-forward ``tau`` (the actuator is
+``kp (q* - q) - kd qdot + tau_ff``). Soft along the palm normal (the squeeze force
+rules; only the midpoint of the two palms, ``e_mid``, is held by a spring, so the pair
+closes on the box wherever it is), stiff in the other directions (the box is lifted and
+carried).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from wbc.robot.model import Robot
+
+SIDES = ("left", "right")
+
+
+@dataclass
+class ImpedanceGains:
+    """Stiffness [N/m], [N m/rad] and damping [N s/m], [N m s/rad] at the grasp point."""
+
+    k_normal: float = 1500.0  # before contact (approach); none while squeezing
+    k_mid: float = 1500.0  # on the midpoint of both hands along the normals, while squeezing
+    k_tangent: float = 2500.0
+    d_linear: float = 60.0
+    k_tilt: float = 300.0  # palm normal alignment
+    k_twist: float = 300.0  # rotation about the palm normal
+    d_rot: float = 6.0
+    max_force: float = 250.0  # [N] bound of the impedance force (squeeze and load apart)
+    max_moment: float = 40.0  # [N m] bound of the impedance moment
+
+
+class ArmImpedance:
+    """Joint torques of both arms for grasp-point impedance targets.
+
+    Args:
+        robot: the robot (grasp frames ``left_hand`` / ``right_hand``).
+        gains: impedance gains.
+    """
+
+    def __init__(
+        self, robot: Robot, gains: ImpedanceGains | None = None, n_torque_joints: int = 4
+    ) -> None:
+        self.robot = robot
+        #: shoulder and elbow joints run in torque mode; the wrist stays position-controlled
+        #: on the IK reference (it keeps the palm's orientation stiffly).
+        self.n_torque_joints = n_torque_joints
+        self.gains = gains or ImpedanceGains()
+        model = robot.model
+        self.data = model.createData()
+        torso_joint = model.frames[robot.frame_id(robot.frame("torso"))].parentJoint
+        keep = set(model.supports[torso_joint])
+        self.frame_ids: dict[str, int] = {}
+        self.joints: dict[str, np.ndarray] = {}  # indices into q[7:] / v[6:]
+        for side in SIDES:
+            fid = robot.frame_id(robot.frame(f"{side}_hand"))
+            self.frame_ids[side] = fid
+            chain = [j for j in model.supports[model.frames[fid].parentJoint] if j not in keep]
+            self.joints[side] = np.array([model.joints[j].idx_v - 6 for j in chain], dtype=int)
+
+    def torques(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        targets: dict[str, np.ndarray],
+        axes: dict[str, list[tuple[np.ndarray, np.ndarray]]],
+        normals: dict[str, np.ndarray],
+        f_push: float,
+        f_load: dict[str, np.ndarray],
+        free_normal: bool,
+        push_offset: dict[str, np.ndarray] | None = None,
+    ) -> dict[str, np.ndarray]:
+        """Arm joint torques [N m] by side, each shape (len(joints[side]),).
+
+        Args:
+            q, v: measured configuration (nq,) and velocity (nv,).
+            targets: grasp-point targets [m], shape (3,), by side.
+            axes: per side, [(palm axis local, desired), (wrist axis local, desired)]: the palm
+                normal is held softly (a pad pressed on a face aligns itself), the rotation
+                about the normal by the wrist axis.
+            normals: palm normals (into the box), world, shape (3,), by side.
+            f_push: squeeze force along the normal [N].
+            f_load: force the hand must add to hold the box up [N], shape (3,), by side.
+            free_normal: no spring along the normal (the squeeze force alone acts).
+            push_offset: per side, where the squeeze force is applied, in the hand frame [m]
+                (the palm centre): pushing through the contact face, not from behind it,
+                keeps the palm from tipping onto an edge.
+        """
+        model, data, g = self.robot.model, self.data, self.gains
+        tau_all = pin.rnea(model, data, q, np.zeros(model.nv), np.zeros(model.nv))[6:]
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        frames = {s: data.oMf[self.frame_ids[s]].translation for s in SIDES}
+        axis = normals["right"]  # common line of both palms (world)
+        e_mid = float(
+            (0.5 * (targets["left"] + targets["right"]) - 0.5 * (frames["left"] + frames["right"]))
+            @ axis
+        )
+        out = {}
+        for side in SIDES:
+            fid, idx = self.frame_ids[side], self.joints[side]
+            T = data.oMf[fid]
+            J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            Ja = J[:, 6 + idx]
+            twist = Ja @ v[6 + idx]
+            n = normals[side]
+            err = targets[side] - T.translation
+            e_n = float(err @ n)
+            if free_normal:  # holding: only the height is held; the box sets x and the normal
+                k_err = g.k_tangent * err[2] * np.array([0.0, 0.0, 1.0])
+            else:
+                k_err = g.k_tangent * (err - e_n * n) + g.k_normal * e_n * n
+            force = k_err - g.d_linear * twist[:3]
+            if free_normal:  # both palms free to close on the box, their midpoint held
+                force += g.k_mid * e_mid * axis
+            norm = float(np.linalg.norm(force))
+            if norm > g.max_force:
+                force *= g.max_force / norm
+            force += f_load[side] + (0.0 if push_offset is not None else f_push) * n
+            (palm_local, palm_des), (wrist_local, wrist_des) = axes[side]
+            e_tilt = np.cross(T.rotation @ palm_local, palm_des)
+            e_twist = float(np.cross(T.rotation @ wrist_local, wrist_des) @ n) * n
+            moment = g.k_tilt * e_tilt + g.k_twist * e_twist - g.d_rot * twist[3:]
+            norm = float(np.linalg.norm(moment))
+            if norm > g.max_moment:
+                moment *= g.max_moment / norm
+            out[side] = tau_all[idx] + Ja.T @ np.r_[force, moment]
+            if f_push and push_offset is not None:
+                r = T.rotation @ push_offset[side]
+                J_push = Ja[:3] - pin.skew(r) @ Ja[3:]
+                out[side] += J_push.T @ (f_push * n)
+        return out

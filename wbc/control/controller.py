@@ -1,0 +1,291 @@
+"""The carry controller: sensors -> estimation -> phase references -> compensation and
+stabilizer -> whole-body IK -> joint targets.
+
+One :meth:`CarryController.tick` per control period. It reads only
+:class:`~wbc.sim.sensors.SensorReadings` (wrist and ankle F/T, IMU, encoders,
+base pose from the free joint as a stand-in for a state estimator) and the
+perceived box pose and size; never the simulator's object mass, CoG or
+contact forces.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from wbc.control.arm_impedance import ArmImpedance
+from wbc.control.estimation import Estimator
+from wbc.control.phases import Behaviour, make_behaviour
+from wbc.control.placo_ik import IKWeights, PlacoCarryIK
+from wbc.control.references import PALM_NORMALS, SIDES, References
+from wbc.control.stabilizer import ZmpStabilizer
+from wbc.control.walking import WalkPlan
+from wbc.errors import ConfigError
+from wbc.models.compensation import Compensation, WaistShiftCompensator, robot_com_target
+from wbc.robot.model import Robot
+from wbc.scenario.conditions import PhaseStatus, evaluate
+from wbc.scenario.model import Scenario
+from wbc.sim.sensors import SensorReadings
+
+G = 9.81
+#: Joints whose targets get a gravity feed-forward (legs are loaded through the feet).
+_FF_PREFIXES = ("arm_", "torso_", "head_", "gripper_", "left_shoulder", "right_shoulder",
+                "left_elbow", "right_elbow", "left_wrist", "right_wrist", "waist_")  # fmt: skip
+
+
+@dataclass
+class TickOutput:
+    """Joint command of one tick."""
+
+    q_target: np.ndarray  # [rad], shape (n,)
+    tau_ff: np.ndarray  # [N m], shape (n,)
+    solve_time_s: float
+
+
+class CarryController:
+    """Runs a scenario's phases on a robot, from sensor readings to joint targets.
+
+    Args:
+        robot: the Pinocchio robot.
+        scenario: the validated scenario (``controller``, ``phases``, ``perception``).
+        perceived_box: nominal box centre [m] and size [m] (the task's perception input).
+        place_position: where the box centre should be put [m], shape (3,).
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        scenario: Scenario,
+        perceived_box: tuple[np.ndarray, np.ndarray] | None,
+        place_position: np.ndarray | None,
+    ) -> None:
+        cfg = scenario.controller
+        if cfg.engine != "placo":
+            raise ConfigError(
+                f"engine '{cfg.engine}' is not wired into the carry controller yet",
+                file=scenario.source, key="controller.engine", choices=["placo"],
+            )  # fmt: skip
+        self.robot = robot
+        self.config = scenario
+        self.dt = 1.0 / cfg.rate_hz
+        weights = IKWeights(**{**IKWeights().__dict__, **cfg.weights})
+        self.base_weights = weights
+        palm_axes = {
+            "left": cfg.hand.palm_axis,
+            "right": cfg.hand.right_palm_axis or cfg.hand.palm_axis,
+        }
+        self.ik = PlacoCarryIK(robot, self.dt, weights, palm_axes)
+        self.estimator = Estimator(robot, self.dt, cfg.ft.cutoff_hz, cfg.identification)
+        self.stabilizer = ZmpStabilizer(cfg.stabilizer, self.dt)
+        self.waist = WaistShiftCompensator(robot.mass, self.dt, cutoff=2.0)
+        self.perceived_box = perceived_box
+        self.place_position = place_position if place_position is not None else np.zeros(3)
+        self.data = robot.new_data()
+        self.com_nominal = self.ik.com_position()
+        self.hand_nominal = {s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES}
+        feet = {s: self.ik.frame_pose(f"{s}_sole") for s in SIDES}
+        self.refs = References(
+            feet=feet,
+            balance_xy=self.com_nominal[:2].copy(),
+            com_z=float(self.com_nominal[2]),
+            zmp_ref=self.com_nominal[:2].copy(),
+            hand_free={s: p.copy() for s, p in self.hand_nominal.items()},
+        )
+        self.support_nominal = self.refs.support_centre()
+        self.squeezing = False
+        self.holding = True
+        self.walk_plan: WalkPlan | None = None
+        self.phases = list(scenario.phases)
+        self.index = -1
+        self.behaviour: Behaviour | None = None
+        self.phase_start = 0.0
+        self.status = PhaseStatus()
+        self.completed: list[str] = []
+        self.failed: str | None = None
+        self.readings: SensorReadings | None = None
+        self.com_target = self.com_nominal.copy()
+        self.waist_offset = np.zeros(3)
+        self.com_integral = np.zeros(2)
+        self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
+        self.f_integral = 0.0  # [N]
+        self.f_squeeze = 0.0  # [N] commanded push per hand
+        self.impedance = ArmImpedance(robot)
+        self.impedance_active = False
+        self.hand_measured = {s: p.copy() for s, p in self.hand_nominal.items()}
+        #: Grasp z axis (fingers -> wrist) while holding: wrist behind and above the fingers,
+        #: so the forearm stays clear of the box.
+        self.wrist_axis = np.array([-np.cos(cfg.wrist_pitch), 0.0, np.sin(cfg.wrist_pitch)])
+        self._ff_mask = np.array([j.startswith(_FF_PREFIXES) for j in robot.joint_names])
+        self._next_phase(0.0)
+
+    # -- phases -------------------------------------------------------------
+    @property
+    def phase_name(self) -> str | None:
+        return self.phases[self.index].name if 0 <= self.index < len(self.phases) else None
+
+    @property
+    def finished(self) -> bool:
+        return self.index >= len(self.phases) or self.failed is not None
+
+    def _next_phase(self, now: float) -> None:
+        self.index += 1
+        self.phase_start = now
+        self.status = PhaseStatus()
+        if self.index < len(self.phases):
+            phase = self.phases[self.index]
+            w = {**self.base_weights.__dict__, **phase.weights}
+            self.ik.weights = IKWeights(**w)
+            self.behaviour = make_behaviour(phase)
+            self.behaviour.start(self)
+
+    def _phase_step(self, now: float) -> None:
+        if self.finished or self.behaviour is None:
+            return
+        phase = self.phases[self.index]
+        t = now - self.phase_start
+        done = self.behaviour.update(self, t)
+        s = self.status
+        s.time, s.done, s.lifted = t, done, self.estimator.lifted
+        s.squeeze_force = min(self.squeeze_force(side) for side in SIDES)
+        s.task_errors = {
+            f"{side}_hand": float(np.linalg.norm(
+                self.ik.frame_pose(f"{side}_hand")[:3, 3] - self.refs.hand_target(side)))
+            for side in SIDES
+        }  # fmt: skip
+        s.task_errors["com"] = float(np.linalg.norm(self.ik.com_position() - self.com_target))
+        exit_ok = evaluate(phase.exit, s) if phase.exit is not None else done
+        if exit_ok:
+            self.completed.append(phase.name)
+            self._next_phase(now)
+        elif phase.max_duration is not None and t > phase.max_duration:
+            self.failed = phase.name
+
+    # -- estimation helpers -------------------------------------------------
+    def squeeze_force(self, side: str) -> float:
+        """Measured inward force of one hand [N] (tared, filtered wrist sensor)."""
+        return self.estimator.squeeze_force(side, PALM_NORMALS[side])
+
+    def walk_height(self) -> float:
+        """Height of the augmented CoM above the ground [m], for the LIPM of the gait."""
+        m_o, p_o = self.estimator.object_model() if self.holding else (0.0, np.zeros(3))
+        M = self.robot.mass
+        return float((M * self.refs.com_z + m_o * p_o[2]) / (M + m_o))
+
+    # -- one tick -----------------------------------------------------------
+    def tick(self, readings: SensorReadings) -> TickOutput:
+        """One control period: returns the joint targets to send."""
+        self.readings = readings
+        pin.centerOfMass(self.robot.model, self.data, readings.q)
+        pin.framesForwardKinematics(self.robot.model, self.data, readings.q)
+        self.hand_measured = {
+            s: self.data.oMf[self.robot.frame_id(self.robot.frame(f"{s}_hand"))].translation.copy()
+            for s in SIDES
+        }
+        self.estimator.update(readings, self.data.com[0].copy())
+        self._phase_step(readings.time)
+        self._squeeze_step()
+        r = self.refs
+        cfg = self.config.controller
+        zmp_ref = r.zmp_override if r.zmp_override is not None else r.balance_xy
+        r.zmp_ref = np.asarray(zmp_ref, dtype=float)
+        m_o, p_o = self.estimator.object_model() if self.holding else (0.0, np.zeros(3))
+        com = np.array([r.balance_xy[0], r.balance_xy[1], r.com_z])
+        # Compensate only once the lift has begun: before, the wrist load is the squeeze's
+        # friction against a box still resting on its support, not the box's weight.
+        if r.hands_active and self.holding and self.estimator.identifying and m_o > 0.0:
+            mid = 0.5 * (self.estimator.hands["left"].point + self.estimator.hands["right"].point)
+            p_o_ref = r.box_center + (p_o - mid)
+            if cfg.compensation is Compensation.AUGMENTED_COM:
+                com = robot_com_target(r.balance_xy, com, self.robot.mass, m_o, p_o_ref)
+            elif cfg.compensation is Compensation.WAIST_SHIFT:
+                p_h = np.array([self.estimator.hands[s].point for s in SIDES])
+                f_h = np.array([self.estimator.hands[s].force for s in SIDES])
+                self.waist_offset = self.waist.update(r.zmp_ref, p_h, f_h)
+                com[:2] += self.waist_offset[:2]
+        # Slow integral on the measured CoM (encoders + base pose): removes the static error
+        # the joint PD sag leaves between the reference model and the robot.
+        self.com_integral += (
+            cfg.stabilizer.com_integral_gain * self.dt * (com[:2] - self.data.com[0][:2])
+        )
+        bound = cfg.stabilizer.com_integral_max
+        self.com_integral = np.clip(self.com_integral, -bound, bound)
+        com[:2] += self.com_integral
+        if cfg.stabilizer.enabled and self.estimator.zmp is not None:
+            com[:2] += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
+        self.com_target = com
+        self.ik.set_com(com)
+        for s in SIDES:
+            self.ik.set_foot(s, r.feet[s])
+            self.ik.set_hand(s, r.hand_target(s), r.palm_axis[s], r.wrist_axis[s])
+        t0 = time.perf_counter()
+        q_ref = self.ik.solve()
+        solve_time = time.perf_counter() - t0
+        tau_ff = self._feedforward(q_ref) if cfg.gravity_feedforward else np.zeros(len(q_ref) - 7)
+        q_target = q_ref[7:].copy()
+        if self.impedance_active:
+            self._arm_impedance(readings, q_target, tau_ff)
+        return TickOutput(q_target=q_target, tau_ff=tau_ff, solve_time_s=solve_time)
+
+    def _arm_impedance(
+        self, readings: SensorReadings, q_target: np.ndarray, tau_ff: np.ndarray
+    ) -> None:
+        """Arms under grasp-point impedance: ``q* = q_measured``, torques as feed-forward."""
+        r = self.refs
+        load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
+        f_load = (
+            np.array([0.0, 0.0, -min(load[2], 0.0)]) if self.estimator.identifying else np.zeros(3)
+        )
+        axes: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
+        for s in SIDES:
+            palm, wrist = r.palm_axis[s], r.wrist_axis[s]
+            axes[s] = [
+                (self.ik.palm_axis_local[s], PALM_NORMALS[s] if palm is None else palm),
+                (np.array([0.0, 0.0, 1.0]), self.wrist_axis if wrist is None else wrist),
+            ]
+        tau = self.impedance.torques(
+            readings.q, readings.v, {s: r.hand_target(s) for s in SIDES}, axes, PALM_NORMALS,
+            self.f_squeeze, {s: f_load for s in SIDES}, free_normal=self.squeezing,
+            push_offset={s: self.ik.palm_axis_local[s] * self.config.controller.hand.palm_depth
+                         for s in SIDES},
+        )  # fmt: skip
+        for s in SIDES:
+            idx = self.impedance.joints[s]
+            n = self.impedance.n_torque_joints
+            q_target[idx[:n]] = readings.q[7 + idx[:n]]
+            tau_ff[idx[:n]] = tau[s][:n]
+
+    def _squeeze_step(self) -> None:
+        """The squeeze (internal force) task, regulated from the wrist sensors.
+
+        Each palm pushes along its normal with ``f = f_des + k_i * integral(f_des - f_meas)``;
+        the arms' impedance (:mod:`wbc.control.arm_impedance`) leaves the normal direction
+        to the force alone.
+        """
+        if not self.squeezing:
+            self.f_squeeze = 0.0
+            return
+        cfg = self.config.controller.squeeze
+        f_meas = 0.5 * sum(self.squeeze_force(s) for s in SIDES)
+        self.f_integral += cfg.gain * (self.f_squeeze_des - f_meas) * self.dt
+        bound = cfg.integral_limit * self.f_squeeze_des
+        self.f_integral = float(np.clip(self.f_integral, -bound, bound))
+        self.f_squeeze = max(self.f_squeeze_des + self.f_integral, 0.0)
+
+    def _feedforward(self, q_ref: np.ndarray) -> np.ndarray:
+        """Gravity torques of the upper body and of the measured hand load [N m], shape (n,)."""
+        model, data = self.robot.model, self.data
+        tau = pin.rnea(model, data, q_ref, np.zeros(model.nv), np.zeros(model.nv))[6:].copy()
+        if self.refs.hands_active:
+            load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
+            f = np.array([0.0, 0.0, min(load[2], 0.0)])  # vertical, the squeeze cancels out
+            pin.computeJointJacobians(model, data, q_ref)
+            pin.updateFramePlacements(model, data)
+            for s in SIDES:
+                fid = self.robot.frame_id(self.robot.frame(f"{s}_hand"))
+                J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+                tau -= J[:3, 6:].T @ f
+        tau[~self._ff_mask] = 0.0
+        return tau

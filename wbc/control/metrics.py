@@ -1,0 +1,178 @@
+"""Per-tick log rows and the final metrics of a carry run.
+
+Ground truth (object pose, mass, CoG) is read here for evaluation only; the
+controller never sees it.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from wbc.robot.model import Robot
+from wbc.scenario.model import Action, Scenario
+from wbc.sim.sensors import SensorReadings
+from wbc.sim.simulation import Simulation
+
+if TYPE_CHECKING:
+    from wbc.control.controller import CarryController
+
+SIDES = ("left", "right")
+
+
+class MetricsTracker:
+    """Collects what the metrics need while a scenario runs."""
+
+    def __init__(self, scenario: Scenario, robot: Robot, sim: Simulation, place: np.ndarray):
+        self.scenario = scenario
+        self.robot = robot
+        self.sim = sim
+        self.place = place
+        self.margins: list[float] = []
+        self.solve_times: list[float] = []
+        self.squeeze: list[float] = []
+        self.lift_zmp: list[np.ndarray] = []
+        self.slip_ref: np.ndarray | None = None
+        self.slip_max = 0.0
+        self.object_dropped = False
+        self.margin_now = float("nan")
+        self.start_feet: np.ndarray | None = None
+        self.com_error: float | None = None
+        obj = sim.ground_truth.object_pose()
+        self.obj_z0 = obj[0][2] if obj is not None else None
+
+    def _hands_mid(self) -> np.ndarray:
+        d, mm = self.sim.data, self.sim.mm
+        return 0.5 * (
+            d.site_xpos[mm.frame_sites["left_hand"]] + d.site_xpos[mm.frame_sites["right_hand"]]
+        )
+
+    def update(self, c: CarryController, r: SensorReadings, solve_time: float) -> dict[str, Any]:
+        est, refs = c.estimator, c.refs
+        truth = self.sim.ground_truth
+        action = c.phases[c.index].action if not c.finished else None
+        self.margin_now = est.zmp_margin
+        if np.isfinite(est.zmp_margin) or est.zmp_margin == -np.inf:
+            self.margins.append(est.zmp_margin)
+        self.solve_times.append(solve_time)
+        if self.start_feet is None:
+            self.start_feet = 0.5 * (refs.feet["left"][:3, 3] + refs.feet["right"][:3, 3])
+        obj = truth.object_pose()
+        obj_pos = obj[0] if obj is not None else np.full(3, np.nan)
+        com_truth = truth.object_com() if obj is not None else None
+        obj_com = com_truth if com_truth is not None else np.full(3, np.nan)
+        holding = action in (Action.LIFT, Action.STAND_UP, Action.WALK, Action.PLACE)
+        if obj is not None and holding and action is not Action.LIFT:
+            rel = obj_pos - self._hands_mid()
+            if self.slip_ref is None:
+                self.slip_ref = rel
+            self.slip_max = max(self.slip_max, float(np.linalg.norm(rel - self.slip_ref)))
+            self.squeeze.append(min(c.squeeze_force(s) for s in SIDES))
+            if self.slip_max > 0.15:
+                self.object_dropped = True
+        if action is Action.LIFT and est.zmp is not None:
+            self.lift_zmp.append(est.zmp[:2].copy())
+        if action is Action.STAND_UP and self.com_error is None and est.estimate is not None:
+            _, p = est.object_model()
+            self.com_error = float(np.linalg.norm(p[:2] - obj_com[:2]))
+        if (obj is not None and self.obj_z0 is not None and c.estimator.lifted
+                and action is not None and obj_pos[2] < 0.3 * self.obj_z0):  # fmt: skip
+            self.object_dropped = True
+        self._walked(c)
+        e = est.estimate
+        nan3 = np.full(3, np.nan)
+        return dict(
+            time=r.time,
+            phase=float(c.index),
+            zmp=est.zmp[:2] if est.zmp is not None else np.full(2, np.nan),
+            zmp_ref=refs.zmp_ref,
+            zmp_margin=est.zmp_margin if np.isfinite(est.zmp_margin) else np.nan,
+            com=c.data.com[0].copy(),
+            com_target=c.com_target,
+            left_foot=refs.feet["left"][:3, 3].copy(),
+            right_foot=refs.feet["right"][:3, 3].copy(),
+            f_left_hand=est.hands["left"].force,
+            f_right_hand=est.hands["right"].force,
+            squeeze_left=c.squeeze_force("left"),
+            squeeze_right=c.squeeze_force("right"),
+            load=est.load,
+            mass_estimate=e.mass if e is not None else np.nan,
+            mass_std=e.mass_std if e is not None else np.nan,
+            com_estimate=e.com if e is not None else nan3,
+            lifted=float(est.lifted),
+            waist_offset=c.waist_offset,
+            stabilizer_offset=c.stabilizer.offset,
+            gap=np.array([refs.gap["left"], refs.gap["right"]]),
+            hand_target_left=refs.hand_target("left"),
+            hand_target_right=refs.hand_target("right"),
+            hand_ref_left=c.ik.frame_pose("left_hand")[:3, 3],
+            hand_ref_right=c.ik.frame_pose("right_hand")[:3, 3],
+            true_hand_left=self.sim.data.site_xpos[self.sim.mm.frame_sites["left_hand"]].copy(),
+            true_hand_right=self.sim.data.site_xpos[self.sim.mm.frame_sites["right_hand"]].copy(),
+            solve_time_us=solve_time * 1e6,
+            true_object_position=obj_pos,
+            true_object_com=obj_com,
+            true_object_mass=truth.object_mass or 0.0,
+            true_com=truth.robot_com(),
+        )
+
+    def finish(self, c: CarryController, fell: bool, wall: float) -> dict[str, Any]:
+        truth = self.sim.ground_truth
+        true_mass = truth.object_mass if self.scenario.world.object is not None else None
+        if self.scenario.world.object is not None and self.scenario.world.object.mass == 0.0:
+            true_mass = 0.0
+        e = c.estimator.estimate
+        ident = float(e.mass) if e is not None and np.isfinite(e.mass) else None
+        err = None
+        if ident is not None and true_mass:
+            err = 100.0 * abs(ident - true_mass) / true_mass
+        feet = 0.5 * (c.refs.feet["left"][:3, 3] + c.refs.feet["right"][:3, 3])
+        obj = truth.object_pose()
+        place_err = None
+        if obj is not None and any(p.action is Action.PLACE for p in self.scenario.phases):
+            place_err = float(np.linalg.norm(obj[0] - self.place))
+        walked = None
+        if self.start_feet is not None and self.sim.ground_truth is not None:
+            walked = self._walked(c)
+        st = np.array(self.solve_times) * 1e6
+        lift = np.array(self.lift_zmp)
+        shift = float(np.max(np.linalg.norm(lift - lift[0], axis=1))) if len(lift) else None
+        completed = list(c.completed)
+        success = (not fell and not self.object_dropped and c.failed is None
+                   and len(completed) == len(self.scenario.phases))  # fmt: skip
+        margin = float(np.min(self.margins)) if self.margins else None
+        return {
+            "success": bool(success),
+            "fell": bool(fell),
+            "object_dropped": bool(self.object_dropped),
+            "phases_completed": completed,
+            "failed_phase": None if success else (c.failed or c.phase_name),
+            "true_object_mass_kg": true_mass,
+            "identified_object_mass_kg": ident,
+            "mass_error_pct": err,
+            "com_xy_error_m": self.com_error,
+            "min_zmp_margin_m": margin,
+            "max_zmp_shift_lift_m": shift,
+            "walked_distance_m": walked,
+            "place_error_m": place_err,
+            "squeeze_force_n": float(np.median(self.squeeze)) if self.squeeze else None,
+            "object_slip_m": self.slip_max if self.slip_ref is not None else None,
+            "solve_time_us": {"median": float(np.median(st)), "p99": float(np.percentile(st, 99))},
+            "realtime_factor": self.sim.time / wall if wall > 0 else None,
+            "sim_time_s": self.sim.time,
+            "wall_time_s": wall,
+            "robot_mass_kg": self.robot.mass,
+            "compensation": self.scenario.controller.compensation.value,
+            "final_feet_center": feet,
+        }
+
+    def _walked(self, c: CarryController) -> float:
+        """Largest forward distance of the measured feet midpoint from the start [m]."""
+        d, mm = self.sim.data, self.sim.mm
+        mid = 0.5 * (
+            d.site_xpos[mm.frame_sites["left_sole"]] + d.site_xpos[mm.frame_sites["right_sole"]]
+        )
+        start = self.start_feet if self.start_feet is not None else mid
+        self._max_walk = max(getattr(self, "_max_walk", 0.0), float(mid[0] - start[0]))
+        return self._max_walk

@@ -1,0 +1,289 @@
+"""Phase behaviours: how each ``action`` of a scenario shapes the references.
+
+Each behaviour is started once (:meth:`Behaviour.start`) and updated every
+control tick with the time since the phase began; it reports ``done`` when its
+own motion is over (an exit condition ``done: true`` can wait for it).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from wbc.control.references import PALM_NORMALS, SIDES, blend_axis, smooth
+from wbc.control.walking import WalkPlan, plan_walk
+from wbc.scenario.model import Action, PhaseConfig
+
+if TYPE_CHECKING:
+    from wbc.control.controller import CarryController
+
+
+class Behaviour:
+    """Base: interpolates from the references at the start over ``duration``."""
+
+    def __init__(self, phase: PhaseConfig) -> None:
+        self.phase = phase
+        self.targets = phase.targets
+        self.duration = phase.duration or 1.0
+
+    def start(self, c: CarryController) -> None:
+        self.com_z0 = c.refs.com_z
+        self.balance0 = c.refs.balance_xy.copy()
+        self.box0 = c.refs.box_center.copy()
+        self.gap0 = dict(c.refs.gap)
+        self.free0 = {s: p.copy() for s, p in c.refs.hand_free.items()}
+
+    def progress(self, t: float) -> float:
+        return smooth(t / self.duration)
+
+    def update(self, c: CarryController, t: float) -> bool:
+        return t >= self.duration
+
+
+class Stand(Behaviour):
+    """Hold the current references."""
+
+
+class Squat(Behaviour):
+    """Lower the CoM by ``com_drop`` and bring the palms to ``hand_clearance`` off the box."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        self.grasp = c.perceived_box is not None
+        if c.perceived_box is None:  # a plain squat: the hands stay where they are
+            return
+        box, size = c.perceived_box
+        gx, _, gz = self.targets.grasp_offset
+        self.box_target = box + np.array([gx, 0.0, gz])
+        self.half_width = 0.5 * size[1] + c.config.controller.hand.palm_depth
+        self.pregrasp = {
+            s: self.box_target - (self.half_width + self.targets.hand_clearance) * PALM_NORMALS[s]
+            for s in SIDES
+        }
+        # Turn the hands gradually: a sudden orientation task would jerk the arms.
+        local = c.ik.palm_axis_local
+        self.palm0 = {s: c.ik.frame_pose(f"{s}_hand")[:3, :3] @ local[s] for s in SIDES}
+        self.wrist0 = {s: c.ik.frame_pose(f"{s}_hand")[:3, 2].copy() for s in SIDES}
+
+    def update(self, c: CarryController, t: float) -> bool:
+        a = self.progress(t)
+        r = c.refs
+        r.com_z = self.com_z0 + a * (c.com_nominal[2] - self.targets.com_drop - self.com_z0)
+        r.balance_xy = self.balance0 + a * np.array([self.targets.com_shift, 0.0])
+        if not self.grasp:
+            return t >= self.duration
+        for s in SIDES:
+            r.hand_free[s] = self.free0[s] + a * (self.pregrasp[s] - self.free0[s])
+            r.palm_axis[s] = blend_axis(self.palm0[s], PALM_NORMALS[s], a)
+            r.wrist_axis[s] = blend_axis(self.wrist0[s], c.wrist_axis, a)
+        if t >= self.duration - 0.3 and c.readings is not None:
+            c.estimator.tare(c.readings)  # hands nearly still, nothing touched yet
+        if t >= self.duration:
+            r.hands_active = True
+            r.box_center = self.box_target.copy()
+            r.half_width = self.half_width
+            r.gap = {s: self.targets.hand_clearance for s in SIDES}
+            return True
+        return False
+
+
+def comply(c: CarryController) -> None:
+    """Move the held point (x, z) to where the palms are (encoders), so holding a box that
+    still rests on its support neither presses it down nor pushes it away."""
+    mid = 0.5 * (c.hand_measured["left"] + c.hand_measured["right"])
+    c.refs.box_center[0] = mid[0]
+    c.refs.box_center[2] = mid[2]
+
+
+class Approach(Behaviour):
+    """Move both palms in together until the mean inward force reaches ``contact_force``."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        c.impedance_active = True
+
+    def update(self, c: CarryController, t: float) -> bool:
+        cfg = c.config.controller.squeeze
+        if 0.5 * sum(c.squeeze_force(s) for s in SIDES) >= self.targets.contact_force:
+            return True
+        for s in SIDES:
+            c.refs.gap[s] = max(c.refs.gap[s] - cfg.approach_speed * c.dt, -cfg.max_offset)
+        return False
+
+
+class Squeeze(Behaviour):
+    """Regulate the inward force to ``controller.squeeze.force``."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        c.squeezing = True
+        comply(c)  # hold the box where the palms met it: no push up, down or away
+
+    def update(self, c: CarryController, t: float) -> bool:
+        f = min(c.squeeze_force(s) for s in SIDES)
+        return f >= 0.9 * c.config.controller.squeeze.force and t >= self.duration
+
+
+class Lift(Behaviour):
+    """Raise the box by ``lift_height``; identification runs from here on."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        c.estimator.identifying = True
+
+    def update(self, c: CarryController, t: float) -> bool:
+        c.refs.box_center = self.box0 + np.array([0.0, 0.0, self.targets.lift_height]) * (
+            self.progress(t)
+        )
+        return t >= self.duration
+
+
+class StandUp(Behaviour):
+    """Raise the CoM back to nominal (less ``com_drop``) and bring the box to the carry pose."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        self.box1 = self.box0.copy()
+        if self.targets.carry_height is not None:
+            self.box1[2] = self.targets.carry_height
+        if self.targets.carry_reach is not None:
+            self.box1[0] = c.refs.support_centre()[0] + self.targets.carry_reach
+        self.com_z1 = c.com_nominal[2] - self.targets.com_drop
+        self.balance1 = c.refs.support_centre() + np.array([self.targets.com_shift, 0.0])
+
+    def update(self, c: CarryController, t: float) -> bool:
+        a = self.progress(t)
+        r = c.refs
+        r.com_z = self.com_z0 + a * (self.com_z1 - self.com_z0)
+        r.box_center = self.box0 + a * (self.box1 - self.box0)
+        r.balance_xy = self.balance0 + a * (self.balance1 - self.balance0)
+        return t >= self.duration
+
+
+class Walk(Behaviour):
+    """Walk ``steps`` steps of ``step_length`` straight ahead, carrying what the hands hold."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        tg = self.targets
+        feet = {s: c.refs.feet[s][:3, 3].copy() for s in SIDES}
+        self.walk: WalkPlan = plan_walk(
+            feet, c.refs.balance_xy, c.walk_height(), tg.steps, tg.step_length,
+            tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
+        )  # fmt: skip
+        self.duration = self.walk.duration
+        self.box_rel = self.box0[:2] - self.balance0
+        c.walk_plan = self.walk
+        c.refs.walking = True
+
+    def update(self, c: CarryController, t: float) -> bool:
+        i = min(round(t / c.dt), len(self.walk.com) - 1)
+        r = c.refs
+        for s in SIDES:
+            r.feet[s][:3, 3] = self.walk.feet[s][i]
+        r.balance_xy = self.walk.com[i].copy()
+        r.zmp_override = self.walk.zmp[i].copy()
+        r.box_center[:2] = self.walk.com[i] + self.box_rel
+        for s in SIDES:
+            r.hand_free[s][:2] = self.free0[s][:2] + (self.walk.com[i] - self.balance0)
+        if i >= len(self.walk.com) - 1:
+            r.walking = False
+            r.zmp_override = None
+            return True
+        return False
+
+
+class Place(Behaviour):
+    """Bring the box centre to the place position (CoM lowered by ``com_drop``)."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        self.box1 = np.array(c.place_position, dtype=float)
+        self.com_z1 = c.com_nominal[2] - self.targets.com_drop
+        shift = self.box1[:2] - self.box0[:2]
+        self.balance1 = self.balance0 + 0.0 * shift
+
+    def update(self, c: CarryController, t: float) -> bool:
+        a = self.progress(t)
+        r = c.refs
+        r.box_center = self.box0 + a * (self.box1 - self.box0)
+        r.com_z = self.com_z0 + a * (self.com_z1 - self.com_z0)
+        return t >= self.duration
+
+
+class Release(Behaviour):
+    """Stop squeezing and open the hands by ``release_distance``."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        c.squeezing = False
+        c.estimator.identifying = False
+        c.holding = False
+
+    def update(self, c: CarryController, t: float) -> bool:
+        a = self.progress(t)
+        for s in SIDES:
+            c.refs.gap[s] = self.gap0[s] + a * (self.targets.release_distance - self.gap0[s])
+        return t >= self.duration
+
+
+class StepBack(Behaviour):
+    """Hands back to the nominal posture, CoM to nominal height, optional steps back."""
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        r = c.refs
+        self.hand0 = {s: r.hand_target(s) for s in SIDES}
+        c.impedance_active = False
+        r.hands_active = False
+        r.palm_axis = dict.fromkeys(SIDES)
+        r.wrist_axis = dict.fromkeys(SIDES)
+        self.plan: WalkPlan | None = None
+        tg = self.targets
+        if tg.steps:
+            feet = {s: r.feet[s][:3, 3].copy() for s in SIDES}
+            self.plan = plan_walk(
+                feet, r.balance_xy, c.walk_height(), tg.steps, tg.step_length,
+                tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
+            )  # fmt: skip
+            self.duration = max(self.duration, self.plan.duration)
+
+    def update(self, c: CarryController, t: float) -> bool:
+        r = c.refs
+        if self.plan is not None:
+            i = min(round(t / c.dt), len(self.plan.com) - 1)
+            for s in SIDES:
+                r.feet[s][:3, 3] = self.plan.feet[s][i]
+            r.balance_xy = self.plan.com[i].copy()
+            r.zmp_override = self.plan.zmp[i].copy()
+            r.walking = i < len(self.plan.com) - 1
+        a = smooth(min(t / 2.0, 1.0))
+        r.com_z = self.com_z0 + a * (c.com_nominal[2] - self.com_z0)
+        for s in SIDES:
+            home = c.hand_nominal[s].copy()
+            home[:2] += r.support_centre() - c.support_nominal
+            r.hand_free[s] = self.hand0[s] + a * (home - self.hand0[s])
+        if t >= self.duration:
+            r.zmp_override = None
+            r.walking = False
+            return True
+        return False
+
+
+BEHAVIOURS: dict[Action, type[Behaviour]] = {
+    Action.STAND: Stand,
+    Action.SQUAT: Squat,
+    Action.APPROACH: Approach,
+    Action.SQUEEZE: Squeeze,
+    Action.LIFT: Lift,
+    Action.STAND_UP: StandUp,
+    Action.WALK: Walk,
+    Action.PLACE: Place,
+    Action.RELEASE: Release,
+    Action.STEP_BACK: StepBack,
+}
+
+
+def make_behaviour(phase: PhaseConfig) -> Behaviour:
+    return BEHAVIOURS[phase.action](phase)

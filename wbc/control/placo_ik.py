@@ -1,0 +1,222 @@
+"""Whole-body IK for the carry controller, solved by placo's ``KinematicsSolver``.
+
+The IK runs on the *reference* model (as on HRP-2): it integrates its own
+configuration from tick to tick, the feet held by hard frame tasks at their
+planned poses, and the controller sends the resulting joint angles as targets
+to the position-controlled joints. Tasks (soft ones weighted):
+
+- ``left_sole`` / ``right_sole``: frame tasks (hard);
+- ``com``: robot-CoM position (per-axis mask, for the waist-shift mode only ``z``);
+- ``waist``: pelvis position in x, y (the paper's waist shift; weight 0 when unused);
+- ``torso``: torso orientation, upright;
+- ``left_hand`` / ``right_hand``: grasp-point positions, the hand's palm normal (an axis
+  of the grasp frame, ``palm_axis``) aligned with the direction into the box, and the
+  grasp z axis (fingers to wrist) along a wrist direction;
+- ``posture``: the nominal posture, weakly; a small velocity regularisation.
+
+placo cannot add frames to its model after loading, so the robot file's
+``extra_frames`` (e.g. the grasp points) are written into a copy of the URDF as
+massless fixed links.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import placo
+
+from wbc.robot.model import Robot
+
+SIDES = ("left", "right")
+
+
+@dataclass
+class IKWeights:
+    """Weights of the soft tasks (dimensionless)."""
+
+    com: float = 100.0
+    waist: float = 0.0
+    torso: float = 1.0
+    hands: float = 30.0
+    palm_axis: float = 1.0
+    wrist_axis: float = 0.5
+    posture: float = 1e-2
+    regularization: float = 1e-4
+
+
+def urdf_with_extra_frames(robot: Robot) -> Path:
+    """A copy of the robot's URDF, next to it, with its extra frames as fixed links."""
+    text = robot.urdf_path.read_text()
+    links = []
+    for name, extra in robot.config.extra_frames.items():
+        if f'link name="{name}"' in text:
+            continue
+        xyz = " ".join(f"{v:.9g}" for v in extra.xyz)
+        rpy = " ".join(f"{v:.9g}" for v in extra.rpy)
+        links.append(
+            f'<link name="{name}"/><joint name="{name}_fixed" type="fixed">'
+            f'<parent link="{extra.parent}"/><child link="{name}"/>'
+            f'<origin xyz="{xyz}" rpy="{rpy}"/></joint>'
+        )
+    text = text.replace("</robot>", "\n".join(links) + "\n</robot>")
+    # Next to the original so relative mesh paths still resolve.
+    with tempfile.NamedTemporaryFile(
+        "w", suffix=".urdf", prefix=".wbc_", dir=robot.urdf_path.parent, delete=False
+    ) as f:
+        f.write(text)
+    return Path(f.name)
+
+
+class PlacoCarryIK:
+    """The carry stack on placo.
+
+    Args:
+        robot: the Pinocchio robot (frames and nominal posture).
+        dt: IK time step [s] (the control period).
+        weights: soft-task weights.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        dt: float,
+        weights: IKWeights | None = None,
+        palm_axis: dict[str, tuple[float, float, float]] | None = None,
+    ) -> None:
+        self.robot = robot
+        axes = palm_axis or {side: (1.0, 0.0, 0.0) for side in SIDES}
+        self.palm_axis_local = {side: np.asarray(axes[side], dtype=float) for side in SIDES}
+        self.weights = weights or IKWeights()
+        path = urdf_with_extra_frames(robot)
+        try:
+            self.pr = placo.RobotWrapper(str(path), placo.Flags.ignore_collisions)
+        finally:
+            path.unlink(missing_ok=True)
+        names = list(self.pr.joint_names())
+        if names != robot.joint_names:
+            order = [names.index(n) for n in robot.joint_names]
+        else:
+            order = list(range(len(names)))
+        self._order = np.array(order)
+        self.frames = {
+            role: robot.frame(role)
+            for role in ("left_sole", "right_sole", "left_hand", "right_hand", "pelvis", "torso")
+        }
+        self.solver = self.pr.make_solver()
+        self.solver.mask_fbase(False)
+        self.solver.enable_joint_limits(True)
+        self.solver.enable_velocity_limits(True)
+        self.solver.dt = dt
+        self.reset(robot.q_nominal)
+
+    # -- configuration ------------------------------------------------------
+    @property
+    def q(self) -> np.ndarray:
+        """Reference configuration, shape (nq,), in the robot's (Pinocchio) joint order."""
+        q = np.array(self.pr.state.q, dtype=float)
+        out = q.copy()
+        out[7:] = q[7:][self._order]
+        return out
+
+    def reset(self, q: np.ndarray) -> None:
+        """Restart from configuration ``q``, shape (nq,), and rebuild every task."""
+        q_placo = np.array(q, dtype=float)
+        q_placo[7 + self._order] = q[7:]
+        self.pr.state.q = q_placo
+        self.pr.state.qd = np.zeros(self.pr.model.nv)
+        self.pr.update_kinematics()
+        s, w, pr = self.solver, self.weights, self.pr
+        s.clear()
+        self.feet = {}
+        for side in SIDES:
+            frame = self.frames[f"{side}_sole"]
+            task = s.add_frame_task(frame, pr.get_T_world_frame(frame))
+            task.configure(f"{side}_sole", "hard", 1.0, 1.0)
+            self.feet[side] = task
+        self.com = s.add_com_task(pr.com_world())
+        self.com.configure("com", "soft", w.com)
+        self.waist = s.add_position_task(
+            self.frames["pelvis"], pr.get_T_world_frame(self.frames["pelvis"])[:3, 3]
+        )
+        self.waist.configure("waist", "soft", max(w.waist, 1e-9))
+        self.waist.mask.set_axises("xy")
+        self.torso = s.add_orientation_task(self.frames["torso"], np.eye(3))
+        self.torso.configure("torso", "soft", w.torso)
+        self.hands = {}
+        self.palms = {}
+        self.wrist_axes = {}
+        for side in SIDES:
+            frame = self.frames[f"{side}_hand"]
+            task = s.add_position_task(frame, pr.get_T_world_frame(frame)[:3, 3])
+            task.configure(f"{side}_hand", "soft", w.hands)
+            self.hands[side] = task
+            R = pr.get_T_world_frame(frame)[:3, :3]
+            local = self.palm_axis_local[side]
+            palm = s.add_axisalign_task(frame, local, R @ local)
+            palm.configure(f"{side}_palm", "soft", 1e-9)
+            self.palms[side] = palm
+            wrist = s.add_axisalign_task(frame, np.array([0.0, 0.0, 1.0]), R[:, 2].copy())
+            wrist.configure(f"{side}_wrist_axis", "soft", 1e-9)
+            self.wrist_axes[side] = wrist
+        self.posture = s.add_joints_task()
+        nominal = self.robot.q_nominal[7:]
+        self.posture.set_joints(
+            {n: float(nominal[i]) for i, n in enumerate(self.robot.joint_names)}
+        )
+        self.posture.configure("posture", "soft", w.posture)
+        s.add_regularization_task(w.regularization)
+
+    # -- targets ------------------------------------------------------------
+    def frame_pose(self, role: str) -> np.ndarray:
+        """Current reference pose of a frame role, homogeneous, shape (4, 4)."""
+        return np.array(self.pr.get_T_world_frame(self.frames[role]))
+
+    def com_position(self) -> np.ndarray:
+        """Reference robot CoM [m], shape (3,)."""
+        return np.array(self.pr.com_world())
+
+    def set_foot(self, side: str, T_world_sole: np.ndarray) -> None:
+        self.feet[side].T_world_frame = T_world_sole
+
+    def set_com(self, com: np.ndarray, axes: str = "xyz") -> None:
+        self.com.target_world = np.asarray(com, dtype=float)
+        self.com.mask.set_axises(axes)
+
+    def set_waist(self, xy: np.ndarray | None) -> None:
+        """Pelvis target in x, y [m]; None switches the task off (weight ~0)."""
+        if xy is None:
+            self.waist.configure("waist", "soft", 1e-9)
+            return
+        target = self.frame_pose("pelvis")[:3, 3]
+        target[:2] = xy
+        self.waist.target_world = target
+        self.waist.configure("waist", "soft", max(self.weights.waist, 1.0) * 100.0)
+
+    def set_hand(
+        self,
+        side: str,
+        position: np.ndarray,
+        palm_normal: np.ndarray | None,
+        wrist_axis: np.ndarray | None = None,
+    ) -> None:
+        """Grasp-point target [m], shape (3,); palm (grasp x axis) along ``palm_normal``;
+        the grasp z axis (from the fingers to the wrist) along ``wrist_axis``."""
+        self.hands[side].target_world = np.asarray(position, dtype=float)
+        if palm_normal is None:
+            self.palms[side].configure(f"{side}_palm", "soft", 1e-9)
+            self.wrist_axes[side].configure(f"{side}_wrist_axis", "soft", 1e-9)
+            return
+        self.palms[side].targetAxis_world = np.asarray(palm_normal, dtype=float)
+        self.palms[side].configure(f"{side}_palm", "soft", self.weights.palm_axis)
+        if wrist_axis is not None:
+            self.wrist_axes[side].targetAxis_world = np.asarray(wrist_axis, dtype=float)
+            self.wrist_axes[side].configure(f"{side}_wrist_axis", "soft", self.weights.wrist_axis)
+
+    def solve(self) -> np.ndarray:
+        """One IK step; returns the reference configuration, shape (nq,)."""
+        self.solver.solve(True)
+        self.pr.update_kinematics()
+        return self.q

@@ -1,0 +1,121 @@
+"""Running a task scenario in MuJoCo: the controller loop, the log, the metrics.
+
+Outputs in ``out``: ``metrics.json``, ``log.npz`` (see :mod:`wbc.sim.log`;
+``true_*`` columns are simulator truth, logged for evaluation only),
+``scenario.yaml`` (the resolved scenario) and ``plots/``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from wbc.control.controller import CarryController
+from wbc.control.metrics import MetricsTracker
+from wbc.robot.model import load_robot
+from wbc.scenario.model import Scenario
+from wbc.sim.fall import FallConfig, FallDetector
+from wbc.sim.log import LogWriter, write_metrics
+from wbc.sim.simulation import Simulation
+from wbc.viz.observer import log_columns
+
+
+@dataclass
+class CarryResult:
+    metrics: dict[str, Any]
+    out: Path
+
+    @property
+    def success(self) -> bool:
+        return bool(self.metrics.get("success"))
+
+
+def _perception(scenario: Scenario) -> tuple[tuple[np.ndarray, np.ndarray] | None, np.ndarray]:
+    """The box's nominal pose and size and the place target, as the task knows them."""
+    p, obj = scenario.perception, scenario.world.object
+    box = None
+    if obj is not None or p.object_position is not None:
+        pos = p.object_position if p.object_position is not None else obj.position  # type: ignore[union-attr]
+        size = p.object_size if p.object_size is not None else obj.size  # type: ignore[union-attr]
+        box = (np.array(pos, dtype=float), np.array(size, dtype=float))
+    place = np.array(p.place_position, dtype=float) if p.place_position is not None else None
+    if place is None and box is not None:
+        place = box[0].copy()
+    return box, place if place is not None else np.zeros(3)
+
+
+def run_carry(
+    scenario: Scenario, out: Path, quiet: bool = False, observers: Any = None
+) -> CarryResult:
+    """Run a scenario with phases; write the outputs into ``out``.
+
+    ``observers`` (:class:`wbc.viz.observer.Observers`): live viewer / video recorder,
+    their loop time reported as ``viewer_overhead_*`` metrics.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "scenario.yaml").write_text(
+        yaml.safe_dump(scenario.model_dump(mode="json"), sort_keys=False)
+    )
+    robot = load_robot(scenario.robot)
+    cfg = scenario.controller
+    dt = 1.0 / cfg.rate_hz
+    sim = Simulation(robot, scenario.world, dt=dt, physics_dt=cfg.physics_dt, noise=cfg.ft.noise)
+    readings = sim.reset()
+    box, place = _perception(scenario)
+    ctrl = CarryController(robot, scenario, box, place)
+    fall = FallDetector(float(robot.q_nominal[2]), FallConfig())
+    tracker = MetricsTracker(scenario, robot, sim, place)
+    log = LogWriter(meta={"robot": robot.name, "scenario": scenario.name, "dt": dt,
+                          "phases": [p.name for p in scenario.phases],
+                          "sole": [robot.config.sole.length, robot.config.sole.width]})  # fmt: skip
+    budget = sum((p.max_duration or p.duration or 5.0) for p in scenario.phases) + 30.0
+    if observers is not None:
+        observers.on_start(sim)
+    wall0 = time.perf_counter()
+    settle_end: float | None = None
+    last_print = -1.0
+    while True:
+        now = sim.time
+        if ctrl.finished and settle_end is None:
+            settle_end = now + scenario.settle_time
+        if (settle_end is not None and now >= settle_end) or now > budget:
+            break
+        cmd = ctrl.tick(readings)
+        sim.step(cmd.q_target, tau_ff=cmd.tau_ff)
+        readings = sim.read_sensors()
+        pos, rot = sim.ground_truth.base_pose()
+        fell = fall.update(sim.time, pos, rot)
+        row = tracker.update(ctrl, readings, cmd.solve_time_s)
+        row.update(log_columns(readings, sim))  # q, world-frame wrenches, box quat (wbc.viz)
+        log.record(**row)
+        if observers is not None:
+            observers.tick(readings, ctrl)
+        if fell or tracker.object_dropped:
+            break
+        if not quiet and now - last_print >= 1.0:
+            last_print = now
+            phase = ctrl.phase_name or "-"
+            margin = tracker.margin_now * 100
+            print(f"\r t={now:6.2f} s  phase={phase:10s} zmp margin={margin:5.1f} cm",
+                  end="", file=sys.stderr)  # fmt: skip
+    wall = time.perf_counter() - wall0
+    if not quiet:
+        print(file=sys.stderr)
+    if not ctrl.finished and ctrl.failed is None:
+        ctrl.failed = ctrl.phase_name or "timeout"
+    metrics = tracker.finish(ctrl, fall.fell, wall)
+    if observers is not None:
+        metrics.update(observers.on_close(wall))
+    log.save(out / "log.npz")
+    write_metrics(out / "metrics.json", metrics)
+    from wbc.plots.figures import make_figures
+
+    make_figures(out / "log.npz", out / "plots")
+    return CarryResult(metrics=metrics, out=out)

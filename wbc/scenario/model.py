@@ -1,0 +1,166 @@
+"""The scenario format (``scenarios/*.yaml``): robot, world, controller, phases.
+
+A scenario is parsed into :class:`Scenario`; unknown keys, wrong types and
+unknown choices are :class:`~wbc.errors.ConfigError` naming the file and the
+dotted key (``phases[3].exit.force_above``). ``world`` is the simulator's
+truth (:class:`~wbc.robot.world.WorldConfig`); the controller sees only its
+sensors plus the ``perception`` of the box (nominal pose and size: what a
+camera would give the grasp planner), never the box's mass or CoG.
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from wbc.config.loader import StrictModel
+from wbc.models.compensation import Compensation
+from wbc.robot.world import WorldConfig
+from wbc.scenario.conditions import ExitCondition
+from wbc.sim.sensors import SensorNoise
+
+Positive = Annotated[float, Field(gt=0.0)]
+NonNegative = Annotated[float, Field(ge=0.0)]
+Vec3 = tuple[float, float, float]
+
+
+class Action(str, Enum):
+    """What a phase does (its behaviour in :mod:`wbc.control.phases`)."""
+
+    STAND = "stand"
+    SQUAT = "squat"
+    APPROACH = "approach"
+    SQUEEZE = "squeeze"
+    LIFT = "lift"
+    STAND_UP = "stand_up"
+    WALK = "walk"
+    PLACE = "place"
+    RELEASE = "release"
+    STEP_BACK = "step_back"
+
+
+class StabilizerConfig(StrictModel):
+    """ZMP feedback on the CoM reference (HRP-2 style), and its bounds.
+
+    ``dcom = -zmp_gain (zmp_measured - zmp_ref)`` low-passed, clamped to ``max_offset``.
+    """
+
+    enabled: bool = True
+    zmp_gain: NonNegative = 0.3  # [m/m]
+    cutoff_hz: Positive = 4.0  # low-pass on the measured ZMP [Hz]
+    max_offset: NonNegative = 0.02  # [m]
+    com_integral_gain: NonNegative = 1.0  # [1/s] on the measured-CoM error
+    com_integral_max: NonNegative = 0.05  # [m]
+
+
+class FTConfig(StrictModel):
+    """Wrist F/T processing: low-pass cut-off and simulated noise."""
+
+    cutoff_hz: Positive = 15.0
+    noise: SensorNoise = Field(default_factory=SensorNoise)
+
+
+class SqueezeConfig(StrictModel):
+    """The squeeze (internal) force task, regulated from the wrist sensors."""
+
+    force: Positive = 100.0  # desired inward force per hand [N]
+    gain: NonNegative = 2.0  # integral gain on the force error [1/s]
+    integral_limit: NonNegative = 0.3  # |integral| <= this fraction of the force
+    preload: NonNegative = 0.005  # [m] palm target inside the measured palm position
+    approach_speed: Positive = 0.08  # inward speed before contact [m/s]
+    max_offset: Positive = 0.12  # bound of the inward hand offset [m]
+    compliance: NonNegative = 0.0  # [m / (N s)] x, z admittance of the held point while grasping
+
+
+class HandConfig(StrictModel):
+    """Which face of the hand presses on the box.
+
+    ``palm_axis`` is the unit normal of that face in the grasp frame (pointing out of the
+    hand, into the box); ``palm_depth`` its distance from the grasp point [m].
+    Talos: the pads on the flat sides of the grippers (``hand_pad`` in robots/talos.yaml),
+    6.5 cm from the grasp point, below the wrist F/T sensors; left -x, right +x (the
+    right grasp frame is the left's mirror image with x flipped).
+    """
+
+    palm_axis: Vec3 = (-1.0, 0.0, 0.0)  # left hand
+    right_palm_axis: Vec3 | None = (1.0, 0.0, 0.0)  # right hand (None: palm_axis)
+    palm_depth: NonNegative = 0.065
+
+
+class ControllerConfig(StrictModel):
+    """How the robot is controlled."""
+
+    rate_hz: Positive = 200.0  # control rate; physics runs at 1 / physics_dt
+    physics_dt: Positive = 0.001  # [s]
+    engine: Literal["placo", "wbc"] = "placo"
+    solver: str = "proxqp"  # for engine wbc
+    compensation: Compensation = Compensation.AUGMENTED_COM
+    identification: bool = True
+    stabilizer: StabilizerConfig = Field(default_factory=StabilizerConfig)
+    ft: FTConfig = Field(default_factory=FTConfig)
+    squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
+    hand: HandConfig = Field(default_factory=HandConfig)
+    wrist_pitch: float = 0.3  # [rad] of the forearm above horizontal while holding
+    gravity_feedforward: bool = True  # arm/torso joint targets offset by tau_g / kp
+    weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
+
+
+class Perception(StrictModel):
+    """What the task knows of the box: nominal pose and size (a camera's output).
+
+    Defaults (``None``) take the box's initial position and size from ``world.object``,
+    a stand-in for perception; never its mass or centre of gravity.
+    """
+
+    object_position: Vec3 | None = None
+    object_size: Vec3 | None = None
+    place_position: Vec3 | None = None  # where the box centre should end up [m]
+
+
+class PhaseTargets(StrictModel):
+    """Targets of one phase; each action reads the ones it needs (see docs/scenarios.md)."""
+
+    com_drop: NonNegative = 0.0  # [m] CoM lowered from the nominal height
+    com_shift: float = 0.0  # [m] CoM forward shift
+    hand_clearance: NonNegative = 0.08  # [m] between palm and box side before approach
+    grasp_offset: Vec3 = (0.0, 0.0, 0.0)  # [m] grasp point from the box centre (x, z used)
+    contact_force: Positive = 15.0  # [N] inward force that counts as contact
+    lift_height: NonNegative = 0.05  # [m]
+    carry_height: float | None = None  # [m] hand height while carrying (None: keep)
+    carry_reach: float | None = None  # [m] box centre ahead of the CoM while carrying
+    steps: Annotated[int, Field(ge=0)] = 0
+    step_length: float = 0.15  # [m]
+    step_width: Positive = 0.2  # [m] lateral distance of the feet
+    step_duration: Positive = 0.8  # [s] one step (single + double support)
+    double_support_ratio: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.3
+    step_height: NonNegative = 0.04  # [m] swing-foot apex
+    release_distance: NonNegative = 0.08  # [m] hands open outwards
+
+
+class PhaseConfig(StrictModel):
+    """One phase: a name, an action, its task stack and targets, how it ends."""
+
+    name: str
+    action: Action
+    stack: str | None = None  # tasks/<stack>.yaml; informational for the placo engine
+    weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
+    targets: PhaseTargets = Field(default_factory=PhaseTargets)
+    duration: Positive | None = None  # [s] motion time (and the exit when ``exit`` is unset)
+    exit: ExitCondition | None = None
+    max_duration: Positive | None = None  # [s] without reaching ``exit``: the phase fails
+
+
+class Scenario(StrictModel):
+    """One scenario file."""
+
+    name: str = "scenario"
+    description: str = ""
+    robot: str = "talos"
+    world: WorldConfig = Field(default_factory=WorldConfig)
+    controller: ControllerConfig = Field(default_factory=ControllerConfig)
+    perception: Perception = Field(default_factory=Perception)
+    phases: list[PhaseConfig] = Field(default_factory=list)
+    settle_time: NonNegative = 0.5  # [s] after the last phase, to check the final state
+    source: str | None = Field(default=None, exclude=True)
