@@ -101,6 +101,11 @@ class TaskPrioritySolver:
         self._last_time = 0.0
 
     @property
+    def tags(self) -> dict[str, Any]:
+        """Tags given to recorded QPs (``robot``, ``scenario``, ``phase``); assign freely."""
+        return self.cascade.tags
+
+    @property
     def recorder(self) -> Recorder | None:
         return self.cascade.recorder
 

@@ -29,7 +29,7 @@ import numpy as np
 
 from wbc.errors import InfeasibleQP, QPError
 from wbc.ik.hard import HardConstraints, find_conflicts
-from wbc.ik.linalg import lstsq_nullspace
+from wbc.ik.linalg import RowSpace, lstsq_nullspace
 from wbc.ik.solvers import QPSolver
 
 try:  # the QP recorder's record type, when the qpbench package is present
@@ -258,18 +258,20 @@ class Cascade:
         for _ in range(self.active_set_iterations):
             idx = np.array(sorted(work), dtype=int)
             Cw, dw = C[idx], d[idx]
-            zp, K, _ = lstsq_nullspace(Cw, dw, self.rank_tol)
-            if np.abs(Cw @ zp - dw).max() > self.feas_tol:
+            rows_w = RowSpace(Cw, self.rank_tol)
+            zp = rows_w.particular(dw)
+            if zp is None:
                 if retried:
-                    return None  # dependent, inconsistent guess
+                    return None  # dependent rows in the guess
                 # last tick's rows may no longer fit with today's: restart from the worst row
                 retried = True
                 work = {int(np.argmax(C @ z - d))}
                 continue
+            K = rows_w.kernel
             w, _, _ = lstsq_nullspace(M @ K, r - M @ zp, self.rank_tol)
             zc = zp + K @ w
             g = M.T @ (M @ zc - r)
-            lam, _, _ = lstsq_nullspace(Cw.T, -g, self.rank_tol)
+            lam = rows_w.multipliers(g)
             scale = 1.0 + float(np.abs(g).max())
             if np.abs(Cw.T @ lam + g).max() > 1e-8 * scale:
                 return None
@@ -315,7 +317,11 @@ class Cascade:
             return active
         g = M.T @ (M @ z - r)
         Ca = C[active]
-        lam, _, _ = lstsq_nullspace(Ca.T, -g, self.rank_tol)
+        rows_a = RowSpace(Ca, self.rank_tol)
+        if rows_a.rank == active.size:
+            lam = rows_a.multipliers(g)
+        else:  # dependent active rows: any valid multiplier vector will do
+            lam, _, _ = lstsq_nullspace(Ca.T, -g, self.rank_tol)
         scale = 1.0 + float(np.abs(g).max())
         if np.abs(Ca.T @ lam + g).max() > 1e-7 * scale or lam.min() < -1e-7 * scale:
             return np.zeros(0, dtype=int)

@@ -90,3 +90,43 @@ def _tall_full_rank(M: np.ndarray, r: np.ndarray, rank_tol: float) -> np.ndarray
     z = np.empty(n)
     z[jpvt - 1] = y
     return z
+
+
+class RowSpace:
+    """Factorisation of a set of constraint rows ``C`` (shape (m, n)) for an active-set step.
+
+    One pivoted QR of ``C^T`` (``C^T P = Q R``) gives the minimum-norm solution of
+    ``C z = d``, an orthonormal basis of ker(C), and the multipliers ``lam`` of
+    ``C^T lam = -g`` (exact when the rows are independent).
+    """
+
+    def __init__(self, C: np.ndarray, rank_tol: float) -> None:
+        m, n = C.shape
+        self.m, self.n = m, n
+        qr, jpvt, tau, _, info = lapack.dgeqp3(np.asfortranarray(C.T))
+        if info != 0:
+            raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
+        diag = np.abs(np.diag(qr)[: min(m, n)])
+        self.rank = int(np.count_nonzero(diag > rank_tol * diag[0])) if diag[0] > 0.0 else 0
+        self._qr, self._perm = qr, jpvt - 1
+        self.Q = _full_q(qr, tau)
+
+    @property
+    def kernel(self) -> np.ndarray:
+        """Orthonormal basis of ker(C), shape (n, n - rank)."""
+        return self.Q[:, self.rank :]
+
+    def particular(self, d: np.ndarray) -> np.ndarray | None:
+        """Minimum-norm ``z`` with ``C z = d`` (shape (n,)); None if the rows are dependent."""
+        if self.rank < self.m:
+            return None
+        y, _ = lapack.dtrtrs(self._qr[: self.m, : self.m], d[self._perm], lower=0, trans=1)
+        return self.Q[:, : self.m] @ y
+
+    def multipliers(self, g: np.ndarray) -> np.ndarray:
+        """``lam`` (shape (m,)) minimising ``||C^T lam + g||``, for independent rows."""
+        Q1 = self.Q[:, : self.m]
+        y, _ = lapack.dtrtrs(self._qr[: self.m, : self.m], -(Q1.T @ g), lower=0)
+        lam = np.empty(self.m)
+        lam[self._perm] = y
+        return lam

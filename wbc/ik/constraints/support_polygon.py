@@ -94,6 +94,8 @@ class SupportPolygon(Constraint):
         self.gain = gain
         self.payload = payload
         self.augmented = augmented
+        self._cache: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._labels: list[str] = []
 
     def polygon(self, configuration: Configuration) -> np.ndarray:
         """Hull of the soles in the world xy-plane [m], shape (k, 2), counter-clockwise."""
@@ -104,12 +106,27 @@ class SupportPolygon(Constraint):
         ]
         return convex_hull(np.vstack(pts)[:, :2])
 
+    def halfspaces(self, configuration: Configuration) -> tuple[np.ndarray, np.ndarray]:
+        """Edge normals (shape (k, 2)) and offsets (shape (k,)) of the sole hull.
+
+        Cached while the soles move less than 1 um (they are held by contacts), since
+        the hull costs more than the rest of the constraint.
+        """
+        key = np.concatenate(
+            [configuration.T_world_frame(f).homogeneous[:3].ravel() for f in self.frames]
+        )
+        if self._cache is None or np.abs(self._cache[0] - key).max() > 1e-6:
+            self._cache = (key, *hull_halfspaces(self.polygon(configuration)))
+        return self._cache[1], self._cache[2]
+
     def compute(self, configuration: Configuration, dt: float) -> Inequalities:
-        normals, offsets = hull_halfspaces(self.polygon(configuration))
+        normals, offsets = self.halfspaces(configuration)
         c, J = augmented_com(configuration, self.payload if self.augmented else None)
         G = dt * (normals @ J[:2])
         h = self.gain * (offsets - self.margin - normals @ c[:2])
-        return Inequalities(G, h, [f"edge {i}" for i in range(len(offsets))])
+        if len(self._labels) != len(offsets):
+            self._labels = [f"edge {i}" for i in range(len(offsets))]
+        return Inequalities(G, h, self._labels)
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> SupportPolygon:
