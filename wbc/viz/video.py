@@ -240,13 +240,25 @@ class VideoRecorder:
         else:
             f = frame()
             q, box_pose = f.q, f.box_pose
+        if not self._proc.is_alive():
+            raise WbcError(f"the video worker stopped (exit code {self._proc.exitcode})")
         self._states.put((q, box_pose))
         self.queued += 1
 
     def on_close(self) -> dict[str, Any]:
         """Wait for the worker to encode every queued frame."""
+        import queue
+
         self._states.put(None)
-        frames = int(self._result.get(timeout=600 + self.queued))
+        while True:
+            try:
+                frames = int(self._result.get(timeout=1.0))
+                break
+            except queue.Empty:
+                if not self._proc.is_alive():
+                    raise WbcError(
+                        f"the video worker stopped (exit code {self._proc.exitcode})"
+                    ) from None
         self._proc.join(30)
         return {"video_file": str(self.path), "video_frames": frames, "video_fps": self.fps}
 
