@@ -30,21 +30,30 @@ pd:
   overrides:
     "leg_*": {kp: 3000.0, kd: 120.0}
     "torso_*": {kp: 2000.0, kd: 40.0}
+    "arm_*_[1234]_joint": {kp: 3000.0, kd: 30.0}   # stiff enough to squeeze a box by position
+    "arm_*_[567]_joint": {kp: 1000.0, kd: 10.0}
     "gripper_*": {kp: 50.0, kd: 1.0}
 effort_limits:
   # The example-robot-data URDF gives the arms 3-45 N m (wrist 3 N m), too weak to hold the
   # 6 kg per arm PAL specifies; these bounds let the arms hold the carry scenarios' boxes.
-  "arm_left_1_joint": 100.0
-  "arm_left_2_joint": 100.0
-  "arm_left_3_joint": 100.0
-  "arm_left_4_joint": 100.0
-  "arm_left_5_joint": 30.0
-  "arm_left_6_joint": 30.0
-  "arm_left_7_joint": 30.0
-  "arm_right_1_joint": 100.0
-  "arm_right_2_joint": 100.0
-  "arm_right_3_joint": 100.0
-  "arm_right_4_joint": 100.0
-  "arm_right_5_joint": 30.0
-  "arm_right_6_joint": 30.0
-  "arm_right_7_joint": 30.0
+  "arm_left_1_joint": 150.0
+  "arm_left_2_joint": 150.0
+  "arm_left_3_joint": 150.0
+  "arm_left_4_joint": 150.0
+  "arm_left_5_joint": 80.0
+  "arm_left_6_joint": 80.0
+  "arm_left_7_joint": 80.0
+  "arm_right_1_joint": 150.0
+  "arm_right_2_joint": 150.0
+  "arm_right_3_joint": 150.0
+  "arm_right_4_joint": 150.0
+  "arm_right_5_joint": 80.0
+  "arm_right_6_joint": 80.0
+  "arm_right_7_joint": 80.0
+hand_pad:
+  # Four rubber studs in a 7 x 8 cm square on the flat side of each gripper, 5 mm proud of
+  # it, on mirror-image sides (the right grasp frame is the left's mirror image with x
+  # flipped): the squeeze of wbc.control presses them on the box (MuJoCo only, massless).
+  points: [[-0.058, 0.035, 0.06], [-0.058, -0.035, 0.06], [-0.058, 0.035, -0.02], [-0.058, -0.035, -0.02]]
+  right_points: [[0.058, 0.035, 0.06], [0.058, -0.035, 0.06], [0.058, 0.035, -0.02], [0.058, -0.035, -0.02]]
+  radius: 0.008

@@ -77,6 +77,22 @@ class NominalPosture(StrictModel):
     joints: dict[str, Finite] = Field(default_factory=dict)
 
 
+class HandPad(StrictModel):
+    """Small collision spheres on each hand (MuJoCo only, massless), like a gripper's rubber
+    studs: a squeezed box touches each hand at these points whatever the hand's exact
+    orientation (a flat pad a few degrees off touches on one edge, and pivots).
+
+    Attributes:
+        points: sphere centres in the left hand's frame [m].
+        right_points: sphere centres in the right hand's frame [m] (default: ``points``).
+        radius: sphere radius [m].
+    """
+
+    points: list[Vec3]
+    right_points: list[Vec3] | None = None
+    radius: Positive = 0.008
+
+
 class RobotConfig(StrictModel):
     """One robot file, ``robots/<name>.yaml``."""
 
@@ -91,6 +107,7 @@ class RobotConfig(StrictModel):
     pd: PDConfig
     effort_limits: dict[str, Positive] = Field(default_factory=dict)  # [N m] overrides of the URDF
     locked_joints: list[str] = Field(default_factory=list)  # held at their nominal value
+    hand_pad: HandPad | None = None  # collision pad on both hands (MuJoCo), e.g. for squeezing
     source: str | None = Field(default=None, exclude=True)  # file the config came from
 
 

@@ -375,6 +375,23 @@ def build_mujoco(
             sole_names[side] = geom.name
 
     _hand_collisions(robot, spec, bodies)
+    pad = robot.config.hand_pad
+    if pad is not None:  # massless contact studs on the hands (below the wrist F/T sensors)
+        for side in ("left", "right"):
+            body_name, T = _body_of_frame(robot, set(bodies), robot.frame(f"{side}_hand"))
+            points = pad.points if side == "left" or pad.right_points is None else pad.right_points
+            for i, p in enumerate(points):
+                geom = bodies[body_name].add_geom(
+                    name=f"{side}_hand_pad_{i}",
+                    type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                    size=[pad.radius, 0.0, 0.0],
+                    pos=T.act(np.array(p)),
+                    contype=ROBOT_CONTYPE,
+                    conaffinity=ROBOT_CONAFFINITY,
+                    rgba=[0.1, 0.1, 0.1, 0.9],
+                    group=3,
+                )
+                geom.mass = 0.0
 
     # A site on every frame role; the F/T and IMU sensors sit on theirs.
     for role, frame in robot.config.frames.model_dump().items():
