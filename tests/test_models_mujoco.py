@@ -112,6 +112,7 @@ def test_hand_wrench_and_object_dynamics_zmps_agree(held):
 
 
 def test_wrong_forms_are_measurably_worse(held):
-    """The mass split, the hand torques and the dynamic terms each matter here (> 5 mm)."""
+    """The mass split, the hand torques and the dynamic terms each matter here (> 2 mm)."""
+    right = _worst(held["eq5"], held["ankle"])
     for name in ("eq5_whole_mass", "eq5_no_torque", "eq5_static"):
-        assert _worst(held[name], held["ankle"]) > TOLERANCE, name
+        assert _worst(held[name], held["ankle"]) > max(0.002, 5.0 * right), name

@@ -55,7 +55,7 @@ ARM_JOINTS = {
 }
 
 #: Grasp points (left hand; the right one mirrored in y) [m], world, robot at the origin.
-GRASP_POINT = {"talos": (0.33, 0.19, 0.86), "g1": (0.2, 0.12, 0.66)}
+GRASP_POINT = {"talos": (0.30, 0.19, 0.86), "g1": (0.2, 0.12, 0.66)}
 
 
 @dataclass(frozen=True)
@@ -179,6 +179,20 @@ def object_state(mm_model: mujoco.MjModel, data: mujoco.MjData, body: int, qvel_
     return data.xipos[body].copy(), acc, inertia @ alpha + np.cross(w, inertia @ w)
 
 
+def use_effort_limits(sim: Simulation) -> None:
+    """Make the robot file's effort limits the only clamp on the joint torques.
+
+    MuJoCo's URDF import keeps the URDF efforts as joint ``actuatorfrcrange``, which clamps
+    the actuator torque at the joint below the robot file's ``effort_limits`` (Talos' elbow:
+    17.9 N m instead of 150 N m; a held box then bends the arms). Until the simulator
+    layer sets them, the benches set them on their own model instance.
+    """
+    m, mm = sim.model, sim.mm
+    for name, limit in zip(sim.robot.joint_names, mm.effort_limit, strict=True):
+        jid = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name))
+        m.jnt_actfrcrange[jid] = (-limit, limit)
+
+
 class HeldBoxBench:
     """A robot holding (or about to hold) a box by weld constraints, in MuJoCo.
 
@@ -208,14 +222,16 @@ class HeldBoxBench:
         p_l, p_r = (poses[self.robot.frame(h)].translation for h in HANDS)
         self.grasp_centre = 0.5 * (p_l + p_r)
         stands: list[StandConfig] = []
+        self.stand_top: float | None = None
         if box is not None:
             width = float(np.linalg.norm(p_l - p_r)) - 0.01
             box = box.model_copy(update={"position": tuple(self.grasp_centre)})
             box = box.model_copy(update={"size": (box.size[0], width, box.size[2])})
             if stand:
                 bottom = self.grasp_centre[2] - 0.5 * box.size[2]
-                stands.append(StandConfig(
-                    name="pick", size=(0.2, 0.8 * width, bottom),
+                self.stand_top = bottom
+                stands.append(StandConfig(  # narrow in x: the tilted box clears it
+                    name="pick", size=(0.12, 0.8 * width, bottom),
                     position=(self.grasp_centre[0], self.grasp_centre[1], 0.5 * bottom),
                 ))  # fmt: skip
         self.box = box
@@ -224,6 +240,7 @@ class HeldBoxBench:
         self.welds: list[int] = []
         if box is not None:
             self._add_welds(weld_solref)
+        use_effort_limits(self.sim)
         self.log = BenchLog()
         self.reset(attach=box is not None and not stand)
 
@@ -271,6 +288,8 @@ class HeldBoxBench:
         adr = mm.object_qpos
         assert adr is not None and mm.object_qvel is not None
         data.qpos[adr : adr + 3] = 0.5 * (poses[0] + poses[1])
+        if self.stand_top is not None:  # resting on the stand (the hands sagged a little)
+            data.qpos[adr + 2] = self.stand_top + 0.5 * self.box.size[2]
         data.qpos[adr + 3 : adr + 7] = (1.0, 0.0, 0.0, 0.0)
         data.qvel[mm.object_qvel : mm.object_qvel + 6] = 0.0
         mujoco.mj_forward(sim.model, data)

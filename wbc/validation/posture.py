@@ -56,8 +56,8 @@ def reach(
         IKError: the targets are not reached within 1 mm / 0.01 rad.
     """
     model, data = robot.model, robot.model.createData()
-    idx_v = [model.idx_vs[robot.joint_index(j)] for j in joints]
-    idx_q = [model.idx_qs[robot.joint_index(j)] for j in joints]
+    idx_v = [6 + robot.joint_index(j) for j in joints]  # revolute joints: one q, one v each
+    idx_q = [7 + robot.joint_index(j) for j in joints]
     lower, upper = model.lowerPositionLimit[idx_q], model.upperPositionLimit[idx_q]
     q = np.asarray(q0, dtype=float).copy()
     w = np.r_[np.ones(3), orientation_weight * np.ones(3)]
