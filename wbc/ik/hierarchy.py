@@ -29,7 +29,7 @@ import numpy as np
 
 from wbc.errors import InfeasibleQP, QPError
 from wbc.ik.hard import HardConstraints, find_conflicts
-from wbc.ik.linalg import RowSpace, lstsq_nullspace
+from wbc.ik.linalg import RowSpace, lstsq_nullspace, lstsq_step
 from wbc.ik.solvers import QPSolver
 
 try:  # the QP recorder's record type, when the qpbench package is present
@@ -127,6 +127,7 @@ class Cascade:
         self._warm: dict[int, np.ndarray] = {}
         self._active: dict[int, np.ndarray] = {}  # per level, rows of hard.inequality_rows()
         self._local_active = np.zeros(0, dtype=int)
+        self._local_fixed = np.zeros(0, dtype=int)
 
     def solve(
         self, levels: Sequence[Level], hard: HardConstraints, tick: int = -1
@@ -169,6 +170,24 @@ class Cascade:
                 continue
             M = level.A @ N
             r = level.b - level.A @ x
+            gap_all = hf - Gf @ x
+            # rows that x already violates (backend tolerance of a higher level) may not get worse
+            dz_all = np.where(gap_all > -self.relax_tol, np.maximum(gap_all, 0.0), gap_all)
+            dz_all += self.feas_tol
+            if self.shortcut and self.recorder is None:
+                # hot path, in velocity space: unconstrained min-norm step, then one check
+                Nz, N_next, rank = lstsq_step(M, r, N, self.rank_tol)
+                if np.all(Gf @ Nz <= dz_all + 1e-12 * (1.0 + np.abs(dz_all))):
+                    x = x + Nz
+                    N = N_next
+                    self._active[k] = _NONE
+                    res = float(np.linalg.norm(level.A @ x - level.b))
+                    results.append(
+                        LevelResult(
+                            k, n_free, rank, res, "ls", _NONE, time.perf_counter() - t0, hard
+                        )
+                    )
+                    continue
             z, ker, rank = lstsq_nullspace(M, r, self.rank_tol)
             Cz = Gf @ N
             # rows constant on this subspace hold already (checked at the level that fixed them)
@@ -178,10 +197,9 @@ class Cascade:
             if rows.size < Cz.shape[0]:
                 self._check_constant_rows(Gf, hf, x, rows, hard, k)
             Cz = Cz[rows]
-            # rows that x already violates (backend tolerance of a higher level) may not get worse
-            gap = hf[rows] - Gf[rows] @ x
-            dz = np.where(gap > -self.relax_tol, np.maximum(gap, 0.0), gap) + self.feas_tol
+            dz = dz_all[rows]
             method = "ls"
+            qp_z_used = None
             # last tick's active rows of this level, as local row indices
             was = np.zeros(Gf.shape[0], dtype=bool)
             last = self._active.get(k, np.zeros(0, dtype=int))
@@ -204,11 +222,17 @@ class Cascade:
                     self._local_active = qp_active
                 else:
                     z = z_pol
+                qp_z_used = z_qp
             else:
                 z = z_acc
             self._warm[k] = z
             active_local = self._local_active
-            fixed = self._strictly_active(M, r, z, Cz, active_local)
+            # rows to fix: known from the KKT test when a guess passed it, else estimated
+            fixed = (
+                self._local_fixed
+                if method == "ls" or z is not qp_z_used
+                else self._strictly_active(M, r, z, Cz, active_local)
+            )
             if fixed.size:
                 # a row with a positive multiplier is active at every optimum of this level
                 # (complementary slackness holds for any primal-dual optimal pair): fix it
@@ -249,7 +273,7 @@ class Cascade:
         slack = 1e-12 * (1.0 + np.abs(d))  # rounding only: d already holds feas_tol
         viol = C @ z > d + slack
         if not viol.any():
-            self._local_active = np.zeros(0, dtype=int)
+            self._local_active = self._local_fixed = _NONE
             return z
         # start from last tick's active rows plus the most violated one; then add the most
         # violated row / drop negative multipliers per step (a primal active-set method)
@@ -279,6 +303,7 @@ class Cascade:
             excess = C @ zc - d - slack
             if negative.size == 0 and excess.max() <= 0.0:
                 self._local_active = idx
+                self._local_fixed = idx[lam > 1e-6 * scale]
                 return zc
             work -= set(negative.tolist())
             if excess.max() > 0.0:

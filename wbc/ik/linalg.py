@@ -130,3 +130,39 @@ class RowSpace:
         lam = np.empty(self.m)
         lam[self._perm] = y
         return lam
+
+
+def lstsq_step(
+    M: np.ndarray, r: np.ndarray, N: np.ndarray, rank_tol: float
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """One cascade step in velocity space: ``(N z, N ker(M), rank)`` for the min-norm ``z``.
+
+    Same result as :func:`lstsq_nullspace` followed by ``N @ z`` and ``N @ ker``, but
+    the orthogonal factor is applied to ``N`` (shape (nv, n)) directly (``dormqr``)
+    instead of being formed, which saves calls on the hot path.
+    """
+    m, n = M.shape
+    if m == 0 or n == 0:
+        return np.zeros(N.shape[0]), N, 0
+    if m > n:
+        tall = _tall_full_rank(M, r, rank_tol)
+        if tall is not None:
+            return N @ tall, N[:, :0], n
+    qr, jpvt, tau, _, info = lapack.dgeqp3(np.asfortranarray(M.T))
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
+    k = min(m, n)
+    diag = np.abs(np.diag(qr)[:k])
+    if diag[0] == 0.0:
+        return np.zeros(N.shape[0]), N, 0
+    rank = int(np.count_nonzero(diag > rank_tol * diag[0]))
+    if rank < m:  # rank-deficient rows: the general routine
+        z, ker, rank = lstsq_nullspace(M, r, rank_tol)
+        return N @ z, N @ ker, rank
+    NQ, _, info = lapack.dormqr(
+        "R", "N", qr, tau, np.asfortranarray(N), lwork=max(1, 64 * N.shape[0])
+    )
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dormqr failed (info={info})")
+    y, _ = lapack.dtrtrs(qr[:rank, :rank], r[jpvt - 1], lower=0, trans=1)
+    return NQ[:, :rank] @ y, NQ[:, rank:], rank
