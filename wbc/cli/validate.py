@@ -32,6 +32,7 @@ def add_parser(subparsers: Any) -> None:
 
 def validate(args: argparse.Namespace) -> int:
     """Validate; errors (a :class:`~wbc.errors.ConfigError`) propagate to exit code 2."""
+    from wbc.errors import ConfigError
     from wbc.robot.model import load_robot
     from wbc.scenario.load import is_task_scenario, load_scenario
 
@@ -45,6 +46,11 @@ def validate(args: argparse.Namespace) -> int:
     from wbc.sim.scenario import load_scenario as load_plain
 
     plain = load_plain(args.scenario, args.overrides)
-    load_robot(plain.robot)
+    try:
+        load_robot(plain.robot)
+    except ConfigError as exc:
+        if exc.file is not None:  # the robot file itself is at fault: it is named
+            raise
+        raise ConfigError(exc.reason, file=plain.source, key="robot", choices=exc.choices) from None
     print(f"{plain.source}: valid ({plain.robot}, plain scenario)")
     return 0

@@ -25,7 +25,7 @@ def _parts(dotted: str) -> list[str | int]:
             raise ConfigError(f"malformed key '{dotted}'", key=dotted)
         key = m.group("key")
         if key:
-            out.append(int(key) if key.isdigit() else key)
+            out.append(int(key) if key.isdecimal() else key)
         out.extend(int(i) for i in re.findall(r"\[(\d+)\]", m.group("idx")))
     return out
 

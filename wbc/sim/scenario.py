@@ -99,7 +99,7 @@ def apply_override(data: dict[str, Any], key: str, value: Any, file: str | None 
         last = i == len(parts) - 1
         where = ".".join(parts[: i + 1])
         if isinstance(node, list):
-            if not part.isdigit() or int(part) >= len(node):
+            if not part.isdecimal() or int(part) >= len(node):
                 raise ConfigError(
                     f"--set {key}: '{where}' needs a list index below {len(node)}",
                     file=file,
