@@ -78,7 +78,7 @@ def test_mutated_scenarios(tmp_path: Path, path: Path, data: st.DataObject) -> N
 _key_part = st.one_of(
     st.sampled_from(
         ["world", "object", "mass", "com_offset", "controller", "phases", "0", "7", "[0]",
-         "walk", "targets", "steps", "stands", "robot", "faults", "push", "force", ""]
+         "walk", "targets", "steps", "stands", "robot", "faults", "push", "force", "", "²", "٣"]
     ),
     st.text(max_size=5),
 )  # fmt: skip
