@@ -100,3 +100,15 @@ def test_run_video_has_expected_frames_and_motion(tmp_path):
     changed = [int((np.abs(img - images[0]).max(axis=2) > 30).sum()) for img in images]
     assert max(changed) > 100, changed
     assert "viewer_overhead_s" in metrics
+
+
+@pytest.mark.slow
+def test_replay_video_of_a_run_folder(tmp_path):
+    import imageio_ffmpeg
+
+    out, video = tmp_path / "run", tmp_path / "replay.mp4"
+    argv = ["run", "stand", "--quiet", "--out", str(out), "--set", "duration=0.4"]
+    assert main([*argv, "--set", "control_rate=500", *PUSH]) in (0, 1)
+    assert main(["replay", str(out), "--video", str(video), "--fps", "25"]) == 0
+    n_frames, _ = imageio_ffmpeg.count_frames_and_secs(str(video))
+    assert n_frames == int(np.floor(0.4 * 25 + 1e-6)) + 1
