@@ -18,6 +18,8 @@ import yaml
 
 from wbc.control.controller import CarryController
 from wbc.control.metrics import MetricsTracker
+from wbc.errors import WbcError
+from wbc.faults import FaultHooks, SensorGuard
 from wbc.robot.model import load_robot
 from wbc.scenario.model import Scenario
 from wbc.sim.fall import FallConfig, FallDetector
@@ -70,6 +72,12 @@ def run_carry(
     readings = sim.reset()
     box, place = _perception(scenario)
     ctrl = CarryController(robot, scenario, box, place)
+    # Faults (wbc.faults): the controller sees faulty-then-guarded readings; the tracker
+    # and the log keep the simulator's sensor values.
+    hooks = FaultHooks.build(scenario.faults, sim.mm, file=scenario.source)
+    guard = SensorGuard(scenario.sensor_guard)
+    error: str | None = None
+    fall_phase: str | None = None
     fall = FallDetector(float(robot.q_nominal[2]), FallConfig())
     tracker = MetricsTracker(scenario, robot, sim, place)
     log = LogWriter(meta={"robot": robot.name, "scenario": scenario.name, "dt": dt,
@@ -87,11 +95,19 @@ def run_carry(
             settle_end = now + scenario.settle_time
         if (settle_end is not None and now >= settle_end) or now > budget:
             break
-        cmd = ctrl.tick(readings)
-        sim.step(cmd.q_target, tau_ff=cmd.tau_ff)
+        try:
+            cmd = ctrl.tick(guard.filter(hooks.on_readings(readings, now)))
+            q_target = hooks.on_targets(sim.q_target, cmd.q_target, dt)
+            hooks.before_step(sim.model, sim.data, now, ctrl.phase_name)
+            sim.step(q_target, tau_ff=cmd.tau_ff)
+        except WbcError as exc:  # a failed run still writes its metrics and log
+            error = f"{type(exc).__name__}: {exc}"
+            break
         readings = sim.read_sensors()
         pos, rot = sim.ground_truth.base_pose()
         fell = fall.update(sim.time, pos, rot)
+        if fell and fall_phase is None:
+            fall_phase = ctrl.phase_name
         row = tracker.update(ctrl, readings, cmd.solve_time_s)
         row.update(log_columns(readings, sim))  # q, world-frame wrenches, box quat (wbc.viz)
         log.record(**row)
@@ -111,6 +127,16 @@ def run_carry(
     if not ctrl.finished and ctrl.failed is None:
         ctrl.failed = ctrl.phase_name or "timeout"
     metrics = tracker.finish(ctrl, fall.fell, wall)
+    metrics.update(
+        fall_time_s=fall.time,
+        fall_phase=fall_phase,
+        fall_reason=fall.reason,
+        error=error,
+        faults=hooks.summary(),
+        sensor_rejections=dict(guard.rejections),
+    )
+    if error is not None:
+        metrics["success"] = False
     if observers is not None:
         metrics.update(observers.on_close(wall))
     log.save(out / "log.npz")

@@ -16,6 +16,8 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from wbc.config.loader import StrictModel
+from wbc.faults.config import FaultsConfig
+from wbc.faults.guard import SensorGuardConfig
 from wbc.models.compensation import Compensation
 from wbc.robot.world import WorldConfig
 from wbc.scenario.conditions import ExitCondition
@@ -163,4 +165,6 @@ class Scenario(StrictModel):
     perception: Perception = Field(default_factory=Perception)
     phases: list[PhaseConfig] = Field(default_factory=list)
     settle_time: NonNegative = 0.5  # [s] after the last phase, to check the final state
+    faults: FaultsConfig = Field(default_factory=FaultsConfig)  # pushes, F/T faults (wbc.faults)
+    sensor_guard: SensorGuardConfig = Field(default_factory=SensorGuardConfig)  # NaN/absurd filter
     source: str | None = Field(default=None, exclude=True)
