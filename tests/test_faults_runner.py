@@ -85,3 +85,21 @@ def test_a_controller_failure_still_writes_metrics_and_log(tmp_path: Path) -> No
     assert not result.success and not metrics["success"]
     assert "InfeasibleQP" in metrics["fall_reason"] and "com_x" in metrics["fall_reason"]
     assert metrics["sim_time_s"] == pytest.approx(0.2, abs=0.01)
+
+
+def test_the_carry_runner_writes_metrics_when_the_loop_fails(tmp_path: Path) -> None:
+    """A WbcError in the carry loop (here: a sensor that only reads NaN) ends the run
+    cleanly: metrics.json says why, and the log is written."""
+    pytest.importorskip("wbc.control.runner")
+    from wbc.control.runner import run_carry
+    from wbc.scenario.load import load_scenario as load_task
+
+    scenario = load_task(
+        "carry_box", ["faults.ft.nan_probability=1.0", "sensor_guard.max_consecutive=5"]
+    )
+    result = run_carry(scenario, tmp_path, quiet=True)
+    metrics = _outputs(tmp_path)
+    assert not result.success and not metrics["success"]
+    assert "SimulationError" in metrics["error"] and "in a row" in metrics["error"]
+    assert metrics["failed_phase"] is not None
+    assert metrics["faults"]["ft_faults_injected"]["nan"] >= 5
