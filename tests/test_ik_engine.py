@@ -60,19 +60,48 @@ def carry_motion(backend: str, shortcut: bool, ticks: int = 40) -> np.ndarray:
     return q
 
 
-# piqp, clarabel, osqp, highs, scs, ecos, cvxopt: too loose or failing on the lowest level here
-AGREEING = [s for s in ("quadprog", "daqp", "qpalm") if s in available_solvers()]
+#: final-posture tolerance [rad] after 40 ticks versus ProxQP. The KKT polish makes the
+#: backends that reach their tolerance agree to rounding; interior-point backends whose
+#: last iterate has a slightly different active set agree to ~1e-4.
+MOTION_TOL = {
+    "quadprog": 1e-6,
+    "daqp": 1e-6,
+    "qpalm": 1e-6,
+    "osqp": 1e-6,
+    "clarabel": 2e-3,
+    "cvxopt": 2e-3,
+    "piqp": 2e-3,
+    "ecos": 2e-3,
+}
+#: known deviations, kept as data (measured 2026-12-13: highs drifts by 0.07 rad in 40 ticks)
+MOTION_SKIP = {
+    "highs": "HiGHS' QP exits leave active sets the polish cannot recover",
+    "scs": "slow",
+}
 
 
-def test_backends_give_the_same_motion() -> None:
-    assert len(AGREEING) >= 3
-    reference = carry_motion("proxqp", shortcut=False)
+@cache
+def reference_motion() -> np.ndarray:
+    return carry_motion("proxqp", shortcut=False)
+
+
+def test_at_least_three_other_backends_agree_tightly() -> None:
+    tight = [s for s, tol in MOTION_TOL.items() if tol <= 1e-6 and s in available_solvers()]
+    assert len(tight) >= 3
+
+
+@pytest.mark.parametrize("backend", [*available_solvers(), "proxqp-shortcut"])
+def test_backends_give_the_same_motion(backend: str) -> None:
+    if backend in MOTION_SKIP:
+        pytest.skip(MOTION_SKIP[backend])
+    if backend == "proxqp":
+        pytest.skip("the reference")
     model = robot("talos").model
-    for backend in AGREEING:
-        q = carry_motion(backend, shortcut=False)
-        assert np.abs(pin.difference(model, reference, q)).max() < 1e-5, backend
-    q = carry_motion("proxqp", shortcut=True)
-    assert np.abs(pin.difference(model, reference, q)).max() < 1e-5, "shortcut"
+    if backend == "proxqp-shortcut":
+        q, tol = carry_motion("proxqp", shortcut=True), 1e-6
+    else:
+        q, tol = carry_motion(backend, shortcut=False), MOTION_TOL.get(backend, 2e-3)
+    assert np.abs(pin.difference(model, reference_motion(), q)).max() < tol
 
 
 def test_report_lists_levels_weights_and_units() -> None:

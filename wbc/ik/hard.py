@@ -43,19 +43,7 @@ class HardConstraints:
     lb_names: list[str] = field(default_factory=list)
     ub_names: list[str] = field(default_factory=list)
     _rows: tuple[np.ndarray, np.ndarray, list[str] | None] | None = field(default=None, repr=False)
-    _sources: tuple[dict[int, Any], dict[int, Any]] | None = field(default=None, repr=False)
-
-    def _bound_names(self) -> None:
-        """Fill lb_names / ub_names from the constraint that set each bound."""
-        if self._sources is None:
-            return
-        names: list[list[str]] = [[""] * self.nv, [""] * self.nv]
-        for out, sources in zip(names, self._sources, strict=True):
-            for i, (c, rows, side) in sources.items():
-                label = rows.labels[int(np.flatnonzero(rows.indices == i)[0])]
-                out[i] = f"{c.name}[{label} {side}]"
-        self.lb_names, self.ub_names = names
-        self._sources = None
+    _sources: tuple[list[Any], list[Any], list[Any]] | None = field(default=None, repr=False)
 
     @property
     def n_eq(self) -> int:
@@ -67,10 +55,11 @@ class HardConstraints:
     ) -> HardConstraints:
         """Compute and stack every constraint at this configuration for step ``dt`` [s]."""
         nv = configuration.nv
-        A, b, eq_names, G, h, in_names = [], [], [], [], [], []
+        A, b, G, h = [], [], [], []
+        eq_src: list[tuple[Constraint, Any]] = []
+        in_src: list[tuple[Constraint, Any]] = []
+        bound_src: list[tuple[Constraint, Bounds, np.ndarray, np.ndarray]] = []
         lb, ub = np.full(nv, -np.inf), np.full(nv, np.inf)
-        lb_src: dict[int, tuple[Constraint, Bounds, str]] = {}
-        ub_src: dict[int, tuple[Constraint, Bounds, str]] = {}
         for c in constraints:
             rows = c.compute(configuration, dt)
             if rows is None:
@@ -78,41 +67,55 @@ class HardConstraints:
             if isinstance(rows, Equalities):
                 A.append(rows.A)
                 b.append(rows.b)
-                eq_names.extend(c.row_names(rows))
+                eq_src.append((c, rows))
             elif isinstance(rows, Inequalities):
                 G.append(rows.G)
                 h.append(rows.h)
-                in_names.extend(c.row_names(rows))
+                in_src.append((c, rows))
             elif isinstance(rows, Bounds):
                 idx = rows.indices
                 tighter_lo = rows.lower > lb[idx]
                 tighter_up = rows.upper < ub[idx]
                 lb[idx] = np.where(tighter_lo, rows.lower, lb[idx])
                 ub[idx] = np.where(tighter_up, rows.upper, ub[idx])
-                # row names are built lazily (only for reports and errors)
-                for i in idx[tighter_lo]:
-                    lb_src[i] = (c, rows, "lower")
-                for i in idx[tighter_up]:
-                    ub_src[i] = (c, rows, "upper")
-        return cls(
+                bound_src.append((c, rows, tighter_lo, tighter_up))
+        hard = cls(
             nv,
             np.vstack(A) if A else np.zeros((0, nv)),
             np.concatenate(b) if b else np.zeros(0),
-            eq_names,
+            [],
             np.vstack(G) if G else np.zeros((0, nv)),
             np.concatenate(h) if h else np.zeros(0),
-            in_names,
+            [],
             lb,
             ub,
-            _sources=(lb_src, ub_src),
         )
+        # row names are built on demand only (reports and errors): they cost more than a solve
+        hard._sources = (eq_src, in_src, bound_src)
+        return hard
+
+    def ensure_names(self) -> None:
+        """Fill eq_names, in_names, lb_names, ub_names from the constraints that made the rows."""
+        if self._sources is None:
+            return
+        eq_src, in_src, bound_src = self._sources
+        self.eq_names = [n for c, rows in eq_src for n in c.row_names(rows)]
+        self.in_names = [n for c, rows in in_src for n in c.row_names(rows)]
+        lb_names, ub_names = [""] * self.nv, [""] * self.nv
+        for c, rows, lo, up in bound_src:  # later (tighter) bounds overwrite earlier ones
+            for j in np.flatnonzero(lo):
+                lb_names[rows.indices[j]] = f"{c.name}[{rows.labels[j]} lower]"
+            for j in np.flatnonzero(up):
+                ub_names[rows.indices[j]] = f"{c.name}[{rows.labels[j]} upper]"
+        self.lb_names, self.ub_names = lb_names, ub_names
+        self._sources = None
 
     def inequality_rows(self) -> tuple[np.ndarray, np.ndarray]:
         """Inequalities and finite bounds as one ``G v <= h`` (cached)."""
         if self._rows is None:
             up = np.flatnonzero(np.isfinite(self.ub))
             lo = np.flatnonzero(np.isfinite(self.lb))
-            eye = np.eye(self.nv)
+            eye = _eye(self.nv)
             G = np.vstack((self.G, eye[up], -eye[lo]))
             h = np.concatenate((self.h, self.ub[up], -self.lb[lo]))
             self._rows = (G, h, None)
@@ -123,7 +126,7 @@ class HardConstraints:
         G, h = self.inequality_rows()
         assert self._rows is not None
         if self._rows[2] is None:
-            self._bound_names()
+            self.ensure_names()
             up = np.flatnonzero(np.isfinite(self.ub))
             lo = np.flatnonzero(np.isfinite(self.lb))
             names = self.in_names + [self.ub_names[i] for i in up] + [self.lb_names[i] for i in lo]
@@ -141,6 +144,18 @@ class HardConstraints:
         return [names[i] for i in active]
 
 
+_EYES: dict[int, np.ndarray] = {}
+
+
+def _eye(n: int) -> np.ndarray:
+    """A shared identity matrix (read only)."""
+    eye = _EYES.get(n)
+    if eye is None:
+        eye = _EYES[n] = np.eye(n)
+        eye.setflags(write=False)
+    return eye
+
+
 def find_conflicts(hard: HardConstraints, solver: QPSolver, tol: float = 1e-6) -> list[str]:
     """Names of the constraint rows that cannot all hold (slack analysis).
 
@@ -150,6 +165,7 @@ def find_conflicts(hard: HardConstraints, solver: QPSolver, tol: float = 1e-6) -
     """
     nv = hard.nv
     G, h = hard.inequality_rows()
+    hard.ensure_names()
     names = hard.eq_names + hard.inequality_names()
     m_eq, m_in = hard.n_eq, G.shape[0]
     n = nv + m_eq + m_in

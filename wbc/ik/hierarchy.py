@@ -151,6 +151,7 @@ class Cascade:
         if hard.n_eq:
             bad = np.abs(hard.A @ x - hard.b) > 1e-7 * (1.0 + np.abs(hard.b))
             if bad.any():
+                hard.ensure_names()
                 raise InfeasibleQP(
                     "contact equalities are inconsistent (rank-deficient contact Jacobian)",
                     problem=hard,

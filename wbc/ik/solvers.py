@@ -98,12 +98,37 @@ class QPSolver:
                 f"{self.name} failed: {type(exc).__name__}: {exc}", problem=problem, level=level
             ) from exc
         x = solution.x
-        if not solution.found or x is None or not np.all(np.isfinite(x)):
+        if x is None or not np.all(np.isfinite(x)):
             raise QPError(f"{self.name} found no solution", problem=problem, level=level)
-        return np.asarray(x, dtype=float)
+        x = np.asarray(x, dtype=float)
+        # "inaccurate" exits still give a usable point when it is feasible: the cascade only
+        # needs feasibility to stay strict, and its KKT polish recovers the exact optimum
+        if not solution.found and not _feasible(x, G, h, A, b, lb, ub, 1e-7):
+            raise QPError(f"{self.name} found no solution", problem=problem, level=level)
+        return x
 
     def __repr__(self) -> str:
         return f"QPSolver({self.name!r})"
+
+
+def _feasible(
+    x: np.ndarray,
+    G: np.ndarray | None,
+    h: np.ndarray | None,
+    A: np.ndarray | None,
+    b: np.ndarray | None,
+    lb: np.ndarray | None,
+    ub: np.ndarray | None,
+    tol: float,
+) -> bool:
+    """``x`` satisfies every constraint of the QP within ``tol``."""
+    if G is not None and h is not None and np.any(G @ x > h + tol):
+        return False
+    if A is not None and b is not None and np.any(np.abs(A @ x - b) > tol):
+        return False
+    if lb is not None and np.any(x < lb - tol):
+        return False
+    return not (ub is not None and np.any(x > ub + tol))
 
 
 class _ProxQPDense:
