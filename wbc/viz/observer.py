@@ -190,6 +190,10 @@ def _controller_fields(frame: VizFrame, c: Any, robot: Robot) -> None:
     if com_target is not None:
         frame.targets["com"] = _as_pose(com_target)
     estimator = getattr(c, "estimator", None)
+    zmp = getattr(estimator, "zmp", None)
+    if zmp is not None:  # the controller's own measured ZMP (it accounts for the feet)
+        z = np.asarray(zmp, dtype=float)
+        frame.zmp_measured = np.array([z[0], z[1], 0.0])
     if estimator is not None and getattr(c, "holding", False):
         m_o, p_o = estimator.object_model()
         if m_o > 0.0:

@@ -243,11 +243,15 @@ class Overlays:
             {"type": "_text", "text": text, "font_size": 64, "font_face": "sans-serif"}
         )
         material = g.MeshBasicMaterial(map=texture, transparent=True, side=0, depthTest=False)
-        node = self._vis[f"{ROOT}/{name}/shape"]
-        # a vertical board facing +x (meshcat's default camera side); three.js draws the
-        # texture upright along the box's local y, which the rotation turns to world z
-        node.set_object(g.Box([0.002, 0.6, 0.6]), material)
-        node.set_transform(_T(np.zeros(3), np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]])))
+        # two single-sided vertical boards, facing +x and -x, so the text reads from the
+        # front and from behind; three.js draws the texture upright along the box's
+        # local y, which the rotations turn to world z
+        upright = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)
+        turn = np.diag([-1.0, -1.0, 1.0])  # half a turn about z
+        for face, R in (("front", upright), ("back", turn @ upright)):
+            node = self._vis[f"{ROOT}/{name}/{face}"]
+            node.set_object(g.Box([0.002, 0.6, 0.6]), material)
+            node.set_transform(_T(np.zeros(3), R))
 
     # --- per-frame poses -----------------------------------------------------------------
 
