@@ -52,8 +52,8 @@ def level_section(rows: Sequence[ResultRow], solvers: list[str]) -> list[str]:
     out = [
         "### Success rate per priority level",
         "",
-        "Level k > 0 keeps the optimum of level k - 1 as equality constraints: more, and "
-        "often degenerate, constraints.",
+        "Level k > 0 is solved under the optima of the levels above it (as equality rows in "
+        "the built-in sets, as a null-space restriction in the wbc.ik sets).",
         "",
     ]
     body = []
