@@ -28,8 +28,6 @@ Sensor values are read and converted (sign, frame) in one place only:
 
 from __future__ import annotations
 
-import re
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
 import mujoco
@@ -37,35 +35,46 @@ import numpy as np
 import pinocchio as pin
 
 from wbc.errors import SimulationError
-from wbc.robot.assets import package_dirs, resolve_package_uri
 from wbc.robot.model import Robot
+from wbc.robot.mujoco_urdf import (
+    ROBOT_CONAFFINITY,
+    ROBOT_CONTYPE,
+    body_of_frame,
+    hand_collisions,
+    quat_wxyz,
+    urdf_text,
+)
+from wbc.robot.mujoco_world import (
+    CONTACT_SOLREF,
+    MIN_OBJECT_MASS,
+    OBJECT_BODY,
+    WORLD_CONAFFINITY,
+    WORLD_CONTYPE,
+    add_world,
+)
 from wbc.robot.world import WorldConfig
 
-#: Collision bit masks. Robot geoms have ``contype=2, conaffinity=1``, world geoms
-#: ``contype=1, conaffinity=3``: robot-world and world-world pairs collide
-#: (``contype_a & conaffinity_b``), robot-robot pairs do not (``2 & 1 == 0``).
-ROBOT_CONTYPE, ROBOT_CONAFFINITY = 2, 1
-WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 3
+__all__ = [
+    "ANKLE_ROLES",
+    "CONTACT_SOLREF",
+    "FT_ROLES",
+    "MIN_OBJECT_MASS",
+    "OBJECT_BODY",
+    "ROBOT_CONAFFINITY",
+    "ROBOT_CONTYPE",
+    "SOLE_ROLES",
+    "WORLD_CONAFFINITY",
+    "WORLD_CONTYPE",
+    "FTSensor",
+    "ImuSensor",
+    "MujocoModel",
+    "build_mujoco",
+]
 
 #: Roles of ``robot.config.frames`` that carry a force/torque sensor.
 FT_ROLES = ("left_wrist_ft", "right_wrist_ft", "left_ankle_ft", "right_ankle_ft")
 SOLE_ROLES = {"left": "left_sole", "right": "right_sole"}
 ANKLE_ROLES = {"left": "left_ankle_ft", "right": "right_ankle_ft"}
-OBJECT_BODY = "object"
-
-#: Contact stiffness of world geoms (time constant [s], damping ratio): MuJoCo's default
-#: (0.02, 1) lets a standing Talos sink 5 mm into the floor; 0.005 s keeps it below 1 mm
-#: and is still 5 physics steps at 1 kHz. World geoms have priority 1, so theirs is used.
-CONTACT_SOLREF = (0.005, 1.0)
-
-#: Minimum object mass [kg] in MuJoCo (a free body needs a positive mass).
-MIN_OBJECT_MASS = 0.05
-
-_COMPILER = (
-    '<mujoco><compiler fusestatic="false" discardvisual="{discard}" balanceinertia="false" '
-    'inertiafromgeom="false" boundmass="0" boundinertia="0" strippath="false" '
-    'autolimits="true" angle="radian"/></mujoco>'
-)
 
 
 @dataclass(frozen=True)
@@ -223,80 +232,6 @@ class MujocoModel:
         return out
 
 
-def _urdf_text(robot: Robot, visual: bool) -> str:
-    text = robot.urdf_path.read_text()
-    package_dirs()
-
-    def absolute(match: re.Match[str]) -> str:
-        path = resolve_package_uri(match.group(1))
-        if not path.is_file():
-            raise SimulationError(f"mesh not found: {match.group(1)} -> {path}")
-        return f'filename="{path}"'
-
-    text = re.sub(r'filename="(package://[^"]+)"', absolute, text)
-    text = re.sub(r"<mujoco>.*?</mujoco>", "", text, flags=re.DOTALL)
-    compiler = _COMPILER.format(discard="false" if visual else "true")
-    text, count = re.subn(r"(<robot\b[^>]*>)", r"\1" + compiler, text, count=1)
-    if count != 1:
-        raise SimulationError(f"{robot.urdf_path}: no <robot> element")
-    return text
-
-
-def _hand_collisions(robot: Robot, spec: mujoco.MjSpec, bodies: dict[str, mujoco.MjsBody]) -> None:
-    """Give a hand link without collision geometry its visual mesh (convex hull) to grasp with.
-
-    The G1 URDF's rubber hands have none; a box could not be squeezed by friction.
-    """
-    root = ET.fromstring(robot.urdf_path.read_text())
-    links = {link.get("name"): link for link in root.iter("link")}
-    for role in ("left_hand", "right_hand"):
-        name, _ = _body_of_frame(robot, set(bodies), robot.frame(role))
-        body = bodies[name]
-        if any(g.contype or g.conaffinity for g in body.geoms) or name not in links:
-            continue
-        for i, visual in enumerate(links[name].iter("visual")):
-            mesh = visual.find("geometry/mesh")
-            if mesh is None or not mesh.get("filename"):
-                continue
-            origin = visual.find("origin")
-            xyz = [0.0, 0.0, 0.0] if origin is None else origin.get("xyz", "0 0 0").split()
-            rpy = [0.0, 0.0, 0.0] if origin is None else origin.get("rpy", "0 0 0").split()
-            R = pin.rpy.rpyToMatrix(*(float(a) for a in rpy))
-            mesh_name = f"{name}_grasp_hull_{i}"
-            spec.add_mesh(name=mesh_name, file=str(resolve_package_uri(mesh.get("filename", ""))))
-            geom = body.add_geom(
-                name=mesh_name,
-                type=mujoco.mjtGeom.mjGEOM_MESH,
-                meshname=mesh_name,
-                pos=[float(a) for a in xyz],
-                quat=_quat_wxyz(R),
-                contype=ROBOT_CONTYPE,
-                conaffinity=ROBOT_CONAFFINITY,
-                group=3,
-            )
-            geom.mass = 0.0
-
-
-def _body_of_frame(robot: Robot, body_names: set[str], frame: str) -> tuple[str, pin.SE3]:
-    """The MuJoCo body holding a Pinocchio frame, and the frame's pose in that body."""
-    model = robot.model
-    data = model.createData()
-    pin.framesForwardKinematics(model, data, robot.q_nominal)
-    fid = robot.frame_id(frame)
-    owner = fid
-    while model.frames[owner].name not in body_names:
-        if owner == 0:
-            raise SimulationError(f"frame '{frame}' has no MuJoCo body among its parents")
-        owner = model.frames[owner].parentFrame
-    T_body_frame = data.oMf[owner].actInv(data.oMf[fid])
-    return model.frames[owner].name, T_body_frame
-
-
-def _quat_wxyz(R: np.ndarray) -> list[float]:
-    q = pin.Quaternion(R)
-    return [q.w, q.x, q.y, q.z]
-
-
 def _subtree(model: mujoco.MjModel, root: int) -> list[int]:
     out = [root]
     for b in range(root + 1, model.nbody):
@@ -330,7 +265,7 @@ def build_mujoco(
         SimulationError: a mesh is missing or MuJoCo refuses the model.
     """
     world = world or WorldConfig()
-    spec = mujoco.MjSpec.from_string(_urdf_text(robot, visual))
+    spec = mujoco.MjSpec.from_string(urdf_text(robot, visual))
     spec.modelname = robot.name
     spec.option.timestep = timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
@@ -342,7 +277,7 @@ def build_mujoco(
     root.add_freejoint(name="root")
     T_root = pin.XYZQUATToSE3(robot.q_nominal[:7])
     root.pos = T_root.translation
-    root.quat = _quat_wxyz(T_root.rotation)
+    root.quat = quat_wxyz(T_root.rotation)
 
     for geom in spec.geoms:
         if geom.contype or geom.conaffinity:  # URDF collision geoms (visual ones have 0, 0)
@@ -353,8 +288,8 @@ def build_mujoco(
     sole_names: dict[str, str] = {}
     if sole.collision_box:
         for side, role in SOLE_ROLES.items():
-            body_name, T = _body_of_frame(robot, set(bodies), robot.frame(role))
-            ankle_name, _ = _body_of_frame(robot, set(bodies), robot.frame(ANKLE_ROLES[side]))
+            body_name, T = body_of_frame(robot, set(bodies), robot.frame(role))
+            ankle_name, _ = body_of_frame(robot, set(bodies), robot.frame(ANKLE_ROLES[side]))
             for name in {body_name, ankle_name}:
                 for geom in bodies[name].geoms:
                     geom.contype = geom.conaffinity = 0
@@ -365,7 +300,7 @@ def build_mujoco(
                 type=mujoco.mjtGeom.mjGEOM_BOX,
                 size=[0.5 * sole.length, 0.5 * sole.width, 0.5 * sole.thickness],
                 pos=centre,
-                quat=_quat_wxyz(T.rotation),
+                quat=quat_wxyz(T.rotation),
                 contype=ROBOT_CONTYPE,
                 conaffinity=ROBOT_CONAFFINITY,
                 rgba=[0.2, 0.2, 0.2, 0.6],
@@ -374,11 +309,11 @@ def build_mujoco(
             geom.mass = 0.0
             sole_names[side] = geom.name
 
-    _hand_collisions(robot, spec, bodies)
+    hand_collisions(robot, spec, bodies)
     pad = robot.config.hand_pad
     if pad is not None:  # massless contact studs on the hands (below the wrist F/T sensors)
         for side in ("left", "right"):
-            body_name, T = _body_of_frame(robot, set(bodies), robot.frame(f"{side}_hand"))
+            body_name, T = body_of_frame(robot, set(bodies), robot.frame(f"{side}_hand"))
             points = pad.points if side == "left" or pad.right_points is None else pad.right_points
             for i, p in enumerate(points):
                 geom = bodies[body_name].add_geom(
@@ -395,9 +330,9 @@ def build_mujoco(
 
     # A site on every frame role; the F/T and IMU sensors sit on theirs.
     for role, frame in robot.config.frames.model_dump().items():
-        body_name, T = _body_of_frame(robot, set(bodies), frame)
+        body_name, T = body_of_frame(robot, set(bodies), frame)
         bodies[body_name].add_site(
-            name=f"site_{role}", pos=T.translation, quat=_quat_wxyz(T.rotation), size=[0.01]
+            name=f"site_{role}", pos=T.translation, quat=quat_wxyz(T.rotation), size=[0.01]
         )
     for role in FT_ROLES:
         site = f"site_{role}"
@@ -442,89 +377,12 @@ def build_mujoco(
         act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.forcerange = [-limits[i], limits[i]]
 
-    _add_world(spec, world)
+    add_world(spec, world)
     try:
         model = spec.compile()
     except ValueError as exc:
         raise SimulationError(f"MuJoCo could not compile the {robot.name} model: {exc}") from exc
     return _index(spec, model, robot, world, kp, kd, limits, sole_names)
-
-
-def _add_world(spec: mujoco.MjSpec, world: WorldConfig) -> None:
-    wb = spec.worldbody
-    spec.add_texture(
-        name="grid",
-        type=mujoco.mjtTexture.mjTEXTURE_2D,
-        builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
-        rgb1=[0.3, 0.35, 0.4],
-        rgb2=[0.2, 0.25, 0.3],
-        width=300,
-        height=300,
-    )
-    spec.add_material(name="grid", texrepeat=[5, 5], textures=["", "grid"])
-    directional = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
-    wb.add_light(name="sun", pos=[0, 0, 4], dir=[0, 0, -1], type=directional)
-    # World geoms get priority 1, so their friction (not the robot's) sets each contact's.
-    wb.add_geom(
-        name="floor",
-        type=mujoco.mjtGeom.mjGEOM_PLANE,
-        size=[0, 0, 0.05],
-        friction=[world.floor_friction, 0.005, 0.0001],
-        contype=WORLD_CONTYPE,
-        conaffinity=WORLD_CONAFFINITY,
-        priority=1,
-        solref=CONTACT_SOLREF,
-        material="grid",
-    )
-    for stand in world.stands:
-        body = wb.add_body(
-            name=f"stand_{stand.name}",
-            pos=stand.position,
-            quat=[np.cos(stand.yaw / 2), 0, 0, np.sin(stand.yaw / 2)],
-        )
-        body.add_geom(
-            name=f"stand_{stand.name}",
-            type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[0.5 * s for s in stand.size],
-            friction=[stand.friction, 0.005, 0.0001],
-            contype=WORLD_CONTYPE,
-            conaffinity=WORLD_CONAFFINITY,
-            priority=1,
-            solref=CONTACT_SOLREF,
-            rgba=[0.55, 0.45, 0.35, 1.0],
-        )
-    obj = world.object
-    if obj is not None:
-        mass = max(obj.mass, MIN_OBJECT_MASS)
-        sx, sy, sz = obj.size
-        body = wb.add_body(
-            name=OBJECT_BODY,
-            pos=obj.position,
-            quat=[np.cos(obj.yaw / 2), 0, 0, np.sin(obj.yaw / 2)],
-        )
-        body.add_freejoint(name="object_root")
-        body.explicitinertial = True
-        body.mass = mass
-        body.ipos = obj.com_offset
-        # Solid-box inertia about the CoG: a fair guess that keeps the mass exact.
-        body.inertia = [
-            mass * (sy**2 + sz**2) / 12,
-            mass * (sx**2 + sz**2) / 12,
-            mass * (sx**2 + sy**2) / 12,
-        ]
-        body.add_geom(
-            name=OBJECT_BODY,
-            type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[0.5 * sx, 0.5 * sy, 0.5 * sz],
-            friction=[obj.friction, 0.005, 0.0001],
-            condim=4,  # torsional friction too, so a squeezed box does not spin in the grip
-            contype=WORLD_CONTYPE,
-            conaffinity=WORLD_CONAFFINITY,
-            priority=1,
-            solref=CONTACT_SOLREF,
-            mass=0.0,
-            rgba=[0.8, 0.6, 0.3, 1.0],
-        )
 
 
 def _index(
