@@ -1,0 +1,10 @@
+"""Simulation: the MuJoCo wrapper, simulated sensors, ground truth, support and ZMP, runs.
+
+- :mod:`wbc.sim.simulation`: :class:`~wbc.sim.simulation.Simulation` (reset, step, read_sensors).
+- :mod:`wbc.sim.sensors`: :class:`~wbc.sim.sensors.SensorReadings`, the controller's only input,
+  and the one place where sensor conventions are defined.
+- :mod:`wbc.sim.ground_truth`: simulator truth, for evaluation only.
+- :mod:`wbc.sim.support`: measured ZMP, support polygon, ZMP margin.
+- :mod:`wbc.sim.fall`, :mod:`wbc.sim.log`, :mod:`wbc.sim.scenario`, :mod:`wbc.sim.runner`:
+  fall detection, log and metrics files, the simple scenario, the run loop.
+"""
