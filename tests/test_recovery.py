@@ -88,3 +88,41 @@ def test_without_lowest_levels_restores_the_stack() -> None:
     with pytest.raises(QPError):
         without_lowest_levels(stack, 2, lambda: (_ for _ in ()).throw(QPError("x")))
     assert stack.levels == [["contacts"], ["com"], ["posture"]]
+
+
+def test_a_real_placo_failure_is_held_and_logged() -> None:
+    """Two hard joint tasks that contradict each other: placo fails, the policy holds."""
+    placo = pytest.importorskip("placo")
+    from wbc.faults.recovery import qp_errors_from
+    from wbc.robot import load_robot
+
+    robot = placo.RobotWrapper(str(load_robot("talos").urdf_path), placo.Flags.ignore_collisions)
+    solver = placo.KinematicsSolver(robot)
+    solver.mask_fbase(True)
+    task = solver.add_joints_task()
+    task.set_joint("leg_left_4_joint", 0.5)
+    task.configure("knee", "hard", 1.0)
+    policy: QPFailurePolicy[object] = QPFailurePolicy(QPFailureConfig(max_relaxed_levels=0))
+
+    def solve(n_dropped: int) -> object:
+        qp_errors_from(lambda: solver.solve(True))
+        return robot.state.q.copy()
+
+    first = policy.solve(solve, t=0.0, phase="squat")
+    other = solver.add_joints_task()
+    other.set_joint("leg_left_4_joint", 1.5)
+    other.configure("conflict", "hard", 1.0)
+    held = policy.solve(solve, t=0.005, phase="squat")
+    assert held is first
+    (event,) = policy.events
+    assert event.resolution == "held" and event.phase == "squat" and "placo" in event.message
+
+
+def test_qp_errors_from_lets_bugs_through() -> None:
+    from wbc.faults.recovery import qp_errors_from
+
+    def bug() -> None:
+        raise RuntimeError("index out of range")
+
+    with pytest.raises(RuntimeError, match="index"):
+        qp_errors_from(bug)

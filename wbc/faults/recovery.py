@@ -8,7 +8,12 @@ rows the solver named. Holding for too long ends the run with a
 :class:`~wbc.errors.SimulationError`, which the runner reports as a failure
 (metrics and log still written).
 
-Usage in the controller loop, with a :class:`wbc.ik.engine.TaskPrioritySolver`::
+With placo (one weighted QP: nothing to relax, so the last command is held)::
+
+    policy = QPFailurePolicy(QPFailureConfig(max_relaxed_levels=0))
+    q_ref = policy.solve(lambda n: qp_errors_from(ik.solve), t=t, phase=phase)
+
+With a :class:`wbc.ik.engine.TaskPrioritySolver` (strict levels)::
 
     policy = QPFailurePolicy(QPFailureConfig())
     v = policy.solve(
@@ -32,6 +37,21 @@ from wbc.errors import QPError, SimulationError
 log = logging.getLogger(__name__)
 
 T = TypeVar("T")
+
+
+def qp_errors_from(solve: Callable[[], T], *, solver: str = "placo") -> T:
+    """``solve()``, with a backend's QP failure (placo raises ``RuntimeError("QPError: ...")``)
+    turned into a :class:`~wbc.errors.QPError` that :class:`QPFailurePolicy` handles.
+
+    Other exceptions pass through unchanged: they are bugs, not QP failures.
+    """
+    try:
+        return solve()
+    except RuntimeError as exc:
+        text = str(exc)
+        if "QP" in text or "infeasible" in text.lower():
+            raise QPError(f"{solver}: {text}") from exc
+        raise
 
 
 class _HasLevels(Protocol):
