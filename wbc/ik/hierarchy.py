@@ -21,6 +21,7 @@ the constrained level; otherwise the QP backend solves the level.
 from __future__ import annotations
 
 import time
+from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -122,9 +123,11 @@ class Cascade:
         self.recorder = recorder
         self.active_tol = 1e-7
         self.relax_tol = 1e-6  # violations below this are backend tolerance, not infeasibility
-        self.active_set_iterations = 8
+        self.active_set_iterations = 30
         self.tags: dict[str, Any] = {}
         self._warm: dict[int, np.ndarray] = {}
+        #: how levels were solved (shortcut, active set, why the QP backend was needed)
+        self.stats: Counter[str] = Counter()
         self._active: dict[int, np.ndarray] = {}  # per level, rows of hard.inequality_rows()
         self._local_active = np.zeros(0, dtype=int)
         self._local_fixed = np.zeros(0, dtype=int)
@@ -182,6 +185,7 @@ class Cascade:
                     x = x + Nz
                     N = N_next
                     self._active[k] = _NONE
+                    self.stats["least squares"] += 1
                     res = float(np.linalg.norm(level.A @ x - level.b))
                     results.append(
                         LevelResult(
@@ -255,6 +259,28 @@ class Cascade:
             raise InfeasibleQP("hard constraints are infeasible", problem=hard, conflicts=conflicts)
         return x, results
 
+    def _eqp(
+        self, M: np.ndarray, r: np.ndarray, C: np.ndarray, d: np.ndarray, idx: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, float] | None:
+        """``min ||M z - r||^2 s.t. C_W z = d_W`` (W = idx): ``(z, multipliers, scale)``.
+
+        None if the rows of W are dependent or stationarity fails numerically.
+        """
+        Cw = C[idx]
+        rows_w = RowSpace(Cw, self.rank_tol)
+        zp = rows_w.particular(d[idx])
+        if zp is None:
+            return None
+        K = rows_w.kernel
+        w, _, _ = lstsq_nullspace(M @ K, r - M @ zp, self.rank_tol)
+        zc = zp + K @ w
+        g = M.T @ (M @ zc - r)
+        lam = rows_w.multipliers(g)
+        scale = 1.0 + float(np.abs(g).max())
+        if np.abs(Cw.T @ lam + g).max() > 1e-8 * scale:
+            return None
+        return zc, lam, scale
+
     def _active_set(
         self,
         M: np.ndarray,
@@ -264,54 +290,73 @@ class Cascade:
         d: np.ndarray,
         prev: np.ndarray,
     ) -> np.ndarray | None:
-        """Exact optimum of ``min ||M z - r||^2 s.t. C z <= d`` by a few active-set guesses.
+        """Exact optimum of ``min ||M z - r||^2 s.t. C z <= d``, or None (then use a QP).
 
-        Starts from the unconstrained minimum-norm ``z`` and the rows active at this
-        level last tick. A guess ``W`` is accepted only if it passes the KKT test:
-        ``z`` minimises the cost on ``C_W z = d_W``, every row holds, and the
-        multipliers of ``W`` are >= 0. Returns None when no guess passes (use a QP).
+        ``z`` is the unconstrained minimum-norm solution. First guess: last tick's
+        active rows plus the most violated one. Then a primal active-set method
+        (Nocedal & Wright, alg. 16.3) from a feasible point (the guess if feasible,
+        else ``z = 0``, feasible since ``d > 0``): step toward the equality-constrained
+        optimum of the working set, stop at the first blocking row and add it; at an
+        optimum of the working set, drop the most negative multiplier. The result is
+        accepted only if it passes the KKT test (feasible, multipliers >= 0).
         """
         slack = 1e-12 * (1.0 + np.abs(d))  # rounding only: d already holds feas_tol
-        viol = C @ z > d + slack
-        if not viol.any():
+        if not np.any(C @ z > d + slack):
             self._local_active = self._local_fixed = _NONE
             return z
-        # start from last tick's active rows plus the most violated one; then add the most
-        # violated row / drop negative multipliers per step (a primal active-set method)
-        work = set(prev.tolist()) | {int(np.argmax(C @ z - d))}
-        retried = False
+        idx = np.union1d(prev, [int(np.argmax(C @ z - d))]).astype(int)
+        guess = self._eqp(M, r, C, d, idx)
+        if guess is not None:
+            zc, lam, scale = guess
+            feasible = bool(np.all(C @ zc <= d + slack))
+            if feasible and lam.min(initial=0.0) >= -1e-10 * scale:
+                return self._accept(idx, zc, lam, scale, "active set (warm)")
+        if guess is not None and feasible:
+            z_cur, work = zc, list(idx)
+        else:
+            z_cur, work = np.zeros_like(z), []
         for _ in range(self.active_set_iterations):
             idx = np.array(sorted(work), dtype=int)
-            Cw, dw = C[idx], d[idx]
-            rows_w = RowSpace(Cw, self.rank_tol)
-            zp = rows_w.particular(dw)
-            if zp is None:
-                if retried:
-                    return None  # dependent rows in the guess
-                # last tick's rows may no longer fit with today's: restart from the worst row
-                retried = True
-                work = {int(np.argmax(C @ z - d))}
+            if idx.size:
+                sol = self._eqp(M, r, C, d, idx)
+                if sol is None:
+                    self.stats["qp: dependent working set"] += 1
+                    return None
+                z_eq, lam, scale = sol
+            else:
+                z_eq, lam, scale = z, np.zeros(0), 1.0
+            p = z_eq - z_cur
+            if np.abs(p).max() <= 1e-12 * (1.0 + np.abs(z_cur).max()):
+                if lam.size == 0 or lam.min() >= -1e-10 * scale:
+                    if np.all(C @ z_eq <= d + slack):
+                        return self._accept(idx, z_eq, lam, scale, "active set")
+                    self.stats["qp: infeasible iterate"] += 1
+                    return None
+                work.remove(int(idx[int(np.argmin(lam))]))
                 continue
-            K = rows_w.kernel
-            w, _, _ = lstsq_nullspace(M @ K, r - M @ zp, self.rank_tol)
-            zc = zp + K @ w
-            g = M.T @ (M @ zc - r)
-            lam = rows_w.multipliers(g)
-            scale = 1.0 + float(np.abs(g).max())
-            if np.abs(Cw.T @ lam + g).max() > 1e-8 * scale:
-                return None
-            negative = idx[lam < -1e-10 * scale]
-            excess = C @ zc - d - slack
-            if negative.size == 0 and excess.max() <= 0.0:
-                self._local_active = idx
-                self._local_fixed = idx[lam > 1e-6 * scale]
-                return zc
-            work -= set(negative.tolist())
-            if excess.max() > 0.0:
-                work.add(int(np.argmax(excess)))
-            if not work:
-                return None
+            Cp = C @ p
+            room = d - C @ z_cur
+            moving = np.flatnonzero(Cp > 1e-14 * (1.0 + np.abs(room)))
+            moving = moving[~np.isin(moving, idx)]
+            alpha, block = 1.0, -1
+            if moving.size:
+                ratios = np.maximum(room[moving], 0.0) / Cp[moving]
+                j = int(np.argmin(ratios))
+                if ratios[j] < 1.0:
+                    alpha, block = float(ratios[j]), int(moving[j])
+            z_cur = z_cur + alpha * p
+            if block >= 0:
+                work.append(block)
+        self.stats["qp: iterations"] += 1
         return None
+
+    def _accept(
+        self, idx: np.ndarray, z: np.ndarray, lam: np.ndarray, scale: float, how: str
+    ) -> np.ndarray:
+        self._local_active = idx
+        self._local_fixed = idx[lam > 1e-6 * scale]
+        self.stats[how] += 1
+        return z
 
     def _check_constant_rows(
         self,
