@@ -67,6 +67,8 @@ def fake_command(tmp_path: Path) -> tuple[str, ...]:
         ("a.b=5:0:-2.5", (5.0, 2.5, 0.0)),
         ("controller.compensation=augmented_com,none", ("augmented_com", "none")),
         ("x=1,2.5,true", (1, 2.5, True)),
+        ("world.object.com_offset=[0.05,0,0];[0,0,0]", ("[0.05,0,0]", "[0,0,0]")),
+        ("world.object.com_offset.0=-0.05:0.05:0.05", (-0.05, 0.0, 0.05)),
     ],
 )
 def test_parse_axis_values(spec: str, values: tuple) -> None:

@@ -2,7 +2,10 @@
 
 An axis is written on the command line as ``key=start:stop:step`` (an
 inclusive numeric range), ``key=a,b,c`` (a list of values, numbers or
-strings) or, for random draws, ``key=low:high`` (uniform in [low, high]).
+strings), ``key=[0.05,0,0];[0,0,0]`` (values separated by ``;`` when they
+hold commas, passed to ``--set`` as YAML) or, for random draws,
+``key=low:high`` (uniform in [low, high]). List items are keys too:
+``world.object.com_offset.0=-0.05:0.05:0.05``.
 ``key`` is any dotted key ``wbc run --set`` accepts.
 """
 
@@ -91,7 +94,10 @@ def parse_axis(spec: str) -> Axis:
         )
     if not re.fullmatch(r"[A-Za-z_][\w\-]*(\.[\w\-]+)*", key):
         raise ConfigError(f"axis key '{key}' is not a dotted key like world.object.mass", key=key)
-    if ":" in rhs:
+    if ";" in rhs:  # values that hold commas themselves: key=[0.05,0,0];[0,0,0]
+        items = [item.strip() for item in rhs.split(";") if item.strip()]
+        return Axis(key, values=tuple(parse_scalar(item) for item in items))
+    if ":" in rhs and not rhs.lstrip().startswith(("[", "{")):
         parts = rhs.split(":")
         if len(parts) == 2:
             low, high = (_number(p, spec) for p in parts)
@@ -164,7 +170,8 @@ def run_id(point: dict[str, Value]) -> str:
         return "run"
     parts = []
     for key, value in sorted(point.items()):
-        short = key.rsplit(".", 1)[-1]
+        parts = key.split(".")
+        short = ".".join(parts[-2:]) if parts[-1].isdecimal() else parts[-1]  # com_offset.0
         parts.append(f"{short}={format_value(value)}")
     readable = re.sub(r"[^\w=.\-+]", "_", "_".join(parts))
     digest = hashlib.sha1(
