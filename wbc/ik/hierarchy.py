@@ -131,6 +131,7 @@ class Cascade:
         self._active: dict[int, np.ndarray] = {}  # per level, rows of hard.inequality_rows()
         self._local_active = np.zeros(0, dtype=int)
         self._local_fixed = np.zeros(0, dtype=int)
+        self._repair_rows = np.zeros(0, dtype=int)
 
     def solve(
         self, levels: Sequence[Level], hard: HardConstraints, tick: int = -1
@@ -181,10 +182,12 @@ class Cascade:
             if self.shortcut and self.recorder is None:
                 # hot path, in velocity space: unconstrained min-norm step, then one check
                 Nz, N_next, rank = lstsq_step(M, r, N, self.rank_tol)
-                if np.all(Gf @ Nz <= dz_all + 1e-12 * (1.0 + np.abs(dz_all))):
+                Nz = self._zero_cost_repair(level.A, r, N, Nz, Gf, dz_all, k)
+                if Nz is not None:
                     x = x + Nz
                     N = N_next
-                    self._active[k] = _NONE
+                    self._active[k] = self._repair_rows
+                    self._repair_rows = _NONE
                     self.stats["least squares"] += 1
                     res = float(np.linalg.norm(level.A @ x - level.b))
                     results.append(
@@ -258,6 +261,49 @@ class Cascade:
             conflicts = find_conflicts(hard, self.solver)
             raise InfeasibleQP("hard constraints are infeasible", problem=hard, conflicts=conflicts)
         return x, results
+
+    def _zero_cost_repair(
+        self,
+        A: np.ndarray,
+        r: np.ndarray,
+        N: np.ndarray,
+        Nz: np.ndarray,
+        G: np.ndarray,
+        d: np.ndarray,
+        k: int,
+    ) -> np.ndarray | None:
+        """A feasible step with the level's residual at zero, if one is found cheaply.
+
+        When ``M z = r`` is solvable (the level can be met exactly) its optimal cost is
+        0, so *any* feasible ``z`` with ``M z = r`` is optimal, with all multipliers 0.
+        Violated rows (and the rows active here last tick) are added as equalities
+        ``C_i z = d_i`` and the stacked system is solved in least squares; the step is
+        used only if it meets the level exactly and every row holds. Returns the
+        velocity step ``N z`` or None.
+        """
+        slack = 1e-12 * (1.0 + np.abs(d))
+        excess = G @ Nz - d
+        if not np.any(excess > slack):
+            return Nz
+        if np.abs(A @ Nz - r).max() > 1e-10 * (1.0 + np.abs(r).max()):
+            return None  # the level cannot be met exactly: its cost is not 0
+        work = np.flatnonzero(excess > slack)
+        last = self._active.get(k, _NONE)
+        work = np.union1d(work, last[last < G.shape[0]]).astype(int)
+        for _ in range(3):
+            M = A @ N
+            stacked = np.vstack((M, G[work] @ N))
+            Nz2, _, _ = lstsq_step(stacked, np.concatenate((r, d[work])), N, self.rank_tol)
+            if np.abs(A @ Nz2 - r).max() > 1e-10 * (1.0 + np.abs(r).max()):
+                return None  # the added rows take freedom the level needs
+            excess = G @ Nz2 - d
+            bad = np.flatnonzero(excess > slack)
+            if bad.size == 0:
+                self.stats["least squares + rows at bounds"] += 1
+                self._repair_rows = work
+                return Nz2
+            work = np.union1d(work, bad).astype(int)
+        return None
 
     def _eqp(
         self, M: np.ndarray, r: np.ndarray, C: np.ndarray, d: np.ndarray, idx: np.ndarray
