@@ -181,8 +181,8 @@ class Cascade:
             dz_all += self.feas_tol
             if self.shortcut and self.recorder is None:
                 # hot path, in velocity space: unconstrained min-norm step, then one check
-                Nz, N_next, rank = lstsq_step(M, r, N, self.rank_tol)
-                Nz = self._zero_cost_repair(level.A, r, N, Nz, Gf, dz_all, k)
+                Nz_ls, N_next, rank = lstsq_step(M, r, N, self.rank_tol)
+                Nz = self._zero_cost_repair(level.A, r, N, Nz_ls, Gf, dz_all, k)
                 if Nz is not None:
                     x = x + Nz
                     N = N_next
