@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import asyncio
 import time
+from pathlib import Path
 from urllib.parse import urlparse
 
 import pinocchio as pin
@@ -52,10 +53,29 @@ def session():
         viewer.close()
 
 
+def _listening(port: int) -> set[str]:
+    """Local addresses (hex, as /proc/net/tcp{,6} write them) listening on ``port``."""
+    found = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            local, state = line.split()[1], line.split()[3]
+            address, _, hex_port = local.partition(":")
+            if state == "0A" and int(hex_port, 16) == port:
+                found.add(address)
+    return found
+
+
 def test_server_listens_on_loopback_only(session):
     _, viewer, _ = session
-    assert urlparse(viewer.url).hostname == "127.0.0.1"
-    assert urlparse(viewer.server.zmq_url).hostname == "127.0.0.1"
+    web, zmq = urlparse(viewer.url), urlparse(viewer.server.zmq_url)
+    assert web.hostname == "127.0.0.1" and zmq.hostname == "127.0.0.1"
+    if Path("/proc/net/tcp").exists():  # the sockets themselves: 127.0.0.1, not 0.0.0.0
+        for port in (web.port, zmq.port):
+            assert _listening(port) == {"0100007F"}, port
 
 
 def test_scene_tree_holds_robot_world_and_every_overlay(session):

@@ -17,14 +17,15 @@ measures the loop time it takes (``viewer_overhead_*`` metrics).
 
 from __future__ import annotations
 
+import atexit
 import multiprocessing as mp
 import queue
+import subprocess
 import sys
 import time
 from typing import Any, TextIO
 
 import meshcat
-from meshcat.servers.zmqserver import start_zmq_server_as_subprocess
 
 from wbc.errors import WbcError
 from wbc.robot.world import WorldConfig
@@ -35,13 +36,32 @@ DEFAULT_HOST = "127.0.0.1"
 
 
 class MeshcatServer:
-    """A meshcat server process (web + ZMQ) bound to ``host``; stopped by :meth:`close`."""
+    """A meshcat server process (web + ZMQ) bound to ``host``; stopped by :meth:`close`.
 
-    def __init__(self, host: str = DEFAULT_HOST) -> None:
-        args = [] if host == DEFAULT_HOST else [f"--host={host}"]
-        if args:
-            raise WbcError(f"meshcat 0.3 serves on {DEFAULT_HOST} only; got host={host!r}")
-        self.proc, self.zmq_url, self.web_url = start_zmq_server_as_subprocess(server_args=args)
+    Runs :mod:`wbc.viz.server` (meshcat's server with its web port bound to
+    ``host`` as well: meshcat 0.3 alone listens on every interface).
+    """
+
+    def __init__(self, host: str = DEFAULT_HOST, timeout: float = 30.0) -> None:
+        cmd = [sys.executable, "-u", "-m", "wbc.viz.server", "--host", host]
+        self.proc = subprocess.Popen(
+            cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, start_new_session=True
+        )
+        atexit.register(self.close)
+        urls: dict[str, str] = {}
+        deadline = time.monotonic() + timeout
+        assert self.proc.stdout is not None  # stdout=PIPE
+        while len(urls) < 2 and time.monotonic() < deadline:
+            line = self.proc.stdout.readline().decode().strip()
+            if not line and self.proc.poll() is not None:
+                break
+            key, _, value = line.partition("=")
+            if key in ("zmq_url", "web_url"):
+                urls[key] = value
+        if len(urls) < 2:
+            self.close()
+            raise WbcError(f"the meshcat server did not start on {host}")
+        self.zmq_url, self.web_url = urls["zmq_url"], urls["web_url"]
 
     @property
     def ws_url(self) -> str:
