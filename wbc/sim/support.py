@@ -58,6 +58,7 @@ class SupportMonitor:
             contact_force if contact_force is not None else 0.05 * robot.mass * 9.81
         )
         self.foot_gravity = foot_gravity
+        self._kinematics_q: np.ndarray | None = None
         self._polygon_key: tuple[object, ...] | None = None
         self._polygon: np.ndarray | None = None
         self._edges: tuple[np.ndarray, np.ndarray] = (np.zeros((0, 2)), np.zeros(0))
@@ -73,6 +74,12 @@ class SupportMonitor:
                     key=f"frames.{role}",
                 )
             self._foot_joints.append(joint)
+
+    def _kinematics(self, q: np.ndarray) -> None:
+        """Joint and frame placements at ``q`` in :attr:`data` (once per configuration)."""
+        if self._kinematics_q is None or not np.array_equal(q, self._kinematics_q):
+            pin.framesForwardKinematics(self.robot.model, self.data, q)
+            self._kinematics_q = np.array(q, copy=True)
 
     def feet_in_contact(self, readings: SensorReadings) -> list[str]:
         """Sides whose ankle sensor carries more than :attr:`contact_force` upwards."""
@@ -97,7 +104,7 @@ class SupportMonitor:
         if self.foot_gravity:
             # Ground on foot = reading - gravity on foot: the foot weight acts at its CoG.
             model = self.robot.model
-            pin.forwardKinematics(model, self.data, readings.q)
+            self._kinematics(readings.q)
             for j in self._foot_joints:
                 inertia = model.inertias[j]
                 points.append(self.data.oMi[j].act(inertia.lever))
@@ -110,7 +117,7 @@ class SupportMonitor:
         sides = self.feet_in_contact(readings)
         if not sides:
             return None
-        pin.framesForwardKinematics(self.robot.model, self.data, readings.q)
+        self._kinematics(readings.q)
         corners = sole_corners(self.robot, self.data)
         points = np.vstack([corners[s][:, :2] for s in sides])
         # The hull is the costly part; feet rarely move: reuse it within 0.1 mm.
