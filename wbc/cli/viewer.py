@@ -35,6 +35,13 @@ def add_arguments(p: argparse.ArgumentParser, *, live: bool = True) -> None:
             help="largest live update rate, wall clock (default 30)",
         )
         p.add_argument(
+            "--viewer-host",
+            default=DEFAULT_HOST,
+            metavar="ADDRESS",
+            help=f"address the meshcat server listens on (default {DEFAULT_HOST}, this "
+            "machine only; anything else exposes the session to the network)",
+        )
+        p.add_argument(
             "--viewer-wait",
             action="store_true",
             help="keep the live session open after the run until Enter is pressed",
@@ -53,7 +60,8 @@ def build_observers(args: argparse.Namespace, robot_name: str, world: Any) -> An
     if getattr(args, "viewer", None) == "meshcat":
         from wbc.viz.live import LiveViewer
 
-        observers.append(LiveViewer(robot_name, world, rate_hz=args.viewer_rate, host=DEFAULT_HOST))
+        host = getattr(args, "viewer_host", DEFAULT_HOST)
+        observers.append(LiveViewer(robot_name, world, rate_hz=args.viewer_rate, host=host))
     if getattr(args, "video", None) is not None:
         from wbc.viz.video import VideoRecorder
 
