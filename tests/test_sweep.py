@@ -103,6 +103,8 @@ def test_run_id_is_stable_and_distinct() -> None:
     assert a == run_id({"controller.compensation": "none", "world.object.mass": 5})
     assert a != run_id({"world.object.mass": 5.5, "controller.compensation": "none"})
     assert "/" not in run_id({"x": "a/b"})
+    both = run_id({"world.object.com_offset.0": -0.05, "world.object.mass": 5})
+    assert both.startswith("com_offset.0=-0.05_mass=5_")
 
 
 def _spec(tmp_path: Path, command: tuple[str, ...], grid: list[str], **kw) -> SweepSpec:

@@ -170,8 +170,8 @@ def run_id(point: dict[str, Value]) -> str:
         return "run"
     parts = []
     for key, value in sorted(point.items()):
-        parts = key.split(".")
-        short = ".".join(parts[-2:]) if parts[-1].isdecimal() else parts[-1]  # com_offset.0
+        words = key.split(".")
+        short = ".".join(words[-2:]) if words[-1].isdecimal() else words[-1]  # com_offset.0
         parts.append(f"{short}={format_value(value)}")
     readable = re.sub(r"[^\w=.\-+]", "_", "_".join(parts))
     digest = hashlib.sha1(
