@@ -130,3 +130,14 @@ def test_world_objects():
     assert m.geom_friction[mm.floor_geom, 0] == pytest.approx(0.7)
     assert np.allclose(2 * m.geom_size[mm.stand_geoms["pick"]], [0.4, 0.4, 0.5])
     assert abs(mm.mass - robot.mass) < 1e-6  # the object is not part of the robot
+
+
+def test_hands_can_touch_the_object(built):
+    """Each hand link has collision geometry (G1's rubber hands get their mesh hull)."""
+    _, mm = built
+    m = mm.model
+    for role in ("left_hand", "right_hand"):
+        body = m.site_bodyid[mm.frame_sites[role]]
+        geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == body]
+        # robot geoms collide with world geoms: contype 2 & world conaffinity 3
+        assert any(m.geom_contype[g] == 2 and m.geom_conaffinity[g] == 1 for g in geoms), role
