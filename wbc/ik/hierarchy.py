@@ -29,8 +29,9 @@ from typing import Any
 import numpy as np
 
 from wbc.errors import InfeasibleQP, QPError
+from wbc.ik.active_set import ActiveSetMixin
 from wbc.ik.hard import HardConstraints, find_conflicts
-from wbc.ik.linalg import RowSpace, lstsq_nullspace, lstsq_step
+from wbc.ik.linalg import lstsq_nullspace, lstsq_step
 from wbc.ik.solvers import QPSolver
 
 try:  # the QP recorder's record type, when the qpbench package is present
@@ -90,7 +91,7 @@ Recorder = Callable[[Any], None]
 _NONE = np.zeros(0, dtype=int)
 
 
-class Cascade:
+class Cascade(ActiveSetMixin):
     """Solves a list of levels lexicographically under hard constraints.
 
     Args:
@@ -262,148 +263,6 @@ class Cascade:
             raise InfeasibleQP("hard constraints are infeasible", problem=hard, conflicts=conflicts)
         return x, results
 
-    def _zero_cost_repair(
-        self,
-        A: np.ndarray,
-        r: np.ndarray,
-        N: np.ndarray,
-        Nz: np.ndarray,
-        G: np.ndarray,
-        d: np.ndarray,
-        k: int,
-    ) -> np.ndarray | None:
-        """A feasible step with the level's residual at zero, if one is found cheaply.
-
-        When ``M z = r`` is solvable (the level can be met exactly) its optimal cost is
-        0, so *any* feasible ``z`` with ``M z = r`` is optimal, with all multipliers 0.
-        Violated rows (and the rows active here last tick) are added as equalities
-        ``C_i z = d_i`` and the stacked system is solved in least squares; the step is
-        used only if it meets the level exactly and every row holds. Returns the
-        velocity step ``N z`` or None.
-        """
-        slack = 1e-12 * (1.0 + np.abs(d))
-        excess = G @ Nz - d
-        if not np.any(excess > slack):
-            return Nz
-        if np.abs(A @ Nz - r).max() > 1e-10 * (1.0 + np.abs(r).max()):
-            return None  # the level cannot be met exactly: its cost is not 0
-        work = np.flatnonzero(excess > slack)
-        last = self._active.get(k, _NONE)
-        work = np.union1d(work, last[last < G.shape[0]]).astype(int)
-        for _ in range(3):
-            M = A @ N
-            stacked = np.vstack((M, G[work] @ N))
-            Nz2, _, _ = lstsq_step(stacked, np.concatenate((r, d[work])), N, self.rank_tol)
-            if np.abs(A @ Nz2 - r).max() > 1e-10 * (1.0 + np.abs(r).max()):
-                return None  # the added rows take freedom the level needs
-            excess = G @ Nz2 - d
-            bad = np.flatnonzero(excess > slack)
-            if bad.size == 0:
-                self.stats["least squares + rows at bounds"] += 1
-                self._repair_rows = work
-                return Nz2
-            work = np.union1d(work, bad).astype(int)
-        return None
-
-    def _eqp(
-        self, M: np.ndarray, r: np.ndarray, C: np.ndarray, d: np.ndarray, idx: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, float] | None:
-        """``min ||M z - r||^2 s.t. C_W z = d_W`` (W = idx): ``(z, multipliers, scale)``.
-
-        None if the rows of W are dependent or stationarity fails numerically.
-        """
-        Cw = C[idx]
-        rows_w = RowSpace(Cw, self.rank_tol)
-        zp = rows_w.particular(d[idx])
-        if zp is None:
-            return None
-        K = rows_w.kernel
-        w, _, _ = lstsq_nullspace(M @ K, r - M @ zp, self.rank_tol)
-        zc = zp + K @ w
-        g = M.T @ (M @ zc - r)
-        lam = rows_w.multipliers(g)
-        scale = 1.0 + float(np.abs(g).max())
-        if np.abs(Cw.T @ lam + g).max() > 1e-8 * scale:
-            return None
-        return zc, lam, scale
-
-    def _active_set(
-        self,
-        M: np.ndarray,
-        r: np.ndarray,
-        z: np.ndarray,
-        C: np.ndarray,
-        d: np.ndarray,
-        prev: np.ndarray,
-    ) -> np.ndarray | None:
-        """Exact optimum of ``min ||M z - r||^2 s.t. C z <= d``, or None (then use a QP).
-
-        ``z`` is the unconstrained minimum-norm solution. First guess: last tick's
-        active rows plus the most violated one. Then a primal active-set method
-        (Nocedal & Wright, alg. 16.3) from a feasible point (the guess if feasible,
-        else ``z = 0``, feasible since ``d > 0``): step toward the equality-constrained
-        optimum of the working set, stop at the first blocking row and add it; at an
-        optimum of the working set, drop the most negative multiplier. The result is
-        accepted only if it passes the KKT test (feasible, multipliers >= 0).
-        """
-        slack = 1e-12 * (1.0 + np.abs(d))  # rounding only: d already holds feas_tol
-        if not np.any(C @ z > d + slack):
-            self._local_active = self._local_fixed = _NONE
-            return z
-        idx = np.union1d(prev, [int(np.argmax(C @ z - d))]).astype(int)
-        guess = self._eqp(M, r, C, d, idx)
-        if guess is not None:
-            zc, lam, scale = guess
-            feasible = bool(np.all(C @ zc <= d + slack))
-            if feasible and lam.min(initial=0.0) >= -1e-10 * scale:
-                return self._accept(idx, zc, lam, scale, "active set (warm)")
-        if guess is not None and feasible:
-            z_cur, work = zc, list(idx)
-        else:
-            z_cur, work = np.zeros_like(z), []
-        for _ in range(self.active_set_iterations):
-            idx = np.array(sorted(work), dtype=int)
-            if idx.size:
-                sol = self._eqp(M, r, C, d, idx)
-                if sol is None:
-                    self.stats["qp: dependent working set"] += 1
-                    return None
-                z_eq, lam, scale = sol
-            else:
-                z_eq, lam, scale = z, np.zeros(0), 1.0
-            p = z_eq - z_cur
-            if np.abs(p).max() <= 1e-12 * (1.0 + np.abs(z_cur).max()):
-                if lam.size == 0 or lam.min() >= -1e-10 * scale:
-                    if np.all(C @ z_eq <= d + slack):
-                        return self._accept(idx, z_eq, lam, scale, "active set")
-                    self.stats["qp: infeasible iterate"] += 1
-                    return None
-                work.remove(int(idx[int(np.argmin(lam))]))
-                continue
-            Cp = C @ p
-            room = d - C @ z_cur
-            moving = np.flatnonzero(Cp > 1e-14 * (1.0 + np.abs(room)))
-            moving = moving[~np.isin(moving, idx)]
-            alpha, block = 1.0, -1
-            if moving.size:
-                ratios = np.maximum(room[moving], 0.0) / Cp[moving]
-                j = int(np.argmin(ratios))
-                if ratios[j] < 1.0:
-                    alpha, block = float(ratios[j]), int(moving[j])
-            z_cur = z_cur + alpha * p
-            if block >= 0:
-                work.append(block)
-        self.stats["qp: iterations"] += 1
-        return None
-
-    def _accept(
-        self, idx: np.ndarray, z: np.ndarray, lam: np.ndarray, scale: float, how: str
-    ) -> np.ndarray:
-        self._local_active = idx
-        self._local_fixed = idx[lam > 1e-6 * scale]
-        self.stats[how] += 1
-        return z
-
     def _check_constant_rows(
         self,
         G: np.ndarray,
@@ -421,28 +280,6 @@ class Cascade:
             raise InfeasibleQP(
                 "hard constraints are infeasible", problem=hard, level=k, conflicts=conflicts
             )
-
-    def _strictly_active(
-        self, M: np.ndarray, r: np.ndarray, z: np.ndarray, C: np.ndarray, active: np.ndarray
-    ) -> np.ndarray:
-        """Active rows with a positive multiplier at ``z``, or none if no valid multiplier is found.
-
-        Multipliers solve the stationarity ``M^T (M z - r) + C_A^T lam = 0`` in least squares;
-        they count only if that holds and ``lam >= 0``.
-        """
-        if active.size == 0:
-            return active
-        g = M.T @ (M @ z - r)
-        Ca = C[active]
-        rows_a = RowSpace(Ca, self.rank_tol)
-        if rows_a.rank == active.size:
-            lam = rows_a.multipliers(g)
-        else:  # dependent active rows: any valid multiplier vector will do
-            lam, _, _ = lstsq_nullspace(Ca.T, -g, self.rank_tol)
-        scale = 1.0 + float(np.abs(g).max())
-        if np.abs(Ca.T @ lam + g).max() > 1e-7 * scale or lam.min() < -1e-7 * scale:
-            return np.zeros(0, dtype=int)
-        return active[lam > 1e-6 * scale]
 
     def _level_cost(self, M: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Cost of the level QP in ``z``: ``1/2 z^T P z + q^T z``."""

@@ -194,17 +194,17 @@ class PlacoEngine:
             sync()
         for cons, c in self._polygons:
             # placo wants the polygon clockwise; wbc builds it counter-clockwise
-            hull = c.polygon(_Placed(self.placo))  # type: ignore[arg-type]
+            hull = c.polygon(_Placed(self))  # type: ignore[arg-type]
             cons.polygon = [np.array(p) for p in hull[::-1]]
         return np.array(self.solver.solve(False)) / dt
 
 
 class _Placed:
-    """Adapter giving :meth:`SupportPolygon.polygon` placo's frame placements."""
+    """Adapter giving :meth:`SupportPolygon.polygon` the placements of wbc frames from placo."""
 
-    def __init__(self, placo_robot: Any) -> None:
-        self._robot = placo_robot
-        self._names = {i: f.name for i, f in enumerate(placo_robot.model.frames)}
+    def __init__(self, engine: PlacoEngine) -> None:
+        self._engine = engine
 
     def T_world_frame(self, frame_id: int) -> pin.SE3:
-        return pin.SE3(self._robot.get_T_world_frame(self._names[frame_id]))
+        name, T_f_p = self._engine._frame(frame_id)
+        return pin.SE3(self._engine.placo.get_T_world_frame(name)) * T_f_p.inverse()
