@@ -48,6 +48,8 @@ class EngineResult:
     p90_us: float | None = None
     p99_us: float | None = None
     ratio_to_placo: float | None = None
+    median_cpu_us: float | None = None  # thread CPU time: robust to a loaded machine
+    cpu_ratio_to_placo: float | None = None
     ticks: int = 0
     failures: int = 0
     qp_levels: float | None = None  # mean number of levels per tick solved by the QP backend
@@ -104,10 +106,10 @@ def _run(
     qp_levels: Callable[[], int] | None = None,
 ) -> EngineResult:
     q = robot.q_nominal.copy()
-    times, e_com, e_hand, n_qp = [], [], [], 0
+    times, cpu, e_com, e_hand, n_qp = [], [], [], [], 0
     for i in range(ticks):
         targets.apply(i * DT)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         try:
             v = solve(q, DT)
         except (WbcError, RuntimeError, ValueError) as exc:
@@ -115,6 +117,7 @@ def _run(
             result.error = f"{type(exc).__name__}: {exc}"[:200]
             continue
         times.append(time.perf_counter() - t0)
+        cpu.append(time.thread_time() - c0)
         if qp_levels is not None:
             n_qp += qp_levels()
         q = pin.integrate(robot.model, q, v * DT)
@@ -128,6 +131,7 @@ def _run(
         result.median_us = float(np.median(us))
         result.p90_us = float(np.percentile(us, 90))
         result.p99_us = float(np.percentile(us, 99))
+        result.median_cpu_us = float(np.median(cpu) * 1e6)
         result.com_rms_mm = float(np.sqrt(np.mean(np.square(e_com))) * 1e3) if e_com else None
         result.hands_rms_mm = float(np.sqrt(np.mean(np.square(e_hand))) * 1e3) if e_hand else None
         if qp_levels is not None:
@@ -186,10 +190,12 @@ def run(args: argparse.Namespace) -> int:
     if not args.no_qp_mode:
         results += [bench_wbc(robot, s, False, args.ticks) for s in solvers]
     results.append(bench_pink(robot, args.ticks))
-    placo = results[0].median_us
+    placo, placo_cpu = results[0].median_us, results[0].median_cpu_us
     for r in results:
         if r.median_us is not None and placo:
             r.ratio_to_placo = r.median_us / placo
+        if r.median_cpu_us is not None and placo_cpu:
+            r.cpu_ratio_to_placo = r.median_cpu_us / placo_cpu
     print(_table(results, robot.name, args.ticks))
     if args.json is not None:
         payload = {
@@ -212,16 +218,18 @@ def _fmt(x: float | None, spec: str = ".0f") -> str:
 
 def _table(results: list[EngineResult], robot: str, ticks: int) -> str:
     head = (
-        f"carry stack on {robot}, {ticks} ticks, dt = {DT} s; times per tick [us]\n"
+        f"carry stack on {robot}, {ticks} ticks, dt = {DT} s; times per tick [us] "
+        "(wall clock; cpu = thread CPU time)\n"
         f"{'engine':<7} {'solver':<9} {'mode':<9} {'median':>7} {'p90':>7} {'p99':>7} "
-        f"{'/placo':>7} {'QP lv':>6} {'CoM mm':>7} {'hand mm':>8}  notes"
+        f"{'/placo':>7} {'cpu':>6} {'/placo':>6} {'QP lv':>6} {'CoM mm':>7} {'hand mm':>8}  notes"
     )
     rows = [head]
     for r in results:
         note = f"{r.failures} failed: {r.error}" if r.failures else ""
         rows.append(
             f"{r.name:<7} {r.solver:<9} {r.mode:<9} {_fmt(r.median_us):>7} {_fmt(r.p90_us):>7} "
-            f"{_fmt(r.p99_us):>7} {_fmt(r.ratio_to_placo, '.2f'):>7} {_fmt(r.qp_levels, '.2f'):>6} "
+            f"{_fmt(r.p99_us):>7} {_fmt(r.ratio_to_placo, '.2f'):>7} {_fmt(r.median_cpu_us):>6} "
+            f"{_fmt(r.cpu_ratio_to_placo, '.2f'):>6} {_fmt(r.qp_levels, '.2f'):>6} "
             f"{_fmt(r.com_rms_mm, '.2f'):>7} {_fmt(r.hands_rms_mm, '.2f'):>8}  {note}"
         )
     return "\n".join(rows)
