@@ -11,11 +11,14 @@ with ``M_k = A_k N_k`` and ``r_k = b_k - A_k x_k``. Its optimal ``A_k v`` is uni
 feasible set intersected with ``M_k z = M_k z*``: the next level moves only in
 ``ker(M_k)``, ``N_{k+1} = N_k ker(M_k)``, and can never change level k's residual.
 
-Shortcut (exact): a level first tries its unconstrained minimum-norm solution,
-then a few active-set guesses (rows it violates, rows active last tick), each
-solved as an equality-constrained least squares. A guess is accepted only if it
-passes the KKT test (feasible, multipliers >= 0), which makes it an optimum of
-the constrained level; otherwise the QP backend solves the level.
+Rows active with a positive multiplier at level k are active at every optimum
+of level k (complementary slackness), so they are fixed as equalities too.
+
+Shortcut (exact, :mod:`wbc.ik.active_set`): a level first tries its
+unconstrained minimum-norm step, then a least-squares repair, a warm active-set
+guess and a primal active-set method; an answer is used only if it passes the
+KKT test. Otherwise the QP backend solves the level (``eps = 1e-9``), and its
+answer is polished to the exact KKT point on the backend's active set.
 """
 
 from __future__ import annotations
