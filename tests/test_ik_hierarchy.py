@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from wbc.errors import InfeasibleQP, QPError
 from wbc.ik.hard import HardConstraints
@@ -124,3 +126,22 @@ def test_infeasible_hard_constraints_name_conflicting_rows() -> None:
     assert "joint_limits[j0 upper]" in info.value.conflicts
     assert "contact[left_sole x]" in info.value.conflicts
     assert "joint_limits[j0 upper]" in str(info.value)
+
+
+@settings(max_examples=15, deadline=None, derandomize=True)
+@given(
+    seed=st.integers(min_value=100, max_value=100_000), nv=st.integers(min_value=6, max_value=16)
+)
+def test_property_strict_priority_over_random_stacks(seed: int, nv: int) -> None:
+    """Hypothesis: on any random conflicting stack, a changed lower level leaves level 0 and 1."""
+    hard, levels = random_problem(seed, nv)
+    rng = np.random.default_rng(seed + 1)
+    other = Level(rng.normal(size=(nv, nv)), 3.0 * rng.normal(size=nv))
+    for backend in ("proxqp", "quadprog"):
+        try:
+            base = Cascade(QPSolver(backend)).solve(levels[:2], hard)[1]
+            changed = Cascade(QPSolver(backend)).solve([*levels[:2], other], hard)[1]
+        except QPError:
+            continue  # infeasible random draw: nothing to compare
+        assert abs(base[0].residual - changed[0].residual) <= 1e-7 * (1 + base[0].residual)
+        assert abs(base[1].residual - changed[1].residual) <= 1e-7 * (1 + base[1].residual)
