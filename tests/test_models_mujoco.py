@@ -13,66 +13,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wbc.models import cop_from_foot_wrenches, zmp_from_hand_wrenches, zmp_from_object_dynamics
 from wbc.robot.world import ObjectConfig
-from wbc.validation.dynamics import CentroidalSplit
-from wbc.validation.held_box import ANKLES, WRISTS, HeldBoxBench
+from wbc.validation.held_box import WRISTS, HeldBoxBench
+from wbc.validation.zmp_check import worst, zmp_models
 
 TOLERANCE = 0.005  # [m], the issue's bound
-STRIDE = 2  # evaluate every 2nd tick of the 1 kHz log
-
-
-def _zmps(bench: HeldBoxBench, duration: float) -> dict[str, np.ndarray]:
-    """ZMP per model over a logged motion, shape (n, 2) each."""
-    log = bench.run_motion(duration)
-    mm = bench.sim.mm
-    split = CentroidalSplit(bench.robot, [mm.ft[r].frame for r in WRISTS])
-    assert split.part_masses() == pytest.approx([mm.ft[r].mass_below for r in WRISTS], abs=1e-9)
-    feet = [mm.ft[r].mass_below for r in ANKLES]
-    assert bench.box is not None
-    out: dict[str, list[np.ndarray]] = {}
-    for k in range(0, len(log), STRIDE):
-        whole, above, _ = split.compute(log.q[k], log.v[k], log.a[k])
-        p_H, f_H, tau_H = log.wrist_p[k], log.wrist_f[k], log.wrist_tau[k]
-        rows = {
-            "eq5": zmp_from_hand_wrenches(
-                above.mass, above.com, above.com_acc, p_H, f_H, tau_H, above.dL
-            ),
-            "eq6": zmp_from_object_dynamics(
-                whole.mass,
-                whole.com,
-                whole.com_acc,
-                bench.box.mass,
-                log.object_com[k],
-                log.object_com_acc[k],
-                whole.dL,
-                log.object_dL[k],
-            ),
-            "ankle": cop_from_foot_wrenches(
-                log.ankle_p[k],
-                log.ankle_f[k],
-                log.ankle_tau[k],
-                foot_masses=feet,
-                foot_coms=log.foot_com[k],
-            ),
-            # what one gets with the wrong mass split or with the printed (static, no
-            # torque) forms: these must be measurably worse, or the test proves nothing
-            "eq5_whole_mass": zmp_from_hand_wrenches(
-                whole.mass, whole.com, whole.com_acc, p_H, f_H, tau_H, whole.dL
-            ),
-            "eq5_no_torque": zmp_from_hand_wrenches(
-                above.mass, above.com, above.com_acc, p_H, f_H, None, above.dL
-            ),
-            "eq5_static": zmp_from_hand_wrenches(
-                above.mass, above.com, np.zeros(3), p_H, f_H, tau_H
-            ),
-            "com_acc": whole.com_acc,
-            "dL": whole.dL,
-        }
-        for name, value in rows.items():
-            out.setdefault(name, []).append(value)
-    return {name: np.array(v)[:, :2] if name not in ("com_acc", "dL") else np.array(v)
-            for name, v in out.items()}  # fmt: skip
 
 
 @pytest.fixture(
@@ -84,11 +29,11 @@ def _zmps(bench: HeldBoxBench, duration: float) -> dict[str, np.ndarray]:
     ids=["talos-8kg", "talos-3kg"],
 )
 def held(request):
-    return _zmps(HeldBoxBench("talos", request.param), duration=3.0)
-
-
-def _worst(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.linalg.norm(a - b, axis=1).max())
+    bench = HeldBoxBench("talos", request.param)
+    out = zmp_models(bench, duration=3.0)
+    masses = [bench.sim.mm.ft[r].mass_below for r in WRISTS]
+    assert out["part_masses"] == pytest.approx(masses, abs=1e-9)  # pinocchio = MuJoCo
+    return out
 
 
 def test_motion_is_dynamic(held):
@@ -100,19 +45,19 @@ def test_motion_is_dynamic(held):
 
 
 def test_hand_wrench_zmp_matches_ankle_sensors(held):
-    assert _worst(held["eq5"], held["ankle"]) < TOLERANCE
+    assert worst(held["eq5"], held["ankle"]) < TOLERANCE
 
 
 def test_object_dynamics_zmp_matches_ankle_sensors(held):
-    assert _worst(held["eq6"], held["ankle"]) < TOLERANCE
+    assert worst(held["eq6"], held["ankle"]) < TOLERANCE
 
 
 def test_hand_wrench_and_object_dynamics_zmps_agree(held):
-    assert _worst(held["eq5"], held["eq6"]) < TOLERANCE
+    assert worst(held["eq5"], held["eq6"]) < TOLERANCE
 
 
 def test_wrong_forms_are_measurably_worse(held):
     """The mass split, the hand torques and the dynamic terms each matter here (> 2 mm)."""
-    right = _worst(held["eq5"], held["ankle"])
+    right = worst(held["eq5"], held["ankle"])
     for name in ("eq5_whole_mass", "eq5_no_torque", "eq5_static"):
-        assert _worst(held[name], held["ankle"]) > max(0.002, 5.0 * right), name
+        assert worst(held[name], held["ankle"]) > max(0.002, 5.0 * right), name
