@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from wbc.qpbench import InvalidQPRecord, QPRecord, QPRecorder, RecordFileError, load_records
 from wbc.qpbench.record import save_records
@@ -116,3 +118,43 @@ def test_qpsolvers_problem_round_trip() -> None:
     # a single constraint row given as a vector is accepted
     one = QPRecord(P=np.eye(2), q=np.zeros(2), G=np.ones(2), h=np.ones(1))
     assert one.n_ineq == 1
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    n=st.integers(1, 6),
+    m_in=st.one_of(st.none(), st.integers(0, 4)),
+    m_eq=st.one_of(st.none(), st.integers(0, 3)),
+    seed=st.integers(0, 2**32 - 1),
+    specials=st.booleans(),
+)
+def test_round_trip_property(
+    tmp_path_factory: pytest.TempPathFactory,
+    n: int,
+    m_in: int | None,
+    m_eq: int | None,
+    seed: int,
+    specials: bool,
+) -> None:
+    """Any shapes, None or empty blocks, signed zeros, subnormals and infinities survive."""
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=n)
+    lb = -rng.random(n)
+    if specials:
+        q[0] = -0.0
+        lb[0] = -np.inf
+        q[-1] = 5e-324  # smallest subnormal
+    rec = QPRecord(
+        P=rng.normal(size=(n, n)),  # not symmetric: stored in full
+        q=q,
+        G=None if m_in is None else rng.normal(size=(m_in, n)),
+        h=None if m_in is None else rng.normal(size=m_in),
+        A=None if m_eq is None else rng.normal(size=(m_eq, n)),
+        b=None if m_eq is None else rng.normal(size=m_eq),
+        lb=lb,
+        tick=seed % 1000,
+    )
+    path = tmp_path_factory.mktemp("prop") / "r.npz"
+    (back,) = load_records(save_records(path, [rec]))
+    assert rec.equals(back)
+    assert np.signbit(back.q[0]) == np.signbit(rec.q[0])

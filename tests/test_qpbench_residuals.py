@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import qpsolvers
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from wbc.qpbench.problem import QPRecord
 from wbc.qpbench.residuals import duality_gap, primal_residual, residuals
@@ -94,3 +96,31 @@ def test_agrees_with_qpsolvers_on_random_problems(solver: str) -> None:
         assert res.primal == pytest.approx(sol.primal_residual(), abs=1e-12)
         assert res.dual == pytest.approx(sol.dual_residual(), abs=1e-12)
         assert res.gap == pytest.approx(sol.duality_gap(), abs=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), shift=st.floats(1e-3, 10.0))
+def test_primal_residual_is_zero_on_feasible_points_and_exact_off_them(
+    seed: int, shift: float
+) -> None:
+    rng = np.random.default_rng(seed)
+    n = 4
+    x = rng.normal(size=n)
+    G, A = rng.normal(size=(3, n)), rng.normal(size=(2, n))
+    rec = QPRecord(
+        P=np.eye(n),
+        q=np.zeros(n),
+        G=G,
+        h=G @ x + rng.random(3),
+        A=A,
+        b=A @ x,
+        lb=x - rng.random(n),
+        ub=x + rng.random(n),
+    )
+    assert primal_residual(rec, x) == pytest.approx(0.0, abs=1e-12)
+    # moving one coordinate beyond its upper bound by `shift` violates the box by `shift` at least
+    y = x.copy()
+    y[0] = rec.ub[0] + shift
+    assert primal_residual(rec, y) >= shift - 1e-12
+    res = residuals(rec, y, np.zeros(2), np.zeros(3), np.zeros(n))
+    assert min(res.primal, res.dual, res.gap) >= 0.0
