@@ -128,13 +128,13 @@ def _targets(robot: Robot, phase: str, kin: Kinematics, rng: np.random.Generator
     )
 
 
-def _stack(*blocks: tuple[np.ndarray, np.ndarray] | None) -> tuple[np.ndarray, np.ndarray]:
-    rows = [b for b in blocks if b is not None]
-    return np.vstack([r[0] for r in rows]), np.concatenate([r[1] for r in rows])
+def _stack(*blocks: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Row blocks ``(J, e)`` stacked into one ``(A, b)``."""
+    return np.vstack([J for J, _ in blocks]), np.concatenate([e for _, e in blocks])
 
 
 def _tick_levels(
-    robot: Robot, phase: str, kin: Kinematics, targets: Targets, feet: dict[str, pin.SE3]
+    robot: Robot, phase: str, kin: Kinematics, targets: Targets
 ) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, str]]:
     """Per level: the cost (P, q) and the task rows (J, e) whose optimum binds the next level."""
     nv = robot.model.nv
@@ -195,7 +195,7 @@ def generate_sequence(
         G, h = support_polygon_rows(kin)
         lb, ub = velocity_box(robot, kin.q, DT)
         solutions = []
-        for level, (P, c, J, _, task) in enumerate(_tick_levels(robot, phase, kin, targets, feet)):
+        for level, (P, c, J, _, task) in enumerate(_tick_levels(robot, phase, kin, targets)):
             rec = QPRecord(
                 P=P,
                 q=c,
