@@ -24,6 +24,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from wbc.errors import SimulationError
 from wbc.robot.model import Robot, load_robot
 from wbc.robot.world import ObjectConfig, StandConfig, WorldConfig
 from wbc.sim.ground_truth import GroundTruth
@@ -55,7 +56,7 @@ ARM_JOINTS = {
 }
 
 #: Grasp points (left hand; the right one mirrored in y) [m], world, robot at the origin.
-GRASP_POINT = {"talos": (0.30, 0.19, 0.86), "g1": (0.2, 0.12, 0.66)}
+GRASP_POINT = {"talos": (0.30, 0.19, 0.86), "g1": (0.25, 0.15, 0.75)}
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,7 @@ MOTIONS: dict[str, list[JointSinusoid]] = {
         JointSinusoid((("arm_left_4_joint", 1.0), ("arm_right_4_joint", 1.0)), 0.06, 0.8, 3.0),
     ],
     "g1": [
-        _squat("{}_hip_pitch_joint", "{}_knee_joint", "{}_ankle_pitch_joint", 0.08, 0.7),
+        _squat("{}_hip_pitch_joint", "{}_knee_joint", "{}_ankle_pitch_joint", 0.04, 0.7),
         JointSinusoid(
             tuple(
                 (f"{s}_{j}_joint", g)
@@ -104,7 +105,7 @@ MOTIONS: dict[str, list[JointSinusoid]] = {
             0.5,
         ),
         JointSinusoid((("waist_yaw_joint", 1.0),), 0.12, 0.6, 1.0),
-        JointSinusoid((("waist_pitch_joint", 1.0),), 0.06, 0.9, 2.0),
+        JointSinusoid((("waist_pitch_joint", 1.0),), 0.03, 0.9, 2.0),
         JointSinusoid((("left_elbow_joint", 1.0), ("right_elbow_joint", 1.0)), 0.06, 0.8, 3.0),
     ],
 }
@@ -286,7 +287,8 @@ class HeldBoxBench:
         mm, data = sim.mm, sim.data
         poses = [data.site_xpos[mm.frame_sites[h]] for h in HANDS]
         adr = mm.object_qpos
-        assert adr is not None and mm.object_qvel is not None
+        if adr is None or mm.object_qvel is None:
+            raise SimulationError("the bench's MuJoCo model has no object")
         data.qpos[adr : adr + 3] = 0.5 * (poses[0] + poses[1])
         if self.stand_top is not None:  # resting on the stand (the hands sagged a little)
             data.qpos[adr + 2] = self.stand_top + 0.5 * self.box.size[2]

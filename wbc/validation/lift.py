@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from wbc.errors import SimulationError
 from wbc.models import (
     HandModel,
     LiftOffDetector,
@@ -201,13 +202,15 @@ class LiftBench:
         stand_top = bench.stand_top
         truth = sim.ground_truth
         pose = truth.object_pose()
-        assert pose is not None and bench.box is not None and stand_top is not None
+        if pose is None or bench.box is None or stand_top is None:
+            raise SimulationError("the lift bench needs a box on a stand")
         left = bool(pose[0][2] - 0.5 * bench.box.size[2] > stand_top + 0.01)
         self._move(self.q_lift, self.q_tilt, 0.7, feed=True)
         self._move(self.q_tilt, self.q_tilt, 0.8, feed=True)
         est = self.identifier.estimate
         com = truth.object_com()
-        assert com is not None
+        if com is None:
+            raise SimulationError("the lift bench needs a box")
         mass = bench.box.mass
         return LiftResult(
             estimate=est,

@@ -17,13 +17,10 @@ from wbc.validation.lift import LiftBench
 from wbc.validation.tipping import TippingBench
 from wbc.validation.zmp_check import worst, zmp_models
 
-ZMP_BOXES = {
-    "8 kg, CoG (3, -2, 4) cm": ObjectConfig(
-        mass=8.0, size=(0.25, 0.35, 0.25), com_offset=(0.03, -0.02, 0.04)
-    ),
-    "3 kg, CoG (-4, 3, -2) cm": ObjectConfig(
-        mass=3.0, size=(0.2, 0.3, 0.2), com_offset=(-0.04, 0.03, -0.02)
-    ),
+ZMP_BOXES = {  # name: robot, mass [kg], size [m], CoG offset [m]
+    "Talos, 8 kg, CoG (3, -2, 4) cm": ("talos", 8.0, (0.25, 0.35, 0.25), (0.03, -0.02, 0.04)),
+    "Talos, 3 kg, CoG (-4, 3, -2) cm": ("talos", 3.0, (0.2, 0.3, 0.2), (-0.04, 0.03, -0.02)),
+    "G1, 2 kg, CoG (2, -1, 2) cm": ("g1", 2.0, (0.15, 0.25, 0.15), (0.02, -0.01, 0.02)),
 }
 LIFTS = [
     (3.0, (0.04, 0.03, -0.03), False),
@@ -42,12 +39,13 @@ def _mm(a: np.ndarray, b: np.ndarray) -> str:
 
 
 def zmp_table() -> None:
-    print("## ZMP on a held-box motion (Talos, 3 s at 1 kHz), max / rms [mm]\n")
+    print("## ZMP on a held-box motion (3 s at 1 kHz), max / rms [mm]\n")
     print("| box | eq5 vs ankle | eq6 vs ankle | eq5 vs eq6 | contacts vs ankle "
           "| whole M | no hand torque | static |")  # fmt: skip
     print("|---|---|---|---|---|---|---|---|")
-    for name, box in ZMP_BOXES.items():
-        z = zmp_models(HeldBoxBench("talos", box), duration=3.0)
+    for name, (robot, mass, size, offset) in ZMP_BOXES.items():
+        box = ObjectConfig(mass=mass, size=size, com_offset=offset)
+        z = zmp_models(HeldBoxBench(robot, box), duration=3.0)
         a = z["ankle"]
         cells = [_mm(z["eq5"], a), _mm(z["eq6"], a), _mm(z["eq5"], z["eq6"]),
                  _mm(z["contacts"], a), _mm(z["eq5_whole_mass"], a),
