@@ -112,7 +112,11 @@ def _run_task(args: argparse.Namespace) -> int:
 
     task = load_task_scenario(args.scenario, args.overrides)
     out = args.out if args.out is not None else _default_out(task.name)
-    result = run_carry(task, out, quiet=args.quiet)
+    observers = viewer.build_observers(args, task.robot, task.world)
+    try:
+        result = run_carry(task, out, quiet=args.quiet, observers=observers)
+    finally:
+        viewer.close_observers(args, observers)
     if not args.quiet:
         print(json.dumps({k: result.metrics.get(k) for k in TASK_SUMMARY_KEYS}))
         print(f"outputs in {out}/")
