@@ -200,14 +200,18 @@ class Cascade(ActiveSetMixin):
                         )
                     )
                     continue
-            z, ker, rank = lstsq_nullspace(M, r, self.rank_tol)
+            if self.shortcut and self.recorder is None:
+                # same step in z coordinates (N has orthonormal columns): no second QR
+                z, ker = N.T @ Nz_ls, N.T @ N_next
+            else:
+                z, ker, rank = lstsq_nullspace(M, r, self.rank_tol)
             Cz = Gf @ N
             # rows constant on this subspace hold already (checked at the level that fixed them)
             rows = (
                 np.flatnonzero(np.abs(Cz).max(axis=1) > 1e-10) if Cz.shape[0] else np.zeros(0, int)
             )
             if rows.size < Cz.shape[0]:
-                self._check_constant_rows(Gf, hf, x, rows, hard, k)
+                self._check_constant_rows(dz_all, rows, hard, k)
             Cz = Cz[rows]
             dz = dz_all[rows]
             method = "ls"
@@ -267,18 +271,16 @@ class Cascade(ActiveSetMixin):
         return x, results
 
     def _check_constant_rows(
-        self,
-        G: np.ndarray,
-        h: np.ndarray,
-        x: np.ndarray,
-        kept: np.ndarray,
-        hard: HardConstraints,
-        k: int,
+        self, d: np.ndarray, kept: np.ndarray, hard: HardConstraints, k: int
     ) -> None:
-        """Rows no free direction can change must already hold; else the problem is infeasible."""
-        const = np.ones(G.shape[0], dtype=bool)
+        """Rows no free direction can change must already hold; else the problem is infeasible.
+
+        ``d`` is the relaxed room of every row: negative exactly where ``x`` violates a
+        row by more than the backend tolerance.
+        """
+        const = np.ones(d.size, dtype=bool)
         const[kept] = False
-        if np.any(G[const] @ x - h[const] > self.relax_tol):
+        if np.any(d[const] < 0.0):
             conflicts = find_conflicts(hard, self.solver)
             raise InfeasibleQP(
                 "hard constraints are infeasible", problem=hard, level=k, conflicts=conflicts
