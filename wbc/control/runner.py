@@ -107,7 +107,7 @@ def run_carry(
         pos, rot = sim.ground_truth.base_pose()
         fell = fall.update(sim.time, pos, rot)
         if fell and fall_phase is None:
-            fall_phase = ctrl.phase_name
+            fall_phase = ctrl.phase_name or ("settle" if ctrl.finished else None)
         row = tracker.update(ctrl, readings, cmd.solve_time_s)
         row.update(log_columns(readings, sim))  # q, world-frame wrenches, box quat (wbc.viz)
         log.record(**row)
