@@ -112,3 +112,33 @@ def test_replay_video_of_a_run_folder(tmp_path):
     assert main(["replay", str(out), "--video", str(video), "--fps", "25"]) == 0
     n_frames, _ = imageio_ffmpeg.count_frames_and_secs(str(video))
     assert n_frames == int(np.floor(0.4 * 25 + 1e-6)) + 1
+
+
+def _frames(video):
+    import imageio_ffmpeg
+
+    reader = imageio_ffmpeg.read_frames(str(video))
+    w, h = next(reader)["size"]
+    return [np.frombuffer(b, np.uint8).reshape(h, w, 3).astype(float) for b in reader]
+
+
+@pytest.mark.slow
+def test_carry_box_video(tmp_path):
+    """`wbc run carry_box --video`, shortened to its first phases (stand, squat)."""
+    out, video = tmp_path / "run", tmp_path / "carry_box.mp4"
+    phases = (
+        "phases=[{name: stand, action: stand, stack: carry, duration: 0.4},"
+        " {name: squat, action: squat, stack: squat, duration: 0.6, targets: {com_drop: 0.1}}]"
+    )
+    argv = ["run", "carry_box", "--quiet", "--out", str(out), "--set", phases]
+    argv += ["--set", "settle_time=0.1", "--video", str(video)]
+    assert main(argv) in (0, 1)
+    metrics = json.loads((out / "metrics.json").read_text())
+    expected = int(np.floor(metrics["sim_time_s"] * 30.0 + 1e-6)) + 1
+    assert metrics["video_frames"] == expected
+    images = _frames(video)
+    assert len(images) == expected
+    assert all(img.std() > 10.0 for img in images)
+    # the robot squats towards the box: late frames differ from the first in many pixels
+    changed = int((np.abs(images[-1] - images[0]).max(axis=2) > 30).sum())
+    assert changed > 1000, changed
