@@ -159,39 +159,60 @@ def _eye(n: int) -> np.ndarray:
 def find_conflicts(hard: HardConstraints, solver: QPSolver, tol: float = 1e-6) -> list[str]:
     """Names of the constraint rows that cannot all hold (slack analysis).
 
-    Solves, over ``y = [v; s_eq; s_in]``, ``min ||s||^2 + 1e-8 ||v||^2`` with
-    ``A v - s_eq = b`` and ``G v - s_in <= h``, ``s_in >= 0``, and returns the rows
-    whose slack exceeds ``tol``. Returns [] if the slack problem itself fails.
+    Re-solves with a nonnegative slack on every hard row, minimising the weighted sum
+    of slacks (an L1 cost, so the slack concentrates on a few rows instead of
+    spreading over all of them): ``A v - s+ + s- = b``, ``G v - s <= h``, ``s >= 0``.
+    The rows that needed a slack are one side of the conflict; a second solve that
+    makes them expensive to relax finds the other side (e.g. the contact rows, then
+    the velocity limits that keep the contact from being met). Returns both sides,
+    [] if the rows are feasible or the analysis fails.
     """
-    nv = hard.nv
     G, h = hard.inequality_rows()
     hard.ensure_names()
     names = hard.eq_names + hard.inequality_names()
+    weights = np.ones(len(names))
+    first = _slacks(hard, G, h, weights, solver)
+    if first is None:
+        return []
+    side_a = np.flatnonzero(first > tol)
+    if side_a.size == 0:
+        return []
+    weights[side_a] = 1e4
+    second = _slacks(hard, G, h, weights, solver)
+    side_b = np.zeros(0, dtype=int) if second is None else np.flatnonzero(second > tol)
+    rows = list(dict.fromkeys([*side_a.tolist(), *side_b.tolist()]))
+    return [names[i] for i in rows]
+
+
+def _slacks(
+    hard: HardConstraints, G: np.ndarray, h: np.ndarray, weights: np.ndarray, solver: QPSolver
+) -> np.ndarray | None:
+    """Slack per hard row (equalities first) of the weighted L1 relaxation; None on failure."""
+    nv = hard.nv
     m_eq, m_in = hard.n_eq, G.shape[0]
-    n = nv + m_eq + m_in
-    P = np.eye(n)
-    P[:nv, :nv] *= 1e-8
-    q = np.zeros(n)
-    A = np.hstack((hard.A, -np.eye(m_eq), np.zeros((m_eq, m_in)))) if m_eq else None
+    n_s = 2 * m_eq + m_in
+    P = 1e-8 * np.eye(nv + n_s)  # keeps the QP definite
+    w_eq, w_in = weights[:m_eq], weights[m_eq:]
+    q = np.concatenate((np.zeros(nv), w_eq, w_eq, w_in))
+    eye_eq = np.eye(m_eq)
+    A = np.hstack((hard.A, -eye_eq, eye_eq, np.zeros((m_eq, m_in)))) if m_eq else None
     b = hard.b if m_eq else None
     Gs = np.vstack(
         (
-            np.hstack((G, np.zeros((m_in, m_eq)), -np.eye(m_in))),
-            np.hstack((np.zeros((m_in, nv + m_eq)), -np.eye(m_in))),
+            np.hstack((G, np.zeros((m_in, 2 * m_eq)), -np.eye(m_in))),
+            np.hstack((np.zeros((n_s, nv)), -np.eye(n_s))),
         )
     )
-    hs = np.concatenate((h, np.zeros(m_in)))
+    hs = np.concatenate((h, np.zeros(n_s)))
     # accurate backends first: loose ones leave small slacks everywhere
     for backend in dict.fromkeys(("clarabel", "proxqp", solver.name)):
         try:
             y = QPSolver(backend).solve(P, q, Gs, hs, A, b)
         except Exception:  # try the next backend; analysis is best effort
             continue
-        slack = np.abs(y[nv:])
-        if slack.max(initial=0.0) <= tol:
-            return []  # the hard constraints are feasible: the level QP failed for another reason
-        return [names[i] for i in np.flatnonzero(slack > max(tol, 1e-3 * slack.max()))]
-    return []
+        s = y[nv:]
+        return np.concatenate((s[:m_eq] + s[m_eq : 2 * m_eq], s[2 * m_eq :]))
+    return None
 
 
 __all__ = ["HardConstraints", "QPError", "find_conflicts"]

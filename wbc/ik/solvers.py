@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 import qpsolvers
+from scipy import sparse
 
 from wbc.errors import QPError, SolverNotFound
 
@@ -63,6 +64,7 @@ class QPSolver:
         self.settings = {**SETTINGS.get(name, {}), **settings}
         self.needs_definite = name in NEEDS_DEFINITE
         self.warm_start = name in WARM_STARTABLE
+        self._sparse = name not in qpsolvers.dense_solvers
         # qpsolvers calls ProxQP's functional API, which allocates per call and ignores the
         # infeasibility tolerances; the dense QP object is reused across ticks instead.
         self._native = _ProxQPDense(self.settings) if name == "proxqp" else None
@@ -87,7 +89,10 @@ class QPSolver:
         """
         if self._native is not None:
             return self._native.solve(P, q, G, h, A, b, lb, ub, initvals, level)
-        problem = qpsolvers.Problem(P, q, G, h, A, b, lb, ub)
+        mats: list[Any] = [P, G, A]
+        if self._sparse:  # these backends take CSC matrices; converting here avoids a warning
+            mats = [None if m is None else sparse.csc_matrix(m) for m in mats]
+        problem = qpsolvers.Problem(mats[0], q, mats[1], h, mats[2], b, lb, ub)
         init = initvals if self.warm_start else None
         try:
             solution = qpsolvers.solve_problem(
