@@ -15,6 +15,7 @@ import websockets
 from wbc.robot import load_robot
 from wbc.robot.assets import package_dirs
 from wbc.robot.world import ObjectConfig, StandConfig, WorldConfig
+from wbc.viz.browser import Browser, chromium_path
 from wbc.viz.frame import synthetic_frames
 from wbc.viz.live import LiveViewer
 from wbc.viz.overlays import OVERLAY_NODES
@@ -102,3 +103,34 @@ def test_frames_reached_the_server(session):
     poses = {c["path"] for c in commands if c["type"] == "set_transform"}
     assert "/meshcat/robot/base_link_0" in poses
     assert "/meshcat/overlays/com" in poses
+
+
+@pytest.mark.skipif(chromium_path() is None, reason="chromium not installed")
+def test_live_replay_has_animation_controls_in_a_browser():
+    """`wbc replay DIR` serves an animation a browser can play, pause and scrub."""
+    import meshcat
+
+    from wbc.viz.live import MeshcatServer
+    from wbc.viz.replay import animate, load_scene
+
+    robot = load_robot("talos")
+    frames = synthetic_frames(robot, duration=1.0, rate_hz=20)
+    server = MeshcatServer()
+    try:
+        vis = meshcat.Visualizer(zmq_url=server.zmq_url)
+        animate(vis, load_scene(vis, robot, WORLD, frames), frames, fps=20)  # as wbc replay
+        with Browser() as browser:
+            browser.open(server.web_url, settle=1.0)
+            deadline = time.monotonic() + 60.0
+            while not browser.evaluate("viewer.animator.duration") and time.monotonic() < deadline:
+                time.sleep(0.5)
+            assert browser.evaluate("viewer.animator.duration") == pytest.approx(1.0, abs=0.06)
+            com = "viewer.scene_tree.find(['meshcat','overlays','com']).object.position.x"
+            browser.evaluate("viewer.animator.pause(); viewer.animator.seek(0.25)")
+            x_quarter = browser.evaluate(com)
+            browser.evaluate("viewer.animator.seek(0.75)")
+            x_three_quarters = browser.evaluate(com)
+            # the synthetic base sways +3 cm at 1/4 and -3 cm at 3/4 of the motion
+            assert x_quarter - x_three_quarters > 0.04
+    finally:
+        server.close()

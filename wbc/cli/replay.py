@@ -67,7 +67,8 @@ def _serve(args: argparse.Namespace, robot: Any, world: Any, frames: list[Any]) 
     try:
         vis = meshcat.Visualizer(zmq_url=server.zmq_url)
         scene = load_scene(vis, robot, world, frames)
-        animate(vis, scene, frames, args.fps, play=False)
+        # playing once on connect: meshcat only scrubs actions that have been started
+        animate(vis, scene, frames, args.fps, play=True)
         print(f"replay of {args.run_dir} at {server.web_url} (Open Controls > Animations)")
         sys.stdout.flush()
         if args.no_wait:
