@@ -29,11 +29,17 @@ def run_local(tasks: Sequence[RunTask], jobs: int, on_result: OnResult) -> None:
     Threads only wait on the ``wbc run`` subprocesses, so the parallelism is in
     the processes; a crashing run returns a result and never stops the pool.
     """
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = {pool.submit(execute, task): task for task in tasks}
+    pool = ThreadPoolExecutor(max_workers=max(1, jobs))
+    futures = {pool.submit(execute, task): task for task in tasks}
+    try:
         for future in as_completed(futures):
             exc = future.exception()
             on_result(_failed(futures[future], exc) if exc else future.result())
+    except KeyboardInterrupt:
+        # Ctrl-C: queued runs are dropped; the running ones got the same SIGINT.
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
 
 
 def run_dask(
