@@ -47,9 +47,13 @@ def test_mass_with_sensor_noise(mass, offset):
     assert abs(result.mass_error) < 0.03
 
 
-def test_vertical_cog_needs_the_tilt():
-    result = _lift(8.0, (0.03, -0.02, 0.04), tilt_deg=0.0)
-    assert not result.estimate.vertical_observable
-    assert np.isinf(result.estimate.com_std[2])
-    assert abs(result.mass_error) < 0.02
-    assert np.linalg.norm(result.com_error[:2]) < 0.01
+def test_tilt_conditions_the_vertical_cog():
+    """Without the tilt only the wrists' incidental rotation (~2 deg as the arms take the load)
+    informs the vertical CoG; the 20 deg tilt makes its standard deviation several times smaller."""
+    case = (8.0, (0.03, -0.02, 0.04))
+    flat = _lift(*case, noise=NOISE, tilt_deg=0.0)
+    tilted = _lift(*case, noise=NOISE)
+    assert abs(flat.mass_error) < 0.02
+    assert np.linalg.norm(flat.com_error[:2]) < 0.01
+    assert tilted.estimate.com_std[2] < flat.estimate.com_std[2] / 3.0
+    assert abs(tilted.com_error[2]) < 0.02

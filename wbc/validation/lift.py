@@ -3,7 +3,8 @@
 Sequence at the control period (1 kHz): the box rests on a stand between the hands
 (welds off) -> tare the identifier on the free hands -> activate the welds -> the arms
 lift the box (joint targets interpolated between two IK postures) -> hold -> a short tilt
-of the held box about the line through both grasp points (the wrists rotate) -> hold.
+of the held box about the line through both grasp points (the wrists rotate; not fed to the
+identifier) -> hold.
 Every tick feeds :class:`~wbc.models.ObjectIdentifier` what a controller could know:
 wrist readings, wrist sensor orientations, the ankle-sensor ZMP and the robot CoM from
 kinematics. The simulator truth (box mass, CoG) is only used to score the estimate.
@@ -91,6 +92,8 @@ class LiftBench:
         use_hand_acceleration: give the identifier the grasp points' acceleration (from the
             encoders: kinematics with finite-differenced joint velocities) as the object's;
             else quasi-static. Lifting 12 kg excites the robot's ankle sway (~1.2 Hz).
+        feed_during_tilt: also give the identifier the samples taken while the wrists turn
+            (they bias the vertical CoG by up to 1 cm).
     """
 
     def __init__(
@@ -101,6 +104,7 @@ class LiftBench:
         tilt_deg: float = 20.0,
         detector: LiftOffDetector | None = None,
         use_hand_acceleration: bool = True,
+        feed_during_tilt: bool = False,
     ) -> None:
         self.bench = HeldBoxBench("talos", box, stand=True, noise=noise)
         robot = self.bench.robot
@@ -129,6 +133,7 @@ class LiftBench:
         self._v_prev: np.ndarray | None = None
         self._lift_t, self._attach_t = float("nan"), 0.0
         self.use_hand_acceleration = use_hand_acceleration
+        self.feed_during_tilt = feed_during_tilt
 
     def _sample(self, r: SensorReadings) -> WristSample:
         mm, d = self.bench.sim.mm, self.bench.sim.data
@@ -205,7 +210,9 @@ class LiftBench:
         if pose is None or bench.box is None or stand_top is None:
             raise SimulationError("the lift bench needs a box on a stand")
         left = bool(pose[0][2] - 0.5 * bench.box.size[2] > stand_top + 0.01)
-        self._move(self.q_lift, self.q_tilt, 0.7, feed=True)
+        # the wrists' rotation is not quasi-static (the box's angular acceleration and the
+        # CoG's acceleration beyond the grasp points' are not modelled): identify at rest only
+        self._move(self.q_lift, self.q_tilt, 0.7, feed=self.feed_during_tilt)
         self._move(self.q_tilt, self.q_tilt, 0.8, feed=True)
         est = self.identifier.estimate
         com = truth.object_com()
