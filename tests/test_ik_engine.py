@@ -157,3 +157,16 @@ def test_infeasible_contacts_name_the_conflicting_rows() -> None:
     conflicts = info.value.conflicts
     assert any(c.startswith("contact[left_sole") for c in conflicts), conflicts
     assert any(c.startswith("velocity_limits[") for c in conflicts), conflicts
+
+
+def test_joint_past_its_limit_is_not_pushed_further_and_stays_solvable() -> None:
+    r = robot("talos")
+    solver = TaskPrioritySolver(r, load_stack("stand", r))
+    q = r.q_nominal.copy()
+    j = r.joint_index("arm_left_4_joint")
+    q[7 + j] = r.model.upperPositionLimit[7 + j] + 0.05  # as a simulator may report
+    v = solver.solve(q, DT)
+    assert v[6 + j] <= 1e-9
+    # and the bound itself allows 0, not the -0.05 / dt a plain linearisation would force
+    bounds = solver.stack.constraint("joint_limits").compute(solver.configuration, DT)
+    assert bounds.upper[list(bounds.labels).index("arm_left_4_joint")] == 0.0

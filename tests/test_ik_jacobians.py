@@ -130,7 +130,13 @@ def test_contact_and_support_polygon_rows_match_finite_differences(robot_name: s
     # support polygon: G = dt n^T J_xy, and h = gain (d - margin - n^T c) moves by -G/dt
     payload = Payload(mass=5.0, point=np.array([0.1, 0.0, 0.0]), frame_id=frames[0][1])
     sp = SupportPolygon(
-        "sp", [f for _, f in frames], np.zeros((1, 3)), payload=payload, augmented=True, gain=1.0
+        "sp",
+        [f for _, f in frames],
+        np.zeros((1, 3)),
+        payload=payload,
+        augmented=True,
+        gain=1.0,
+        recovery=1e9,  # no clipping: h stays linear in the CoM
     )
     cfg = Configuration(r, q)
     rows = sp.compute(cfg, dt)

@@ -23,7 +23,8 @@ class JointLimits(Constraint):
 
     Written as ``gain (lower - q) / dt <= v <= gain (upper - q) / dt``: with
     ``gain < 1`` a joint may close only that fraction of its distance to the
-    limit per tick, which keeps the linearisation safe.
+    limit per tick, which keeps the linearisation safe. Outside its limits a
+    joint may not move further out (bound clipped at 0).
 
     Args:
         name: constraint name.
@@ -64,7 +65,12 @@ class JointLimits(Constraint):
     def compute(self, configuration: Configuration, dt: float) -> Bounds:
         q = configuration.q[7 + self.joints]
         k = self.gain / dt
-        return Bounds(self._indices, k * (self.lower - q), k * (self.upper - q), self.labels)
+        # a joint already past a limit (measured q from a simulator or a robot) may not
+        # go further but is not forced back in one tick, which could conflict with the
+        # velocity limits: the bound is clipped at 0
+        lower = np.minimum(k * (self.lower - q), 0.0)
+        upper = np.maximum(k * (self.upper - q), 0.0)
+        return Bounds(self._indices, lower, upper, self.labels)
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> JointLimits:

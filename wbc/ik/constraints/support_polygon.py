@@ -4,9 +4,10 @@ The hull of the sole rectangles (``robots/*.yaml`` ``sole:``) at their current
 placements is shrunk by ``margin`` [m]; for each hull edge with outward normal
 ``n`` and offset ``d`` the linearised row is
 
-    n^T J_xy v dt <= gain * (d - margin - n^T c_xy)
+    n^T J_xy v dt <= max(gain * (d - margin - n^T c_xy), -recovery * dt)
 
-so the CoM may close only a fraction ``gain`` of its distance to an edge per tick.
+so the CoM may close only a fraction ``gain`` of its distance to an edge per tick,
+and a CoM outside comes back at up to ``recovery`` [m/s].
 """
 
 from __future__ import annotations
@@ -66,6 +67,7 @@ class SupportPolygon(Constraint):
         corners: sole rectangle corners in the sole frame [m], shape (4, 3).
         margin: distance kept from each edge [m].
         gain: fraction of the distance to an edge the CoM may close per tick, in (0, 1].
+        recovery: speed [m/s] at which a CoM outside an edge is brought back, at most.
         payload: held-object model, used when ``augmented``.
         augmented: constrain the augmented CoM of eq. 16.
     """
@@ -74,6 +76,7 @@ class SupportPolygon(Constraint):
         frames: list[str] = Field(default_factory=lambda: ["left_sole", "right_sole"])
         margin: float = Field(0.02, ge=0.0)  # [m]
         gain: float = Field(0.5, gt=0.0, le=1.0)
+        recovery: float = Field(0.02, ge=0.0)  # [m/s] return speed when outside
         augmented: bool = False
 
     def __init__(
@@ -84,6 +87,7 @@ class SupportPolygon(Constraint):
         *,
         margin: float = 0.02,
         gain: float = 0.5,
+        recovery: float = 0.02,
         payload: Payload | None = None,
         augmented: bool = False,
     ) -> None:
@@ -92,6 +96,7 @@ class SupportPolygon(Constraint):
         self.corners = np.asarray(corners, dtype=float)
         self.margin = margin
         self.gain = gain
+        self.recovery = recovery
         self.payload = payload
         self.augmented = augmented
         self._cache: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
@@ -123,7 +128,9 @@ class SupportPolygon(Constraint):
         normals, offsets = self.halfspaces(configuration)
         c, J = augmented_com(configuration, self.payload if self.augmented else None)
         G = dt * (normals @ J[:2])
-        h = self.gain * (offsets - self.margin - normals @ c[:2])
+        # outside an edge the CoM must come back, but at most at `recovery` [m/s]: a
+        # faster return (gain * distance per tick) could conflict with the other limits
+        h = np.maximum(self.gain * (offsets - self.margin - normals @ c[:2]), -self.recovery * dt)
         if len(self._labels) != len(offsets):
             self._labels = [f"edge {i}" for i in range(len(offsets))]
         return Inequalities(G, h, self._labels)
@@ -145,6 +152,7 @@ class SupportPolygon(Constraint):
             corners,
             margin=params.margin,
             gain=params.gain,
+            recovery=params.recovery,
             payload=context.payload,
             augmented=params.augmented,
         )
