@@ -114,13 +114,13 @@ class SupportPolygon(Constraint):
     def halfspaces(self, configuration: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """Edge normals (shape (k, 2)) and offsets (shape (k,)) of the sole hull.
 
-        Cached while the soles move less than 1 um (they are held by contacts), since
+        Cached while the soles move less than 0.1 mm (they are held by contacts), since
         the hull costs more than the rest of the constraint.
         """
         key = np.concatenate(
             [configuration.T_world_frame(f).homogeneous[:3].ravel() for f in self.frames]
         )
-        if self._cache is None or np.abs(self._cache[0] - key).max() > 1e-6:
+        if self._cache is None or np.abs(self._cache[0] - key).max() > 1e-4:
             self._cache = (key, *hull_halfspaces(self.polygon(configuration)))
         return self._cache[1], self._cache[2]
 
