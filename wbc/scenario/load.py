@@ -103,8 +103,36 @@ def load_scenario(name_or_path: str | Path, overrides: list[str] | None = None) 
     return scenario
 
 
+def _check_weights(scenario: Scenario) -> None:
+    """IK weight overrides name soft tasks the carry IK has (else IKWeights raises TypeError)."""
+    import dataclasses
+
+    from wbc.control.placo_ik import IKWeights
+
+    names = [f.name for f in dataclasses.fields(IKWeights)]
+    where = [("controller.weights", scenario.controller.weights)] + [
+        (f"phases[{i}].weights", p.weights) for i, p in enumerate(scenario.phases)
+    ]
+    for key, weights in where:
+        for name in weights:
+            if name not in names:
+                raise ConfigError(f"unknown IK weight '{name}'", file=scenario.source,
+                                  key=f"{key}.{name}", choices=names)  # fmt: skip
+
+
 def check_references(scenario: Scenario) -> None:
-    """Names a scenario refers to (robot file, task stacks) exist."""
+    """Names a scenario refers to (robot file, task stacks, QP solver, IK weights) exist."""
+    from wbc.ik.solvers import available_solvers
+
+    solvers = available_solvers()
+    if scenario.controller.solver not in solvers:
+        raise ConfigError(
+            f"QP solver '{scenario.controller.solver}' is not installed",
+            file=scenario.source,
+            key="controller.solver",
+            choices=solvers,
+        )
+    _check_weights(scenario)
     robots = available("robots")
     if scenario.robot not in robots and not Path(scenario.robot).is_file():
         raise ConfigError(f"unknown robot '{scenario.robot}'", file=scenario.source, key="robot",
