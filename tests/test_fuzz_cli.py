@@ -102,6 +102,10 @@ BAD_OVERRIDES = [
     ("carry_box", "phases.walk.targets.steps=-1", ["steps"]),
     ("carry_box", "phases.nope.duration=1", ["phases", "walk"]),
     ("carry_box", "world.object.com_offset=[0.1]", ["world.object.com_offset"]),
+    ("carry_box", "controller.solver=fastest", ["controller.solver", "proxqp"]),
+    ("carry_box", "controller.weights.elbow=1", ["controller.weights.elbow", "posture"]),
+    ("carry_box", "phases.walk.weights.com=-1", ["phases[6].weights.com", "greater than"]),
+    ("carry_box", "phases.squat.stack=nostack", ["phases[1].stack", "carry", "squat"]),
 ]
 
 
