@@ -142,3 +142,25 @@ def test_carry_box_video(tmp_path):
     # the robot squats towards the box: late frames differ from the first in many pixels
     changed = int((np.abs(images[-1] - images[0]).max(axis=2) > 30).sum())
     assert changed > 1000, changed
+
+
+class Pacer(Recorder):
+    """Sleeps on purpose (like real-time pacing) and says so in ``paced_s``."""
+
+    paced_s = 0.0
+
+    def on_tick(self, t, frame):
+        if self.ticks % 20 == 0:
+            import time
+
+            t0 = time.perf_counter()
+            time.sleep(0.005)
+            self.paced_s += time.perf_counter() - t0
+        self.ticks += 1
+
+
+def test_pacing_sleep_is_not_counted_as_overhead():
+    pacer = Pacer()
+    m = run_scenario(_scenario(0.2), quiet=True, observers=Observers([pacer])).metrics
+    assert pacer.paced_s >= 5 * 0.005
+    assert 0.0 <= m["viewer_overhead_s"] < 0.5 * pacer.paced_s

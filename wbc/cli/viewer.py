@@ -42,6 +42,11 @@ def add_arguments(p: argparse.ArgumentParser, *, live: bool = True) -> None:
             "machine only; anything else exposes the session to the network)",
         )
         p.add_argument(
+            "--realtime",
+            action="store_true",
+            help="with --viewer: hold the simulation back to real time when it runs faster",
+        )
+        p.add_argument(
             "--viewer-wait",
             action="store_true",
             help="keep the live session open after the run until Enter is pressed",
@@ -61,7 +66,9 @@ def build_observers(args: argparse.Namespace, robot_name: str, world: Any) -> An
         from wbc.viz.live import LiveViewer
 
         host = getattr(args, "viewer_host", DEFAULT_HOST)
-        observers.append(LiveViewer(robot_name, world, rate_hz=args.viewer_rate, host=host))
+        realtime = bool(getattr(args, "realtime", False))
+        live = LiveViewer(robot_name, world, rate_hz=args.viewer_rate, host=host, realtime=realtime)
+        observers.append(live)
     if getattr(args, "video", None) is not None:
         from wbc.viz.video import VideoRecorder
 

@@ -111,6 +111,8 @@ class LiveViewer:
         rate_hz: largest update rate [Hz] (wall clock).
         host: address the server listens on (loopback by default).
         stream: where the URL is printed (default stderr).
+        realtime: hold the loop back to real time when it runs faster (to watch it);
+            the time slept is reported as ``viewer_paced_s``, not as overhead.
     """
 
     def __init__(
@@ -120,7 +122,11 @@ class LiveViewer:
         rate_hz: float = 30.0,
         host: str = DEFAULT_HOST,
         stream: TextIO | None = None,
+        realtime: bool = False,
     ) -> None:
+        self.realtime = realtime
+        self.paced_s = 0.0
+        self._t0: tuple[float, float] | None = None  # (sim time, wall time) of the first tick
         self.server = MeshcatServer(host)
         print(f"meshcat viewer: {self.server.web_url}", file=stream or sys.stderr, flush=True)
         self.period = 1.0 / rate_hz
@@ -153,6 +159,15 @@ class LiveViewer:
 
     def on_tick(self, t: float, frame: FrameFn) -> None:
         now = time.perf_counter()
+        if self.realtime:
+            if self._t0 is None:
+                self._t0 = (t, now)
+            ahead = (t - self._t0[0]) - (now - self._t0[1])
+            if ahead > 0.0:  # the simulation runs faster than the clock: wait for it
+                time.sleep(ahead)
+                later = time.perf_counter()
+                self.paced_s += later - now  # as slept, oversleep included
+                now = later
         if now - self._last < self.period:
             return
         self._last = now
@@ -173,7 +188,11 @@ class LiveViewer:
             return False
 
     def on_close(self) -> dict[str, Any]:
-        return {"viewer_frames_sent": self.sent, "viewer_frames_dropped": self.dropped}
+        metrics: dict[str, Any] = {"viewer_frames_sent": self.sent}
+        metrics["viewer_frames_dropped"] = self.dropped
+        if self.realtime:
+            metrics["viewer_paced_s"] = self.paced_s
+        return metrics
 
     def close(self, timeout: float = 10.0) -> None:
         """Stop the worker and the server."""

@@ -99,11 +99,14 @@ class Observers:
         metrics: dict[str, Any] = {}
         for o in self.observers:
             metrics.update(o.on_close())
+        # time an observer slept on purpose (real-time pacing) is not overhead
+        paced = sum(float(getattr(o, "paced_s", 0.0)) for o in self.observers)
+        self.time_s -= paced
         metrics["viewer_startup_s"] = self.startup_s
         metrics["viewer_overhead_s"] = self.time_s
         metrics["viewer_overhead_per_tick_us"] = 1e6 * self.time_s / max(self.ticks, 1)
         if wall_time_s:
-            metrics["viewer_overhead_fraction"] = self.time_s / wall_time_s
+            metrics["viewer_overhead_fraction"] = self.time_s / max(wall_time_s - paced, 1e-9)
         return metrics
 
 
