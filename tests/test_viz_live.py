@@ -108,8 +108,6 @@ def test_frames_reached_the_server(session):
 @pytest.mark.skipif(chromium_path() is None, reason="chromium not installed")
 def test_live_replay_has_animation_controls_in_a_browser():
     """`wbc replay DIR` serves an animation a browser can play, pause and scrub."""
-    import meshcat
-
     from wbc.viz.live import MeshcatServer
     from wbc.viz.replay import animate, load_scene
 
@@ -117,7 +115,7 @@ def test_live_replay_has_animation_controls_in_a_browser():
     frames = synthetic_frames(robot, duration=1.0, rate_hz=20)
     server = MeshcatServer()
     try:
-        vis = meshcat.Visualizer(zmq_url=server.zmq_url)
+        vis = server.visualizer()
         animate(vis, load_scene(vis, robot, WORLD, frames), frames, fps=20)  # as wbc replay
         with Browser() as browser:
             browser.open(server.web_url, settle=1.0)

@@ -58,14 +58,12 @@ def replay(args: argparse.Namespace) -> int:
 
 
 def _serve(args: argparse.Namespace, robot: Any, world: Any, frames: list[Any]) -> int:
-    import meshcat
-
     from wbc.viz.live import MeshcatServer
     from wbc.viz.replay import animate, load_scene
 
     server = MeshcatServer()
     try:
-        vis = meshcat.Visualizer(zmq_url=server.zmq_url)
+        vis = server.visualizer()
         scene = load_scene(vis, robot, world, frames)
         # playing once on connect: meshcat only scrubs actions that have been started
         animate(vis, scene, frames, args.fps, play=True)

@@ -18,6 +18,8 @@ measures the loop time it takes (``viewer_overhead_*`` metrics).
 from __future__ import annotations
 
 import atexit
+import contextlib
+import io
 import multiprocessing as mp
 import queue
 import subprocess
@@ -63,6 +65,11 @@ class MeshcatServer:
             raise WbcError(f"the meshcat server did not start on {host}")
         self.zmq_url, self.web_url = urls["zmq_url"], urls["web_url"]
 
+    def visualizer(self) -> meshcat.Visualizer:
+        """A visualizer connected to this server (meshcat's own URL banner silenced)."""
+        with contextlib.redirect_stdout(io.StringIO()):
+            return meshcat.Visualizer(zmq_url=self.zmq_url)
+
     @property
     def ws_url(self) -> str:
         """The websocket a browser connects to (``ws://127.0.0.1:PORT/``)."""
@@ -88,7 +95,8 @@ def _worker(
     from wbc.viz.sink import LiveSink
 
     robot = load_robot(robot_name)
-    vis = meshcat.Visualizer(zmq_url=zmq_url)
+    with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints its URL banner
+        vis = meshcat.Visualizer(zmq_url=zmq_url)
     world_cfg = WorldConfig.model_validate(world) if world is not None else None
     # the scene is loaded before the run starts (nominal posture); pools of overlay
     # nodes (targets, footsteps, phase labels) grow as frames need them
