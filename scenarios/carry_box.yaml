@@ -11,7 +11,7 @@ world:
   floor_friction: 1.0
   stands:
     - {name: pick, size: [0.2, 0.25, 0.375], position: [0.45, 0.0, 0.1875]}
-    - {name: place, size: [0.2, 0.25, 0.55], position: [1.55, 0.0, 0.275]}
+    - {name: place, size: [0.2, 0.25, 0.55], position: [1.5, 0.0, 0.275]}
   object:                      # the truth: hidden from the controller
     size: [0.25, 0.35, 0.25]   # [m] x (depth), y (width, between the palms), z
     mass: 10.0                 # [kg]
@@ -21,16 +21,17 @@ world:
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
-  place_position: [1.55, 0.0, 0.68]   # [m] box centre above the place stand (top at 0.55)
+  place_position: [1.5, 0.0, 0.68]   # [m] box centre above the place stand (top at 0.55)
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
   engine: placo
   compensation: augmented_com    # none | waist_shift | augmented_com
   identification: true
-  stabilizer: {enabled: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
+  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
   ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
-  squeeze: {force: 90.0, gain: 2.0, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0}
+  wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
+  squeeze: {force: 110.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0}
   hand: {palm_axis: [-1.0, 0.0, 0.0], right_palm_axis: [1.0, 0.0, 0.0], palm_depth: 0.065}   # the pad on the gripper side (robots/talos.yaml)
 phases:
   - {name: stand, action: stand, stack: carry, duration: 0.5}
@@ -38,7 +39,7 @@ phases:
     action: squat
     stack: squat
     duration: 3.0
-    targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.02, 0.0, 0.0]}
+    targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.0, 0.0, 0.04]}
   - name: approach
     action: approach
     stack: carry
@@ -66,7 +67,7 @@ phases:
   - name: walk
     action: walk
     stack: carry
-    targets: {steps: 7, step_length: 0.2, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
+    targets: {steps: 9, step_length: 0.15, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
     exit: {done: true}
   - name: place
     action: place

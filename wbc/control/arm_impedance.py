@@ -39,7 +39,7 @@ class ImpedanceGains:
     k_twist: float = 300.0  # rotation about the palm normal
     d_rot: float = 6.0
     max_force: float = 250.0  # [N] bound of the impedance force (squeeze and load apart)
-    max_moment: float = 40.0  # [N m] bound of the impedance moment
+    max_moment: float = 80.0  # [N m] bound of the impedance moment
 
 
 class ArmImpedance:
@@ -51,7 +51,7 @@ class ArmImpedance:
     """
 
     def __init__(
-        self, robot: Robot, gains: ImpedanceGains | None = None, n_torque_joints: int = 4
+        self, robot: Robot, gains: ImpedanceGains | None = None, n_torque_joints: int = 7
     ) -> None:
         self.robot = robot
         #: shoulder and elbow joints run in torque mode; the wrist stays position-controlled
@@ -70,6 +70,28 @@ class ArmImpedance:
             chain = [j for j in model.supports[model.frames[fid].parentJoint] if j not in keep]
             self.joints[side] = np.array([model.joints[j].idx_v - 6 for j in chain], dtype=int)
 
+    def push_torques(
+        self,
+        q: np.ndarray,
+        normals: dict[str, np.ndarray],
+        f_push: float,
+        push_offset: dict[str, np.ndarray],
+    ) -> dict[str, np.ndarray]:
+        """Arm joint torques [N m] that push each palm centre along its normal with
+        ``f_push`` [N] (``J^T f``), for position-controlled arms."""
+        model, data = self.robot.model, self.data
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        out = {}
+        for side in SIDES:
+            fid, idx = self.frame_ids[side], self.joints[side]
+            J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            Ja = J[:, 6 + idx]
+            r = data.oMf[fid].rotation @ push_offset[side]
+            J_push = Ja[:3] - pin.skew(r) @ Ja[3:]
+            out[side] = J_push.T @ (f_push * normals[side])
+        return out
+
     def torques(
         self,
         q: np.ndarray,
@@ -80,6 +102,7 @@ class ArmImpedance:
         f_push: float,
         f_load: dict[str, np.ndarray],
         free_normal: bool,
+        hold_x: bool = True,
         push_offset: dict[str, np.ndarray] | None = None,
     ) -> dict[str, np.ndarray]:
         """Arm joint torques [N m] by side, each shape (len(joints[side]),).
@@ -94,6 +117,9 @@ class ArmImpedance:
             f_push: squeeze force along the normal [N].
             f_load: force the hand must add to hold the box up [N], shape (3,), by side.
             free_normal: no spring along the normal (the squeeze force alone acts).
+            hold_x: with ``free_normal``, hold the tangent directions (False while the box
+                still rests on its support: the hands then neither press it down nor push it
+                along; friction alone holds them).
             push_offset: per side, where the squeeze force is applied, in the hand frame [m]
                 (the palm centre): pushing through the contact face, not from behind it,
                 keeps the palm from tipping onto an edge.
@@ -118,8 +144,9 @@ class ArmImpedance:
             n = normals[side]
             err = targets[side] - T.translation
             e_n = float(err @ n)
-            if free_normal:  # holding: only the height is held; the box sets x and the normal
-                k_err = g.k_tangent * err[2] * np.array([0.0, 0.0, 1.0])
+            if free_normal:  # squeezing: the force sets the normal; height (and x) held
+                tangent = err - e_n * n if hold_x else np.zeros(3)
+                k_err = g.k_tangent * tangent
             else:
                 k_err = g.k_tangent * (err - e_n * n) + g.k_normal * e_n * n
             force = k_err - g.d_linear * twist[:3]

@@ -18,12 +18,13 @@ import pinocchio as pin
 
 from wbc.control.arm_impedance import ArmImpedance
 from wbc.control.estimation import Estimator
+from wbc.control.foot_damping import FootDamping, FootDampingGains
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.placo_ik import IKWeights, PlacoCarryIK
 from wbc.control.references import PALM_NORMALS, SIDES, References
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.walking import WalkPlan
-from wbc.errors import ConfigError
+from wbc.errors import ConfigError, InfeasibleQP
 from wbc.models.compensation import Compensation, WaistShiftCompensator, robot_com_target
 from wbc.robot.model import Robot
 from wbc.scenario.conditions import PhaseStatus, evaluate
@@ -112,8 +113,12 @@ class CarryController:
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
         self.f_squeeze = 0.0  # [N] commanded push per hand
-        self.impedance = ArmImpedance(robot)
+        self.foot_damping = FootDamping(
+            robot, self.dt, FootDampingGains(k=cfg.stabilizer.foot_damping_gain)
+        )
+        self.impedance = ArmImpedance(robot, n_torque_joints=cfg.arm_torque_joints)
         self.impedance_active = False
+        self.qp_failures = 0
         self.hand_measured = {s: p.copy() for s, p in self.hand_nominal.items()}
         #: Grasp z axis (fingers -> wrist) while holding: wrist behind and above the fingers,
         #: so the forearm stays clear of the box.
@@ -207,9 +212,10 @@ class CarryController:
                 com[:2] += self.waist_offset[:2]
         # Slow integral on the measured CoM (encoders + base pose): removes the static error
         # the joint PD sag leaves between the reference model and the robot.
-        self.com_integral += (
-            cfg.stabilizer.com_integral_gain * self.dt * (com[:2] - self.data.com[0][:2])
-        )
+        if not r.walking:  # while walking the lag is dynamic, not a static offset: hold it
+            self.com_integral += (
+                cfg.stabilizer.com_integral_gain * self.dt * (com[:2] - self.data.com[0][:2])
+            )
         bound = cfg.stabilizer.com_integral_max
         self.com_integral = np.clip(self.com_integral, -bound, bound)
         com[:2] += self.com_integral
@@ -220,11 +226,26 @@ class CarryController:
         for s in SIDES:
             self.ik.set_foot(s, r.feet[s])
             self.ik.set_hand(s, r.hand_target(s), r.palm_axis[s], r.wrist_axis[s])
+        if self.impedance_active and self.impedance.n_torque_joints:
+            names = self.robot.joint_names
+            self.ik.follow_joints({
+                names[j]: float(readings.q[7 + j])
+                for s in SIDES for j in self.impedance.joints[s]
+            })  # fmt: skip
+        else:
+            self.ik.follow_joints(None)
         t0 = time.perf_counter()
-        q_ref = self.ik.solve()
+        try:
+            q_ref = self.ik.solve()
+        except InfeasibleQP:
+            self.qp_failures += 1  # hold the last reference for this tick
+            q_ref = self.ik.q
         solve_time = time.perf_counter() - t0
         tau_ff = self._feedforward(q_ref) if cfg.gravity_feedforward else np.zeros(len(q_ref) - 7)
         q_target = q_ref[7:].copy()
+        if cfg.stabilizer.foot_damping:
+            self.foot_damping.update(readings, r.feet, r.zmp_ref)
+            self.foot_damping.apply(q_target)
         if self.impedance_active:
             self._arm_impedance(readings, q_target, tau_ff)
         return TickOutput(q_target=q_target, tau_ff=tau_ff, solve_time_s=solve_time)
@@ -245,11 +266,21 @@ class CarryController:
                 (self.ik.palm_axis_local[s], PALM_NORMALS[s] if palm is None else palm),
                 (np.array([0.0, 0.0, 1.0]), self.wrist_axis if wrist is None else wrist),
             ]
+        push_offset = {
+            s: self.ik.palm_axis_local[s] * self.config.controller.hand.palm_depth for s in SIDES
+        }
+        if self.impedance.n_torque_joints == 0:  # position-controlled arms, pushed by torques
+            push = self.impedance.push_torques(
+                readings.q, PALM_NORMALS, self.f_squeeze, push_offset
+            )
+            for s in SIDES:
+                tau_ff[self.impedance.joints[s]] += push[s]
+            return
         tau = self.impedance.torques(
             readings.q, readings.v, {s: r.hand_target(s) for s in SIDES}, axes, PALM_NORMALS,
             self.f_squeeze, {s: f_load for s in SIDES}, free_normal=self.squeezing,
-            push_offset={s: self.ik.palm_axis_local[s] * self.config.controller.hand.palm_depth
-                         for s in SIDES},
+            hold_x=self.estimator.identifying,
+            push_offset=push_offset,
         )  # fmt: skip
         for s in SIDES:
             idx = self.impedance.joints[s]
@@ -273,6 +304,14 @@ class CarryController:
         bound = cfg.integral_limit * self.f_squeeze_des
         self.f_integral = float(np.clip(self.f_integral, -bound, bound))
         self.f_squeeze = max(self.f_squeeze_des + self.f_integral, 0.0)
+        if self.impedance.n_torque_joints == 0:
+            # Position-controlled arms: the palm target follows the measured palm (pressed in
+            # by ``preload``), so the joint PD holds the posture without fighting the push.
+            r = self.refs
+            for s in SIDES:
+                gap = float((self.hand_measured[s] - r.box_center) @ (-PALM_NORMALS[s]))
+                gap -= r.half_width + cfg.preload
+                r.gap[s] = float(np.clip(gap, -cfg.max_offset, cfg.max_offset))
 
     def _feedforward(self, q_ref: np.ndarray) -> np.ndarray:
         """Gravity torques of the upper body and of the measured hand load [N m], shape (n,)."""

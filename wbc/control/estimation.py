@@ -52,6 +52,10 @@ class Estimator:
         self.identifier = ObjectIdentifier(
             robot_mass=robot.mass,
             lift_detector=LiftOffDetector(window=40, rise_threshold=3.0, min_load=8.0),
+            # 1 s memory at 200 Hz: the lift-off detector can fire on a plateau of a box
+            # still partly on its stand (the arms take its weight slowly); later samples,
+            # with the box hanging in the hands, then outweigh those.
+            forgetting=float(np.exp(-dt / 1.0)),
         )
         self.hands = {s: HandState() for s in SIDES}
         self._tare = {s: np.zeros(6) for s in SIDES}

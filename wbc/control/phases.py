@@ -129,6 +129,7 @@ class Lift(Behaviour):
     """Raise the box by ``lift_height``; identification runs from here on."""
 
     def start(self, c: CarryController) -> None:
+        comply(c)  # lift from where the palms hold the box
         super().start(c)
         c.estimator.identifying = True
 
@@ -184,7 +185,9 @@ class Walk(Behaviour):
             r.feet[s][:3, 3] = self.walk.feet[s][i]
         r.balance_xy = self.walk.com[i].copy()
         r.zmp_override = self.walk.zmp[i].copy()
-        r.box_center[:2] = self.walk.com[i] + self.box_rel
+        r.box_center[0] = (
+            self.walk.com[i][0] + self.box_rel[0]
+        )  # x only: no lateral sway of the box
         for s in SIDES:
             r.hand_free[s][:2] = self.free0[s][:2] + (self.walk.com[i] - self.balance0)
         if i >= len(self.walk.com) - 1:

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import placo
 
+from wbc.errors import InfeasibleQP
 from wbc.robot.model import Robot
 
 SIDES = ("left", "right")
@@ -215,8 +216,36 @@ class PlacoCarryIK:
             self.wrist_axes[side].targetAxis_world = np.asarray(wrist_axis, dtype=float)
             self.wrist_axes[side].configure(f"{side}_wrist_axis", "soft", self.weights.wrist_axis)
 
+    def follow_joints(self, values: dict[str, float] | None) -> None:
+        """Hold the named joints at measured values [rad] (masked out of the IK), or release
+        every held joint (``None``): arms under impedance control keep the reference model,
+        and so its CoM, where the real arms are."""
+        held: set[str] = getattr(self, "_held", set())
+        if values is None:
+            for name in held:
+                self.solver.unmask_dof(name)
+            self._held: set[str] = set()
+            return
+        model = self.robot.model
+        for name, value in values.items():
+            if name not in held:
+                self.solver.mask_dof(name)
+                held.add(name)
+            j = 7 + self.robot.joint_index(name)
+            eps = 1e-4  # inside the limits, or the hard limit rows make the QP infeasible
+            lo, hi = model.lowerPositionLimit[j] + eps, model.upperPositionLimit[j] - eps
+            self.pr.set_joint(name, float(np.clip(value, lo, hi)))
+        self._held = held
+
     def solve(self) -> np.ndarray:
-        """One IK step; returns the reference configuration, shape (nq,)."""
-        self.solver.solve(True)
+        """One IK step; returns the reference configuration, shape (nq,).
+
+        Raises:
+            InfeasibleQP: placo's QP failed (the reference stays where it was).
+        """
+        try:
+            self.solver.solve(True)
+        except RuntimeError as exc:
+            raise InfeasibleQP(f"placo: {exc}") from exc
         self.pr.update_kinematics()
         return self.q

@@ -53,6 +53,8 @@ class StabilizerConfig(StrictModel):
     zmp_gain: NonNegative = 0.3  # [m/m]
     cutoff_hz: Positive = 4.0  # low-pass on the measured ZMP [Hz]
     max_offset: NonNegative = 0.02  # [m]
+    foot_damping: bool = False  # ankle CoP regulation from the ankle F/T sensors
+    foot_damping_gain: NonNegative = 2.0  # [rad / (m s)]
     com_integral_gain: NonNegative = 1.0  # [1/s] on the measured-CoM error
     com_integral_max: NonNegative = 0.05  # [m]
 
@@ -104,6 +106,8 @@ class ControllerConfig(StrictModel):
     ft: FTConfig = Field(default_factory=FTConfig)
     squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
     hand: HandConfig = Field(default_factory=HandConfig)
+    arm_torque_joints: Annotated[int, Field(ge=0, le=7)] = 7  # per arm, from the shoulder,
+    # under grasp impedance (torque) control while holding; 0: position control + push
     wrist_pitch: float = 0.3  # [rad] of the forearm above horizontal while holding
     gravity_feedforward: bool = True  # arm/torso joint targets offset by tau_g / kp
     weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides

@@ -1,0 +1,17 @@
+# Talos walks 1.1 m forward (nine 15 cm steps, 0.9 s each) with no object: preview control
+# on the CoM, kinematic IK on the reference model, PD joints.
+#   wbc run walk
+name: walk
+description: lower the CoM by 7 cm and walk nine 15 cm steps forward
+robot: talos
+world: {floor_friction: 1.0}
+controller: {rate_hz: 200.0, physics_dt: 0.001, engine: placo, compensation: augmented_com, identification: false, stabilizer: {enabled: false, foot_damping: false}}
+phases:
+  - {name: stand, action: stand, stack: stand, duration: 0.5}
+  - {name: lower, action: squat, stack: walk, duration: 1.5, targets: {com_drop: 0.07}}
+  - name: walk
+    action: walk
+    stack: walk
+    targets: {steps: 9, step_length: 0.15, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
+    exit: {done: true}
+settle_time: 1.0
