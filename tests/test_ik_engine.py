@@ -170,3 +170,19 @@ def test_joint_past_its_limit_is_not_pushed_further_and_stays_solvable() -> None
     # and the bound itself allows 0, not the -0.05 / dt a plain linearisation would force
     bounds = solver.stack.constraint("joint_limits").compute(solver.configuration, DT)
     assert bounds.upper[list(bounds.labels).index("arm_left_4_joint")] == 0.0
+
+
+def test_targets_and_payload_accept_plain_lists() -> None:
+    r = robot("talos")
+    stack = load_stack("carry", r)
+    solver = TaskPrioritySolver(r, stack)
+    solver.solve(r.q_nominal, DT)
+    com = stack.task("com")
+    com.target = [0.0, 0.0, 0.8]
+    assert isinstance(com.target, np.ndarray) and com.target.shape == (3,)
+    with pytest.raises(ValueError, match="shape"):
+        com.target = [0.0, 0.8]
+    stack.task("waist").offset = [0.03, 0.0, 0.0]
+    stack.payload.mass, stack.payload.point = 8.0, [0.2, -0.15, 0.0]
+    v = solver.solve(r.q_nominal, DT)
+    assert np.all(np.isfinite(v))

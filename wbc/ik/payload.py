@@ -46,7 +46,7 @@ def augmented_com(
     else:
         T = configuration.T_world_frame(payload.frame_id)
         R = T.rotation
-        lever = R @ payload.point
+        lever = R @ np.asarray(payload.point, dtype=float)
         p_o = T.translation + lever
         J = configuration.frame_jacobian(payload.frame_id)
         # velocity of a point fixed to the frame: v + w x (R l) = v - [R l]x w

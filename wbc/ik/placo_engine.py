@@ -175,11 +175,11 @@ class PlacoEngine:
             return t.target
         M = self.robot.mass
         if p.frame_id is None:
-            p_o = p.point
+            p_o = np.asarray(p.point, dtype=float)
         else:
             name, T_f_p = self._frame(p.frame_id)
             T = pin.SE3(self.placo.get_T_world_frame(name)) * T_f_p.inverse()
-            p_o = T.act(p.point)
+            p_o = T.act(np.asarray(p.point, dtype=float))
         return ((M + p.mass) * t.target - p.mass * p_o) / M
 
     def solve(self, q: np.ndarray, dt: float) -> np.ndarray:

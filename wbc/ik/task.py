@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -33,6 +33,41 @@ class TaskRows(NamedTuple):
 
     A: np.ndarray
     b: np.ndarray
+
+
+class ArrayAttribute:
+    """A task attribute stored as a float array of fixed shape (or None): lists are converted.
+
+    ``task.target = [0.1, 0.0, 0.8]`` then holds ``np.array([...])``; a wrong shape is
+    a ValueError that says the shape expected and the shape received.
+    """
+
+    def __init__(self, shape: tuple[int, ...]) -> None:
+        self.shape = shape
+        self.attr = ""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.attr = f"_{name}_value"
+        self.public = name
+
+    def __get__(self, obj: Any, objtype: type | None = None) -> Any:
+        if obj is None:
+            return self
+        return getattr(obj, self.attr, None)
+
+    def __set__(self, obj: Any, value: Any) -> None:
+        if value is None:
+            setattr(obj, self.attr, None)
+            return
+        arr = np.array(value, dtype=float)
+        if arr.shape != self.shape:
+            if arr.size != int(np.prod(self.shape)):
+                raise ValueError(
+                    f"{type(obj).__name__}.{self.public} must have shape {self.shape}, "
+                    f"got shape {arr.shape}"
+                )
+            arr = arr.reshape(self.shape)
+        setattr(obj, self.attr, arr)
 
 
 class Task(ABC):

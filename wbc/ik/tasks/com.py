@@ -14,7 +14,7 @@ from wbc.ik.configuration import Configuration
 from wbc.ik.params import BuildContext, TaskParams
 from wbc.ik.payload import Payload, augmented_com
 from wbc.ik.registry import TASKS
-from wbc.ik.task import Task
+from wbc.ik.task import ArrayAttribute, Task
 
 if TYPE_CHECKING:
     from wbc.robot import Robot
@@ -34,6 +34,8 @@ class CoMTask(Task):
     error_units = ("m", "m", "m")
     row_labels = ("x", "y", "z")
 
+    target = ArrayAttribute((3,))  # [m], assignable at run time
+
     class Params(TaskParams):
         target: tuple[float, float, float] | None = None  # [m], None: hold the first tick's CoM
         augmented: bool = False  # track the object-augmented CoM of eq. 16
@@ -48,7 +50,7 @@ class CoMTask(Task):
         **kwargs: Any,
     ) -> None:
         super().__init__(name, **kwargs)
-        self.target = None if target is None else np.array(target, dtype=float).reshape(3)
+        self.target = target
         self.payload = payload if payload is not None else Payload()
         self.augmented = augmented
 

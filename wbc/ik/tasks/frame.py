@@ -16,7 +16,7 @@ from wbc.ik.configuration import Configuration
 from wbc.ik.naming import resolve_frame
 from wbc.ik.params import BuildContext, TaskParams
 from wbc.ik.registry import TASKS
-from wbc.ik.task import Task
+from wbc.ik.task import ArrayAttribute, Task
 
 if TYPE_CHECKING:
     from wbc.robot import Robot
@@ -140,10 +140,11 @@ class PositionTask(_FrameTask):
 
     error_units = ("m", "m", "m")
     row_labels = ("x", "y", "z")
+    target = ArrayAttribute((3,))
 
     def __init__(self, name: str, *, frame_id: int, target: Any = None, **kwargs: Any) -> None:
         super().__init__(name, frame_id=frame_id, **kwargs)
-        self.target = None if target is None else np.array(target, dtype=float).reshape(3)
+        self.target = target
         self._yaml_position = self._yaml_rotation = None
 
     def initialize(self, configuration: Configuration) -> None:
@@ -170,10 +171,11 @@ class OrientationTask(_FrameTask):
 
     error_units = ("rad", "rad", "rad")
     row_labels = ("rx", "ry", "rz")
+    target = ArrayAttribute((3, 3))
 
     def __init__(self, name: str, *, frame_id: int, target: Any = None, **kwargs: Any) -> None:
         super().__init__(name, frame_id=frame_id, **kwargs)
-        self.target = None if target is None else np.array(target, dtype=float).reshape(3, 3)
+        self.target = target
         self._yaml_position = self._yaml_rotation = None
 
     def initialize(self, configuration: Configuration) -> None:

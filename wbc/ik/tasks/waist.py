@@ -15,7 +15,7 @@ from wbc.ik.configuration import Configuration
 from wbc.ik.naming import resolve_frame
 from wbc.ik.params import BuildContext, TaskParams
 from wbc.ik.registry import TASKS
-from wbc.ik.task import Task
+from wbc.ik.task import ArrayAttribute, Task
 
 if TYPE_CHECKING:
     from wbc.robot import Robot
@@ -33,6 +33,9 @@ class WaistTask(Task):
     error_units = ("m", "m", "m")
     row_labels = ("x", "y", "z")
 
+    target = ArrayAttribute((3,))
+    offset = ArrayAttribute((3,))
+
     class Params(TaskParams):
         frame: str = "pelvis"  # frame role or model frame name
         position: tuple[float, float, float] | None = None  # [m], None: hold
@@ -49,8 +52,8 @@ class WaistTask(Task):
     ) -> None:
         super().__init__(name, **kwargs)
         self.frame_id = frame_id
-        self.target = None if target is None else np.array(target, dtype=float).reshape(3)
-        self.offset = np.array(offset, dtype=float).reshape(3)
+        self.target = target
+        self.offset = offset
 
     def initialize(self, configuration: Configuration) -> None:
         if self.target is None:
