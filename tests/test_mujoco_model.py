@@ -95,6 +95,10 @@ def test_actuators_have_gains_and_effort_limits(built):
         assert m.actuator_biasprm[a, 1] == pytest.approx(-robot.pd_gains(name).kp)
         assert m.actuator_biasprm[a, 2] == pytest.approx(-robot.pd_gains(name).kd)
         assert m.actuator_forcerange[a, 1] == pytest.approx(robot.effort_limits[i])
+        # the URDF's limits must not clamp the motor first (as joint force ranges)
+        j = m.actuator_trnid[a, 0]
+        if m.jnt_actfrclimited[j]:
+            assert m.jnt_actfrcrange[j, 1] == pytest.approx(robot.effort_limits[i])
 
 
 def test_no_self_collisions_and_sole_boxes(built):

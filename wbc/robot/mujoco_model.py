@@ -367,6 +367,10 @@ def build_mujoco(
         if joint is None:
             raise SimulationError(f"joint '{name}' of the Pinocchio model is missing in MuJoCo")
         joint.armature = armature
+        # The URDF's own effort limits become joint force ranges on import and would clamp
+        # the motors before the actuator's forcerange: both get the robot file's limits.
+        joint.actfrclimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        joint.actfrcrange = [-limits[i], limits[i]]
         act = spec.add_actuator(name=f"{name}_act", target=name)
         act.trntype = mujoco.mjtTrn.mjTRN_JOINT
         act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
