@@ -9,7 +9,8 @@ import pytest
 from wbc.robot import load_robot
 from wbc.robot.world import ObjectConfig, StandConfig, WorldConfig
 from wbc.viz.frame import convex_hull, synthetic_frames
-from wbc.viz.overlays import OVERLAY_NODES, _rot_z_to
+from wbc.viz.markers import rot_z_to
+from wbc.viz.overlays import OVERLAY_NODES
 from wbc.viz.replay import animate, load_scene, resample
 from wbc.viz.static import static_visualizer
 
@@ -69,7 +70,7 @@ def test_rot_z_to_maps_z_onto_direction():
     rng = np.random.default_rng(0)
     for d in [*rng.normal(size=(20, 3)), np.array([0, 0, -1.0]), np.array([0, 0, 1.0])]:
         d = d / np.linalg.norm(d)
-        R = _rot_z_to(d)
+        R = rot_z_to(d)
         assert np.allclose(R @ [0, 0, 1], d, atol=1e-9)
         assert np.allclose(R.T @ R, np.eye(3), atol=1e-9)
 

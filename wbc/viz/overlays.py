@@ -25,6 +25,7 @@ unused members shrink to nothing.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import meshcat
@@ -34,8 +35,10 @@ import pinocchio as pin
 
 from wbc.robot.model import Robot
 from wbc.viz.frame import SENSORS, VizFrame
-from wbc.viz.scene import R_Y_TO_Z
+from wbc.viz.markers import R_Y_TO_Z, label, marker, rot_z_to, transform, triad, yaw_matrix
 from wbc.viz.sink import Sink
+
+_T, _yaw = transform, yaw_matrix
 
 #: Scalar "hidden" scale: three.js cannot invert a zero scale.
 TINY = 1e-6
@@ -82,32 +85,9 @@ OVERLAY_NODES = (
 )
 
 
-def _T(p: np.ndarray | list[float], R: np.ndarray | None = None) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, 3] = np.asarray(p, dtype=float)[:3]
-    if R is not None:
-        T[:3, :3] = R
-    return T
-
-
-def _rot_z_to(d: np.ndarray) -> np.ndarray:
-    """A rotation taking +z to the unit vector ``d`` shape (3,)."""
-    z = np.array([0.0, 0.0, 1.0])
-    v, c = np.cross(z, d), float(np.dot(z, d))
-    if c < -1.0 + 1e-9:
-        return np.diag([1.0, -1.0, -1.0])
-    vx = pin.skew(v)
-    return np.eye(3) + vx + vx @ vx / (1.0 + c)
-
-
-def _yaw(yaw: float) -> np.ndarray:
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 @dataclass
 class Overlays:
-    """The overlay nodes of one robot; :meth:`prepare` sizes the pools, :meth:`update` poses.
+    """The overlay nodes of one robot; :meth:`load` creates them, :meth:`update` poses them.
 
     Attributes:
         robot: the robot (sensor frames, sole size).
@@ -122,14 +102,7 @@ class Overlays:
     n_footsteps: int = 0
     _vis: meshcat.Visualizer | None = None
 
-    @property
-    def nodes(self) -> list[str]:
-        """Paths of the overlay folders (what the meshcat tree lists under ``overlays``)."""
-        fixed = ["com", "com_floor", "com_augmented", "com_augmented_floor", "zmp_measured"]
-        fixed += ["zmp_reference", "support_polygon", "wrenches", "footsteps", "targets", "phase"]
-        return [f"{ROOT}/{n}" for n in fixed]
-
-    def load(self, vis: meshcat.Visualizer, frames: list[VizFrame] = ()) -> None:  # type: ignore[assignment]
+    def load(self, vis: meshcat.Visualizer, frames: Sequence[VizFrame] = ()) -> None:
         """Create the fixed nodes, and pool members for what ``frames`` use."""
         self._vis = vis
         self._marker("com", g.Sphere(0.035), 0xE41A1C)
@@ -157,10 +130,10 @@ class Overlays:
         for name in frame.targets:
             if name not in self.targets:
                 self.targets.append(name)
-                self._triad(f"targets/{name}")
+                triad(self._vis, f"{ROOT}/targets/{name}")
         if frame.phase and frame.phase not in self.phases:
             self.phases.append(frame.phase)
-            self._label(f"phase/{frame.phase}", frame.phase)
+            label(self._vis, f"{ROOT}/phase/{frame.phase}", frame.phase)
         sole = self.robot.config.sole
         while self.n_footsteps < len(frame.footsteps):
             # one rectangle per side; visibility picks the side of the step
@@ -205,8 +178,6 @@ class Overlays:
         for name in self.phases:
             sink.pose(f"{ROOT}/phase/{name}", _T(top), ONES if name == frame.phase else HIDDEN)
 
-    # --- node creation -------------------------------------------------------------------
-
     def _marker(
         self,
         name: str,
@@ -216,42 +187,7 @@ class Overlays:
         opacity: float = 1.0,
     ) -> None:
         assert self._vis is not None  # load() sets it; internal invariant
-        node = self._vis[f"{ROOT}/{name}/shape"]
-        # drawn through the robot (no depth test; transparent ones render after the meshes)
-        material = g.MeshLambertMaterial(
-            color=color, opacity=opacity, transparent=True, depthTest=False
-        )
-        node.set_object(geometry, material)
-        if T_shape is not None:
-            node.set_transform(T_shape)
-
-    def _triad(self, name: str) -> None:
-        assert self._vis is not None
-        for axis, color in enumerate((0xFF0000, 0x00C000, 0x0000FF)):
-            size = [0.006, 0.006, 0.006]
-            size[axis] = 0.12
-            offset = np.zeros(3)
-            offset[axis] = 0.06
-            node = self._vis[f"{ROOT}/{name}/{'xyz'[axis]}"]
-            material = g.MeshBasicMaterial(color=color, transparent=True, depthTest=False)
-            node.set_object(g.Box(size), material)
-            node.set_transform(_T(offset))
-
-    def _label(self, name: str, text: str) -> None:
-        assert self._vis is not None
-        texture = g.GenericTexture(
-            {"type": "_text", "text": text, "font_size": 64, "font_face": "sans-serif"}
-        )
-        material = g.MeshBasicMaterial(map=texture, transparent=True, side=0, depthTest=False)
-        # two single-sided vertical boards, facing +x and -x, so the text reads from the
-        # front and from behind; three.js draws the texture upright along the box's
-        # local y, which the rotations turn to world z
-        upright = np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], dtype=float)
-        turn = np.diag([-1.0, -1.0, 1.0])  # half a turn about z
-        for face, R in (("front", upright), ("back", turn @ upright)):
-            node = self._vis[f"{ROOT}/{name}/{face}"]
-            node.set_object(g.Box([0.002, 0.6, 0.6]), material)
-            node.set_transform(_T(np.zeros(3), R))
+        marker(self._vis, f"{ROOT}/{name}", geometry, color, T_shape, opacity)
 
     # --- per-frame poses -----------------------------------------------------------------
 
@@ -290,7 +226,7 @@ class Overlays:
             sink.pose(base, _T(origin), HIDDEN)
             return
         length = norm * SENSOR_SCALES[sensor]
-        sink.pose(base, _T(origin, _rot_z_to(force / norm)), ONES)
+        sink.pose(base, _T(origin, rot_z_to(force / norm)), ONES)
         sink.pose(f"{base}/shaft", _T([0, 0, 0.5 * length]) @ R_Y_TO_Z, np.array([1, length, 1]))
         sink.pose(f"{base}/head", _T([0, 0, length + 0.5 * HEAD_LENGTH]) @ R_Y_TO_Z)
 

@@ -11,6 +11,7 @@ needs no server.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -60,7 +61,7 @@ def load_scene(
     vis: meshcat.Visualizer,
     robot: Robot,
     world: WorldConfig | None,
-    frames: list[VizFrame] = (),  # type: ignore[assignment]
+    frames: Sequence[VizFrame] = (),
 ) -> Scene:
     """Send meshes, world and overlays; pool sizes come from ``frames``; pose the first frame."""
     scene = Scene(RobotScene(robot), WorldScene(world), Overlays(robot))

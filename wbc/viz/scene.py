@@ -21,10 +21,8 @@ import pinocchio as pin
 from wbc.robot.assets import package_dirs
 from wbc.robot.model import Robot
 from wbc.robot.world import WorldConfig
+from wbc.viz.markers import R_Y_TO_Z
 from wbc.viz.sink import Sink
-
-#: Cylinders in meshcat (three.js) run along y; URDF / coal cylinders along z.
-R_Y_TO_Z = np.array([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]], dtype=float)
 
 
 def rgb(color: np.ndarray | tuple[float, float, float]) -> int:
