@@ -44,7 +44,8 @@ def _shot(browser, path, hide=()):
         find = f"viewer.scene_tree.find(['meshcat', '{node}'])"
         browser.evaluate(f"{find}.object.visible = {visible}")
     browser.evaluate("viewer.set_dirty()")
-    time.sleep(0.5)
+    browser.wait_frames(3)  # the change is drawn before the screenshot
+    time.sleep(0.2)
     browser.screenshot(path)
     return np.asarray(Image.open(path).convert("RGB"), dtype=float)
 

@@ -124,11 +124,18 @@ class Browser:
         time.sleep(settle)
 
     def evaluate(self, expression: str) -> Any:
-        """Value of a JavaScript expression in the page (JSON-serialisable)."""
-        result = self._call("Runtime.evaluate", {"expression": expression, "returnByValue": True})
+        """Value of a JavaScript expression in the page (JSON-serialisable); promises awaited."""
+        params = {"expression": expression, "returnByValue": True, "awaitPromise": True}
+        result = self._call("Runtime.evaluate", params)
         if "exceptionDetails" in result:
             raise WbcError(f"javascript error: {result['exceptionDetails']}")
         return result.get("result", {}).get("value")
+
+    def wait_frames(self, n: int = 3) -> None:
+        """Until the page has drawn ``n`` more animation frames (after a scene change)."""
+        js = f"new Promise(done => {{ let k = {int(n)}; const f = () => (--k > 0 ?"
+        js += " requestAnimationFrame(f) : done(true)); requestAnimationFrame(f); })"
+        self.evaluate(js)
 
     def screenshot(self, path: str | Path) -> Path:
         """Write a PNG of the page."""
