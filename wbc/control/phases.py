@@ -177,6 +177,8 @@ class Walk(Behaviour):
         self.box_rel = self.box0[:2] - self.balance0
         c.walk_plan = self.walk
         c.refs.walking = True
+        if c.config.controller.walk_arm_position_control:
+            c.impedance.n_torque_joints = 0  # stiff arms while walking (see ControllerConfig)
 
     def update(self, c: CarryController, t: float) -> bool:
         i = min(round(t / c.dt), len(self.walk.com) - 1)

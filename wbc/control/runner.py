@@ -79,6 +79,7 @@ def run_carry(
     error: str | None = None
     fall_phase: str | None = None
     fall = FallDetector(float(robot.q_nominal[2]), FallConfig())
+    torso_body = int(sim.model.site_bodyid[sim.mm.frame_sites["torso"]])
     tracker = MetricsTracker(scenario, robot, sim, place)
     log = LogWriter(meta={"robot": robot.name, "scenario": scenario.name, "dt": dt,
                           "phases": [p.name for p in scenario.phases],
@@ -104,8 +105,10 @@ def run_carry(
             error = f"{type(exc).__name__}: {exc}"
             break
         readings = sim.read_sensors()
-        pos, rot = sim.ground_truth.base_pose()
-        fell = fall.update(sim.time, pos, rot)
+        # Pelvis height, torso tilt: a deep squat pitches the pelvis by ~45 deg while the
+        # torso stays upright; a fall tilts both.
+        pos, _ = sim.ground_truth.base_pose()
+        fell = fall.update(sim.time, pos, sim.data.xmat[torso_body].reshape(3, 3))
         if fell and fall_phase is None:
             fall_phase = ctrl.phase_name or ("settle" if ctrl.finished else None)
         row = tracker.update(ctrl, readings, cmd.solve_time_s)

@@ -106,6 +106,9 @@ class ControllerConfig(StrictModel):
     ft: FTConfig = Field(default_factory=FTConfig)
     squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
     hand: HandConfig = Field(default_factory=HandConfig)
+    #: while walking, hold the box with position-controlled arms (the squeeze as a torque
+    #: feed-forward) rather than the grasp impedance, whose compliant arms sway the box.
+    walk_arm_position_control: bool = False
     arm_torque_joints: Annotated[int, Field(ge=0, le=7)] = 7  # per arm, from the shoulder,
     # under grasp impedance (torque) control while holding; 0: position control + push
     wrist_pitch: float = 0.3  # [rad] of the forearm above horizontal while holding
