@@ -22,9 +22,9 @@ from wbc.viz.observer import Observers
 #: (simulated time [s], file, what to show)
 SHOTS = [
     (5.5, "live_squeeze.png", "overview"),
-    (8.5, "live_lift.png", "overview"),
-    (9.0, "live_tree.png", "tree"),
-    (10.0, "live_top.png", "top"),
+    (9.5, "live_lift.png", "overview"),
+    (10.0, "live_tree.png", "tree"),
+    (12.0, "live_top.png", "top"),
 ]
 
 
