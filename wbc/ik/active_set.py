@@ -19,6 +19,7 @@ from collections import Counter
 
 import numpy as np
 
+from wbc.ik.least_distance import LeastDistance
 from wbc.ik.linalg import RowSpace, lstsq_nullspace, lstsq_step
 
 _NONE = np.zeros(0, dtype=int)
@@ -124,6 +125,10 @@ class ActiveSetMixin:
         if not np.any(C @ z > d + slack):
             self._local_active = self._local_fixed = _NONE
             return z
+        if M.shape[0] >= M.shape[1]:
+            tall = self._least_distance(M, r, C, d, prev)
+            if tall is not None:
+                return tall
         idx = np.union1d(prev, [int(np.argmax(C @ z - d))]).astype(int)
         guess = self._eqp(M, r, C, d, idx)
         if guess is not None:
@@ -169,6 +174,40 @@ class ActiveSetMixin:
                 work.append(block)
         self.stats["qp: iterations"] += 1
         return None
+
+    def _least_distance(
+        self,
+        M: np.ndarray,
+        r: np.ndarray,
+        C: np.ndarray,
+        d: np.ndarray,
+        prev: np.ndarray,
+        ld: LeastDistance | None = None,
+    ) -> np.ndarray | None:
+        """The active set of a full-column-rank level in ``y = R z`` (:mod:`wbc.ik.least_distance`).
+
+        Its answer passes the same KKT test as the general method's, in the level's own
+        coordinates; None (use the general method) if ``M`` is rank deficient, the working
+        set degenerates or the test fails.
+        """
+        ld = LeastDistance(M, r, C, d) if ld is None else ld
+        if not ld.ok:
+            return None
+        sol = ld.solve(prev, self.active_set_iterations)
+        if sol is None:
+            return None
+        y, idx, lam, how = sol
+        z = ld.z(y, idx)
+        g = M.T @ (M @ z - r)
+        scale = 1.0 + float(np.abs(g).max())
+        if np.any(C @ z > d + 1e-12 * (1.0 + np.abs(d))):
+            return None
+        if idx.size:
+            if lam.min() < -1e-10 * scale or np.abs(C[idx].T @ lam + g).max() > 1e-8 * scale:
+                return None
+        elif np.abs(g).max() > 1e-8 * scale:
+            return None
+        return self._accept(idx, z, lam, scale, how)
 
     def _accept(
         self, idx: np.ndarray, z: np.ndarray, lam: np.ndarray, scale: float, how: str

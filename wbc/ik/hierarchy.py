@@ -34,6 +34,7 @@ import numpy as np
 from wbc.errors import InfeasibleQP, QPError
 from wbc.ik.active_set import ActiveSetMixin
 from wbc.ik.hard import HardConstraints, find_conflicts
+from wbc.ik.least_distance import LeastDistance
 from wbc.ik.linalg import lstsq_nullspace, lstsq_step
 from wbc.ik.solvers import QPSolver
 
@@ -183,6 +184,27 @@ class Cascade(ActiveSetMixin):
             # rows that x already violates (backend tolerance of a higher level) may not get worse
             dz_all = np.where(gap_all > -self.relax_tol, np.maximum(gap_all, 0.0), gap_all)
             dz_all += self.feas_tol
+            if self.shortcut and self.recorder is None and M.shape[0] >= M.shape[1]:
+                # rows of full column rank (the damped lowest level): one QR serves the
+                # unconstrained step, its check and the active set (wbc.ik.least_distance)
+                full = self._full_rank_level(M, r, N, Gf, dz_all, k, hard)
+                if full is not None:
+                    x = x + N @ full
+                    N = N[:, :0]
+                    res = float(np.linalg.norm(level.A @ x - level.b))
+                    results.append(
+                        LevelResult(
+                            k,
+                            n_free,
+                            n_free,
+                            res,
+                            "ls",
+                            self._active[k],
+                            time.perf_counter() - t0,
+                            hard,
+                        )
+                    )
+                    continue
             if self.shortcut and self.recorder is None:
                 # hot path, in velocity space: unconstrained min-norm step, then one check
                 Nz_ls, N_next, rank = lstsq_step(M, r, N, self.rank_tol)
@@ -249,7 +271,7 @@ class Cascade(ActiveSetMixin):
                 if method == "ls" or z is not qp_z_used
                 else self._strictly_active(M, r, z, Cz, active_local)
             )
-            if fixed.size:
+            if fixed.size and ker.shape[1]:  # (no kernel left: fixing rows changes nothing)
                 # a row with a positive multiplier is active at every optimum of this level
                 # (complementary slackness holds for any primal-dual optimal pair): fix it
                 _, ker, _ = lstsq_nullspace(
@@ -269,6 +291,47 @@ class Cascade(ActiveSetMixin):
             conflicts = find_conflicts(hard, self.solver)
             raise InfeasibleQP("hard constraints are infeasible", problem=hard, conflicts=conflicts)
         return x, results
+
+    def _full_rank_level(
+        self,
+        M: np.ndarray,
+        r: np.ndarray,
+        N: np.ndarray,
+        G: np.ndarray,
+        d_all: np.ndarray,
+        k: int,
+        hard: HardConstraints,
+    ) -> np.ndarray | None:
+        """Optimal ``z`` of a level whose ``M`` has full column rank, or None (general path).
+
+        Its optimum is unique, so nothing is left for lower levels. The unconstrained
+        optimum is used if every row holds; otherwise the least-distance active set, whose
+        answer must pass the KKT test (:meth:`_least_distance`).
+        """
+        Cz = G @ N
+        rows = np.flatnonzero(np.abs(Cz).max(axis=1) > 1e-10) if Cz.shape[0] else _NONE
+        if rows.size < Cz.shape[0]:
+            self._check_constant_rows(d_all, rows, hard, k)
+            Cz = Cz[rows]
+        d = d_all[rows]
+        ld = LeastDistance(M, r, Cz, d)
+        if not ld.ok:
+            return None
+        z = ld.z(ld.y0, _NONE)
+        if not np.any(Cz @ z > d + 1e-12 * (1.0 + np.abs(d))):
+            self.stats["least squares"] += 1
+            self._active[k] = _NONE
+            return z
+        # last tick's active rows of this level, as local row indices
+        was = np.zeros(G.shape[0], dtype=bool)
+        last = self._active.get(k, _NONE)
+        was[last[last < was.size]] = True
+        z_opt = self._least_distance(M, r, Cz, d, np.flatnonzero(was[rows]), ld)
+        if z_opt is None:
+            return None
+        self._warm[k] = z_opt
+        self._active[k] = rows[self._local_active]
+        return z_opt
 
     def _check_constant_rows(
         self, d: np.ndarray, kept: np.ndarray, hard: HardConstraints, k: int
