@@ -1,6 +1,7 @@
 """Tasks, one family per file; each class is registered under its YAML ``type:``."""
 
 from wbc.ik.payload import Payload, augmented_com
+from wbc.ik.tasks.axis import AxisAlignTask
 from wbc.ik.tasks.com import CoMTask
 from wbc.ik.tasks.damping import DampingTask
 from wbc.ik.tasks.frame import OrientationTask, PoseTask, PositionTask
@@ -9,6 +10,7 @@ from wbc.ik.tasks.relative import RelativePoseTask
 from wbc.ik.tasks.waist import WaistTask
 
 __all__ = [
+    "AxisAlignTask",
     "CoMTask",
     "DampingTask",
     "OrientationTask",
