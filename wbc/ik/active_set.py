@@ -113,10 +113,10 @@ class ActiveSetMixin:
     ) -> np.ndarray | None:
         """Exact optimum of ``min ||M z - r||^2 s.t. C z <= d``, or None (then use a QP).
 
-        ``z`` is the unconstrained minimum-norm solution. First guess: last tick's
-        active rows plus the most violated one. Then a primal active-set method
-        (Nocedal & Wright, alg. 16.3) from a feasible point (the guess if feasible,
-        else ``z = 0``, feasible since ``d > 0``): step toward the equality-constrained
+        ``z`` is the unconstrained minimum-norm solution. First guesses: last tick's
+        active rows, then those plus the row their optimum violates most. Then a primal
+        active-set method (Nocedal & Wright, alg. 16.3) from a feasible point (the guess if
+        feasible, else ``z = 0``, feasible since ``d > 0``): step toward the equality-constrained
         optimum of the working set, stop at the first blocking row and add it; at an
         optimum of the working set, drop the most negative multiplier. The result is
         accepted only if it passes the KKT test (feasible, multipliers >= 0).
@@ -129,17 +129,24 @@ class ActiveSetMixin:
             tall = self._least_distance(M, r, C, d, prev)
             if tall is not None:
                 return tall
-        idx = np.union1d(prev, [int(np.argmax(C @ z - d))]).astype(int)
-        guess = self._eqp(M, r, C, d, idx)
-        if guess is not None:
+        z_cur, work = np.zeros_like(z), []
+        # guesses: last tick's rows (a feasible optimum there with a negative multiplier is
+        # the usual case, one row to drop: the iterations start from it), then those plus
+        # the row their optimum violates most
+        idx = prev if prev.size else np.array([int(np.argmax(C @ z - d))])
+        for attempt in range(2):
+            guess = self._eqp(M, r, C, d, idx)
+            if guess is None:
+                break
             zc, lam, scale = guess
-            feasible = bool(np.all(C @ zc <= d + slack))
-            if feasible and lam.min(initial=0.0) >= -1e-10 * scale:
-                return self._accept(idx, zc, lam, scale, "active set (warm)")
-        if guess is not None and feasible:
-            z_cur, work = zc, list(idx)
-        else:
-            z_cur, work = np.zeros_like(z), []
+            excess = C @ zc - d
+            if np.all(excess <= slack):
+                if lam.min(initial=0.0) >= -1e-10 * scale:
+                    return self._accept(idx, zc, lam, scale, "active set (warm)")
+                z_cur, work = zc, list(idx)
+                break
+            if attempt == 0:
+                idx = np.union1d(idx, [int(np.argmax(excess))]).astype(int)
         for _ in range(self.active_set_iterations):
             idx = np.array(sorted(work), dtype=int)
             if idx.size:

@@ -113,10 +113,8 @@ class HardConstraints:
     def inequality_rows(self) -> tuple[np.ndarray, np.ndarray]:
         """Inequalities and finite bounds as one ``G v <= h`` (cached)."""
         if self._rows is None:
-            up = np.flatnonzero(np.isfinite(self.ub))
-            lo = np.flatnonzero(np.isfinite(self.lb))
-            eye = _eye(self.nv)
-            G = np.vstack((self.G, eye[up], -eye[lo]))
+            up, lo, G = _bound_rows(self.ub, self.lb, self.G.shape[0])
+            G[: self.G.shape[0]] = self.G
             h = np.concatenate((self.h, self.ub[up], -self.lb[lo]))
             self._rows = (G, h, None)
         return self._rows[0], self._rows[1]
@@ -145,6 +143,31 @@ class HardConstraints:
 
 
 _EYES: dict[int, np.ndarray] = {}
+_BOUND_ROWS: dict[tuple[bytes, int], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+
+def _bound_rows(
+    ub: np.ndarray, lb: np.ndarray, m_in: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Indices of the finite upper and lower bounds and a fresh ``G`` (shape (m_in + k, nv)).
+
+    The bound rows (``+-e_j``) depend only on which bounds are finite, which stays the
+    same from tick to tick: they are built once per pattern and copied, and the first
+    ``m_in`` rows are left for the inequalities.
+    """
+    finite = np.concatenate((np.isfinite(ub), np.isfinite(lb)))
+    key = (finite.tobytes(), m_in)
+    cached = _BOUND_ROWS.get(key)
+    if cached is None:
+        nv = ub.size
+        up, lo = np.flatnonzero(finite[:nv]), np.flatnonzero(finite[nv:])
+        eye = _eye(nv)
+        template = np.vstack((np.zeros((m_in, nv)), eye[up], -eye[lo]))
+        if len(_BOUND_ROWS) > 64:  # patterns change only with the stack; bound the cache
+            _BOUND_ROWS.clear()
+        cached = _BOUND_ROWS[key] = (up, lo, template)
+    up, lo, template = cached
+    return up, lo, template.copy()
 
 
 def _eye(n: int) -> np.ndarray:
