@@ -57,7 +57,7 @@ phases:
     stack: carry
     duration: 1.5
     targets: {lift_height: 0.06}
-    exit: {all: [{lifted: true}, {timeout: 1.5}]}
+    exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}   # an empty box never lifts off
     max_duration: 4.0
   - name: stand_up
     action: stand_up

@@ -24,6 +24,7 @@ from wbc.control.placo_ik import IKWeights, PlacoCarryIK
 from wbc.control.references import PALM_NORMALS, SIDES, References
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.walking import WalkPlan
+from wbc.control.wbc_ik import WbcCarryIK
 from wbc.errors import ConfigError, InfeasibleQP
 from wbc.models.compensation import Compensation, WaistShiftCompensator, robot_com_target
 from wbc.robot.model import Robot
@@ -64,10 +65,10 @@ class CarryController:
         place_position: np.ndarray | None,
     ) -> None:
         cfg = scenario.controller
-        if cfg.engine != "placo":
+        if cfg.engine not in ("placo", "wbc"):
             raise ConfigError(
                 f"engine '{cfg.engine}' is not wired into the carry controller yet",
-                file=scenario.source, key="controller.engine", choices=["placo"],
+                file=scenario.source, key="controller.engine", choices=["placo", "wbc"],
             )  # fmt: skip
         self.robot = robot
         self.config = scenario
@@ -78,7 +79,11 @@ class CarryController:
             "left": cfg.hand.palm_axis,
             "right": cfg.hand.right_palm_axis or cfg.hand.palm_axis,
         }
-        self.ik = PlacoCarryIK(robot, self.dt, weights, palm_axes)
+        self.ik: PlacoCarryIK | WbcCarryIK
+        if cfg.engine == "wbc":  # wbc.ik's task-priority solver (tasks/carry_control.yaml)
+            self.ik = WbcCarryIK(robot, self.dt, weights, palm_axes, solver=cfg.solver)
+        else:
+            self.ik = PlacoCarryIK(robot, self.dt, weights, palm_axes)
         self.estimator = Estimator(robot, self.dt, cfg.ft.cutoff_hz, cfg.identification)
         self.stabilizer = ZmpStabilizer(cfg.stabilizer, self.dt)
         self.waist = WaistShiftCompensator(robot.mass, self.dt, cutoff=2.0)

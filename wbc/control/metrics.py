@@ -73,8 +73,9 @@ class MetricsTracker:
                 self.object_dropped = True
         if action is Action.LIFT and est.zmp is not None:
             self.lift_zmp.append(est.zmp[:2].copy())
-        if action is Action.STAND_UP and self.com_error is None and est.estimate is not None:
-            _, p = est.object_model()
+        if (est.lifted and c.holding and est.estimate is not None and action is not None
+                and action not in (Action.LIFT, Action.RELEASE, Action.STEP_BACK)):  # fmt: skip
+            _, p = est.object_model()  # the last estimate while the box is held
             self.com_error = float(np.linalg.norm(p[:2] - obj_com[:2]))
         if (obj is not None and self.obj_z0 is not None and c.estimator.lifted
                 and action is not None and obj_pos[2] < 0.3 * self.obj_z0):  # fmt: skip
