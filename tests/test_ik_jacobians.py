@@ -148,3 +148,24 @@ def test_contact_and_support_polygon_rows_match_finite_differences(robot_name: s
     ]
     H_fd = finite_difference(r, q, lambda c: sp.compute(c, dt).h)
     np.testing.assert_allclose(-rows.G[:, upper], H_fd[:, upper], atol=2e-6, rtol=1e-5)
+
+
+@pytest.mark.parametrize("masked", [False, True], ids=["all rows", "masked"])
+def test_rows_written_in_place_equal_the_objective(masked: bool) -> None:
+    """``write_qp_objective`` (the engine's path) gives ``compute_qp_objective``'s rows."""
+    r = robot("g1")
+    rng = np.random.default_rng(11)
+    cfg = Configuration(r, random_q(r, rng))
+    for task in [*make_tasks(r, rng), DampingTask("damping", nv=r.model.nv)]:
+        task.weight, task.gain = 2.5, 0.7
+        if masked:
+            mask = rng.uniform(size=task.dim) < 0.6
+            mask[0] = True
+            task.mask = mask
+        rows = task.compute_qp_objective(cfg, 0.01)
+        A = np.full((task.n_rows + 2, r.model.nv), np.nan)
+        b = np.full(task.n_rows + 2, np.nan)
+        task.write_qp_objective(cfg, 0.01, A[1:-1], b[1:-1])
+        np.testing.assert_allclose(A[1:-1], rows.A, rtol=1e-14, atol=1e-15, err_msg=task.name)
+        np.testing.assert_allclose(b[1:-1], rows.b, rtol=1e-14, atol=1e-15, err_msg=task.name)
+        assert np.isnan(A[[0, -1]]).all() and np.isnan(b[[0, -1]]).all(), task.name

@@ -204,11 +204,14 @@ class ActiveSetMixin:
         if sol is None:
             return None
         y, idx, lam, how = sol
-        z = ld.z(y, idx)
+        z = ld.z(y)
+        slack = 1e-12 * (1.0 + np.abs(d))
+        if np.any(C @ z > d + slack):
+            z = ld.refine(z, idx)  # the rounding of R^-1 (ill-conditioned levels)
+            if np.any(C @ z > d + slack):
+                return None
         g = M.T @ (M @ z - r)
         scale = 1.0 + float(np.abs(g).max())
-        if np.any(C @ z > d + 1e-12 * (1.0 + np.abs(d))):
-            return None
         if idx.size:
             if lam.min() < -1e-10 * scale or np.abs(C[idx].T @ lam + g).max() > 1e-8 * scale:
                 return None

@@ -99,6 +99,8 @@ class TaskPrioritySolver:
         self._last: Report | None = None
         self._last_levels: list[LevelResult] = []
         self._last_time = 0.0
+        # per level: (rows per task, A, b, task spans), reused while the masks stay
+        self._rows: dict[int, tuple[tuple[int, ...], np.ndarray, np.ndarray, list[Any]]] = {}
 
     @property
     def tags(self) -> dict[str, Any]:
@@ -135,11 +137,28 @@ class TaskPrioritySolver:
                 item.initialize(cfg)
             self._initialized = True
         hard = HardConstraints.assemble(self.stack.constraints, cfg, dt)
-        levels = [_stack_level(level, cfg, dt) for level in self.stack.levels]
+        levels = [self._stack_level(k, level, cfg, dt) for k, level in enumerate(self.stack.levels)]
         v, self._last_levels = self.cascade.solve(levels, hard, tick=self.tick)
         self.tick += 1
         self._last_time = time.perf_counter() - t0
         return v
+
+    def _stack_level(self, k: int, tasks: list[Any], cfg: Configuration, dt: float) -> Level:
+        """Level ``k``'s rows, written by each task into this solver's preallocated arrays.
+
+        The arrays are overwritten next tick: a :class:`Level` is valid for one tick.
+        """
+        sizes = tuple(t.n_rows for t in tasks)
+        cached = self._rows.get(k)
+        if cached is None or cached[0] != sizes:
+            stops = np.cumsum((0, *sizes))
+            spans = [(t.name, int(stops[i]), int(stops[i + 1])) for i, t in enumerate(tasks)]
+            m = int(stops[-1])
+            cached = self._rows[k] = (sizes, np.zeros((m, cfg.nv)), np.zeros(m), spans)
+        _, A, b, spans = cached
+        for t, (_, start, stop) in zip(tasks, spans, strict=True):
+            t.write_qp_objective(cfg, dt, A[start:stop], b[start:stop])
+        return Level(A, b, spans)
 
     def step(self, q: np.ndarray, dt: float) -> np.ndarray:
         """Configuration after one tick: ``integrate(q, solve(q, dt) dt)``, shape (nq,)."""
@@ -162,16 +181,3 @@ class TaskPrioritySolver:
             for t in level
         ]
         return Report(tasks, list(self._last_levels), self._last_time)
-
-
-def _stack_level(tasks: list[Any], cfg: Configuration, dt: float) -> Level:
-    rows = [t.compute_qp_objective(cfg, dt) for t in tasks]
-    spans, start = [], 0
-    for t, r in zip(tasks, rows, strict=True):
-        spans.append((t.name, start, start + r.A.shape[0]))
-        start += r.A.shape[0]
-    if len(rows) == 1:
-        return Level(rows[0].A, rows[0].b, spans)
-    if not rows:
-        return Level(np.zeros((0, cfg.nv)), np.zeros(0), spans)
-    return Level(np.vstack([r.A for r in rows]), np.concatenate([r.b for r in rows]), spans)

@@ -311,13 +311,14 @@ class Cascade(ActiveSetMixin):
         Cz = G @ N
         rows = np.flatnonzero(np.abs(Cz).max(axis=1) > 1e-10) if Cz.shape[0] else _NONE
         if rows.size < Cz.shape[0]:
-            self._check_constant_rows(d_all, rows, hard, k)
+            if d_all.min() < 0.0:  # only a violated row can make the problem infeasible
+                self._check_constant_rows(d_all, rows, hard, k)
             Cz = Cz[rows]
         d = d_all[rows]
         ld = LeastDistance(M, r, Cz, d)
         if not ld.ok:
             return None
-        z = ld.z(ld.y0, _NONE)
+        z = ld.z(ld.y0)
         if not np.any(Cz @ z > d + 1e-12 * (1.0 + np.abs(d))):
             self.stats["least squares"] += 1
             self._active[k] = _NONE

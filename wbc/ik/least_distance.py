@@ -48,20 +48,24 @@ class LeastDistance:
         self.d = d
         self._C = C
 
-    def z(self, y: np.ndarray, idx: np.ndarray) -> np.ndarray:
-        """``z = R^-1 y`` (shape (n,)) with the rows ``idx`` met to rounding.
+    def z(self, y: np.ndarray) -> np.ndarray:
+        """``z = R^-1 y``, shape (n,)."""
+        z, _ = lapack.dtrtrs(self._R, y, lower=0)
+        return np.asarray(z)
+
+    def refine(self, z: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        """``z`` (shape (n,)) corrected so that the rows ``idx`` hold to rounding.
 
         ``B`` holds the rounding of ``R^-1`` (up to ``cond(R) eps``), so ``C_W z`` can
         miss ``d_W`` by more than the KKT test allows; one step of iterative refinement,
         the minimum-norm correction in ``y``, removes it.
         """
-        z, _ = lapack.dtrtrs(self._R, y, lower=0)
         if idx.size == 0:
-            return np.asarray(z)
+            return z
         Bw = self.B[idx]
         c, info = lapack.dpotrf(Bw @ Bw.T, lower=0, clean=0)
         if info != 0:
-            return np.asarray(z)
+            return z
         mu, _ = lapack.dpotrs(c, self.d[idx] - self._C[idx] @ z, lower=0)
         dz, _ = lapack.dtrtrs(self._R, Bw.T @ mu, lower=0)
         return np.asarray(z + dz)

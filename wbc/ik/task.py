@@ -13,6 +13,7 @@ a linear error in one tick).
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from typing import Any, NamedTuple
@@ -159,6 +160,26 @@ class Task(ABC):
         if self._mask is not None:
             e, J = e[self._mask], J[self._mask]
         return TaskRows(scale * J, (-scale * self.gain / dt) * e)
+
+    @property
+    def n_rows(self) -> int:
+        """Number of error rows after masking."""
+        return self.dim if self._mask is None else int(np.count_nonzero(self._mask))
+
+    def write_qp_objective(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        """:meth:`compute_qp_objective` written into ``A`` (shape (n_rows, nv)) and ``b``.
+
+        ``A`` and ``b`` are views into the level's preallocated rows, so a tick stacks
+        no arrays; tasks override it to skip intermediate arrays.
+        """
+        e, J = self.compute_error_and_jacobian(configuration)
+        scale = math.sqrt(self.weight)
+        if self._mask is not None:
+            e, J = e[self._mask], J[self._mask]
+        np.multiply(J, scale, out=A)
+        np.multiply(e, -scale * self.gain / dt, out=b)
 
     def masked_error(self, configuration: Configuration) -> np.ndarray:
         """Error on the controlled rows only, shape (m_masked,)."""

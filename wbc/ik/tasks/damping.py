@@ -41,7 +41,16 @@ class DampingTask(Task):
 
     def compute_qp_objective(self, configuration: Configuration, dt: float) -> TaskRows:
         A = np.sqrt(self.weight) * self._identity
-        return TaskRows(A if self.mask is None else A[self.mask], np.zeros(A.shape[0]))
+        if self.mask is not None:
+            A = A[self.mask]
+        return TaskRows(A, np.zeros(A.shape[0]))
+
+    def write_qp_objective(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        rows = self._identity if self.mask is None else self._identity[self.mask]
+        np.multiply(rows, np.sqrt(self.weight), out=A)
+        b[:] = 0.0
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> DampingTask:

@@ -7,6 +7,7 @@ rotation vector), so masks select world axes (e.g. free the yaw of a torso).
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -128,6 +129,23 @@ class PoseTask(_FrameTask):
 
     def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
         return self.compute_error_and_jacobian(configuration)[1]
+
+    def write_qp_objective(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        if self._mask is not None or self._target is None:
+            super().write_qp_objective(configuration, dt, A, b)
+            return
+        # the rows straight into the level's buffer: no stacked error or Jacobian
+        T = configuration.T_world_frame(self.frame_id)
+        J = configuration.frame_jacobian(self.frame_id)
+        e_rot, D = rotation_error(T.rotation, self._target.rotation)
+        scale = math.sqrt(self.weight)
+        k = -scale * self.gain / dt
+        np.multiply(J[:3], scale, out=A[:3])
+        np.matmul(scale * D, J[3:], out=A[3:])
+        np.multiply(T.translation - self._target.translation, k, out=b[:3])
+        np.multiply(e_rot, k, out=b[3:])
 
 
 @TASKS.register("position")
