@@ -9,15 +9,18 @@ soft tasks. The stack is data, ``tasks/carry_control.yaml``:
   :meth:`WbcCarryIK.follow_joints` holds;
 - level 0, balance: the CoM (the object-augmented CoM of eq. 16 once
   :meth:`WbcCarryIK.set_payload` gives an identified object);
-- level 1, manipulation and upper body: grasp-point positions, palm-normal and wrist-axis
-  alignment (``axis_align``), torso upright, waist xy; weighted as placo's soft tasks;
-- level 2: the nominal posture and a velocity damping, in what is left.
+- level 1: grasp-point positions, palm-normal and wrist-axis alignment (``axis_align``),
+  torso upright, waist xy, and the nominal posture and a damping as weak regularisers,
+  weighted as placo's soft tasks.
 
-Why this order: the arms can never pull the CoM off its target (the balance of the
-paper's loop relies on the CoM tracking the preview/stabilizer reference), and the
-posture only uses the redundancy left after the hands. The weights of
-:class:`~wbc.control.placo_ik.IKWeights` are applied each tick, so per-phase weights work;
-inside a level they trade tasks off as in placo, across levels they do nothing.
+Why: the arms and the posture can never pull the CoM off its target (the balance loop
+relies on the CoM tracking the preview/stabilizer reference). The posture is not a third
+level: measured, it then had no free dimension left (level 1 has rank 15 of 23 and its
+active velocity limits are frozen for the levels below), the redundancy drifted, and the
+undamped level 1 is near-singular (hands + torso with the CoM fixed), asking 3 rad/s of the
+elbows for 1 mm of hand error; inside level 1 the posture damps those directions (see
+``tasks/carry_control.yaml``). The weights of :class:`~wbc.control.placo_ik.IKWeights` are
+applied each tick, so per-phase weights work; they trade tasks off inside level 1 only.
 """
 
 from __future__ import annotations
