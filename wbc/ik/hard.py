@@ -58,7 +58,7 @@ class HardConstraints:
         A, b, G, h = [], [], [], []
         eq_src: list[tuple[Constraint, Any]] = []
         in_src: list[tuple[Constraint, Any]] = []
-        bound_src: list[tuple[Constraint, Bounds, np.ndarray, np.ndarray]] = []
+        bound_src: list[tuple[Constraint, Bounds]] = []
         lb, ub = np.full(nv, -np.inf), np.full(nv, np.inf)
         for c in constraints:
             rows = c.compute(configuration, dt)
@@ -73,12 +73,11 @@ class HardConstraints:
                 h.append(rows.h)
                 in_src.append((c, rows))
             elif isinstance(rows, Bounds):
+                # the tightest bound wins; which row set it is replayed in ensure_names
                 idx = rows.indices
-                tighter_lo = rows.lower > lb[idx]
-                tighter_up = rows.upper < ub[idx]
-                lb[idx] = np.where(tighter_lo, rows.lower, lb[idx])
-                ub[idx] = np.where(tighter_up, rows.upper, ub[idx])
-                bound_src.append((c, rows, tighter_lo, tighter_up))
+                lb[idx] = np.maximum(lb[idx], rows.lower)
+                ub[idx] = np.minimum(ub[idx], rows.upper)
+                bound_src.append((c, rows))
         hard = cls(
             nv,
             np.vstack(A) if A else np.zeros((0, nv)),
@@ -102,7 +101,12 @@ class HardConstraints:
         self.eq_names = [n for c, rows in eq_src for n in c.row_names(rows)]
         self.in_names = [n for c, rows in in_src for n in c.row_names(rows)]
         lb_names, ub_names = [""] * self.nv, [""] * self.nv
-        for c, rows, lo, up in bound_src:  # later (tighter) bounds overwrite earlier ones
+        lb, ub = np.full(self.nv, -np.inf), np.full(self.nv, np.inf)
+        for c, rows in bound_src:  # later strictly tighter bounds overwrite earlier ones
+            idx = rows.indices
+            lo, up = rows.lower > lb[idx], rows.upper < ub[idx]
+            lb[idx] = np.where(lo, rows.lower, lb[idx])
+            ub[idx] = np.where(up, rows.upper, ub[idx])
             for j in np.flatnonzero(lo):
                 lb_names[rows.indices[j]] = f"{c.name}[{rows.labels[j]} lower]"
             for j in np.flatnonzero(up):

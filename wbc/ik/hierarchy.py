@@ -23,6 +23,7 @@ answer is polished to the exact KKT point on the backend's active set.
 
 from __future__ import annotations
 
+import math
 import time
 from collections import Counter
 from collections.abc import Callable, Sequence
@@ -148,7 +149,7 @@ class Cascade(ActiveSetMixin):
             QPError: a backend failed for another reason.
         """
         nv = hard.nv
-        x, N, _ = (
+        x, N, eq_rank = (
             lstsq_nullspace(hard.A, hard.b, self.rank_tol)
             if hard.n_eq
             else (
@@ -157,7 +158,7 @@ class Cascade(ActiveSetMixin):
                 0,
             )
         )
-        if hard.n_eq:
+        if hard.n_eq and eq_rank < hard.n_eq:  # independent rows are always consistent
             bad = np.abs(hard.A @ x - hard.b) > 1e-7 * (1.0 + np.abs(hard.b))
             if bad.any():
                 hard.ensure_names()
@@ -173,7 +174,7 @@ class Cascade(ActiveSetMixin):
             t0 = time.perf_counter()
             n_free = N.shape[1]
             if n_free == 0 or level.A.shape[0] == 0:
-                res = float(np.linalg.norm(level.A @ x - level.b))
+                res = _residual(level, x)
                 results.append(
                     LevelResult(k, n_free, 0, res, "none", _NONE, time.perf_counter() - t0, hard)
                 )
@@ -191,7 +192,7 @@ class Cascade(ActiveSetMixin):
                 if full is not None:
                     x = x + N @ full
                     N = N[:, :0]
-                    res = float(np.linalg.norm(level.A @ x - level.b))
+                    res = _residual(level, x)
                     results.append(
                         LevelResult(
                             k,
@@ -215,7 +216,7 @@ class Cascade(ActiveSetMixin):
                     self._active[k] = self._repair_rows
                     self._repair_rows = _NONE
                     self.stats["least squares"] += 1
-                    res = float(np.linalg.norm(level.A @ x - level.b))
+                    res = _residual(level, x)
                     results.append(
                         LevelResult(
                             k, n_free, rank, res, "ls", _NONE, time.perf_counter() - t0, hard
@@ -281,7 +282,7 @@ class Cascade(ActiveSetMixin):
             x = x + N @ z
             N = N @ ker
             self._active[k] = rows[active_local]
-            res = float(np.linalg.norm(level.A @ x - level.b))
+            res = _residual(level, x)
             results.append(
                 LevelResult(
                     k, n_free, rank, res, method, self._active[k], time.perf_counter() - t0, hard
@@ -430,6 +431,12 @@ class Cascade(ActiveSetMixin):
                 **tags,
             }
         self.recorder(rec)
+
+
+def _residual(level: Level, x: np.ndarray) -> float:
+    """``||A v - b||`` of a level at ``v = x``."""
+    e = level.A @ x - level.b
+    return math.sqrt(float(e @ e))
 
 
 def _feasible(G: np.ndarray, h: np.ndarray, x: np.ndarray, tol: float) -> bool:
