@@ -62,9 +62,10 @@ class ActiveSetMixin:
             return Nz
         if np.abs(A @ Nz - r).max() > 1e-10 * (1.0 + np.abs(r).max()):
             return None  # the level cannot be met exactly: its cost is not 0
-        work = np.flatnonzero(excess > slack)
+        in_work = excess > slack  # (boolean masks: np.union1d sorts, ~20 us a call)
         last = self._active.get(k, _NONE)
-        work = np.union1d(work, last[last < G.shape[0]]).astype(int)
+        in_work[last[last < G.shape[0]]] = True
+        work = np.flatnonzero(in_work)
         for _ in range(3):
             M = A @ N
             stacked = np.vstack((M, G[work] @ N))
@@ -72,12 +73,13 @@ class ActiveSetMixin:
             if np.abs(A @ Nz2 - r).max() > 1e-10 * (1.0 + np.abs(r).max()):
                 return None  # the added rows take freedom the level needs
             excess = G @ Nz2 - d
-            bad = np.flatnonzero(excess > slack)
-            if bad.size == 0:
+            bad = excess > slack
+            if not bad.any():
                 self.stats["least squares + rows at bounds"] += 1
                 self._repair_rows = work
                 return Nz2
-            work = np.union1d(work, bad).astype(int)
+            in_work |= bad
+            work = np.flatnonzero(in_work)
         return None
 
     def _eqp(
@@ -146,7 +148,7 @@ class ActiveSetMixin:
                 z_cur, work = zc, list(idx)
                 break
             if attempt == 0:
-                idx = np.union1d(idx, [int(np.argmax(excess))]).astype(int)
+                idx = np.unique(np.append(idx, int(np.argmax(excess))))
         for _ in range(self.active_set_iterations):
             idx = np.array(sorted(work), dtype=int)
             if idx.size:
@@ -168,8 +170,9 @@ class ActiveSetMixin:
                 continue
             Cp = C @ p
             room = d - C @ z_cur
-            moving = np.flatnonzero(Cp > 1e-14 * (1.0 + np.abs(room)))
-            moving = moving[~np.isin(moving, idx)]
+            can_block = Cp > 1e-14 * (1.0 + np.abs(room))
+            can_block[idx] = False  # rows of the working set stay active
+            moving = np.flatnonzero(can_block)
             alpha, block = 1.0, -1
             if moving.size:
                 ratios = np.maximum(room[moving], 0.0) / Cp[moving]

@@ -117,7 +117,7 @@ class LeastDistance:
                 y_cur, work = y, list(idx)  # feasible: the iterations start here
                 break
             if attempt == 0:
-                idx = np.union1d(idx, [int(np.argmax(excess))]).astype(int)
+                idx = np.unique(np.append(idx, int(np.argmax(excess))))
         for _ in range(iterations):
             idx = np.array(sorted(work), dtype=int)
             sol = self.eqp(idx)
@@ -132,9 +132,9 @@ class LeastDistance:
                 continue
             Bp = B @ p
             room = d - B @ y_cur
-            moving = np.flatnonzero(Bp > 1e-14 * (1.0 + np.abs(room)))
-            if idx.size:
-                moving = moving[~np.isin(moving, idx)]
+            can_block = Bp > 1e-14 * (1.0 + np.abs(room))
+            can_block[idx] = False  # rows of the working set stay active
+            moving = np.flatnonzero(can_block)
             alpha, block = 1.0, -1
             if moving.size:
                 ratios = np.maximum(room[moving], 0.0) / Bp[moving]

@@ -54,7 +54,7 @@ def lstsq_nullspace(
     if info != 0:
         raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
     k = min(m, n)
-    diag = np.abs(np.diag(qr)[:k])
+    diag = np.abs(qr.diagonal()[:k])
     if diag[0] == 0.0:
         return np.zeros(n), np.eye(n), 0
     rank = int(np.count_nonzero(diag > rank_tol * diag[0]))
@@ -82,7 +82,7 @@ def _tall_full_rank(M: np.ndarray, r: np.ndarray, rank_tol: float) -> np.ndarray
     qr, jpvt, tau, _, info = lapack.dgeqp3(np.asfortranarray(M))
     if info != 0:
         raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
-    diag = np.abs(np.diag(qr)[:n])
+    diag = np.abs(qr.diagonal()[:n])
     if diag[0] == 0.0 or diag[-1] <= rank_tol * diag[0]:
         return None
     qtr, _, _ = lapack.dormqr("L", "T", qr, tau, r.reshape(-1, 1), lwork=max(1, 64 * M.shape[0]))
@@ -106,7 +106,7 @@ class RowSpace:
         qr, jpvt, tau, _, info = lapack.dgeqp3(np.asfortranarray(C.T))
         if info != 0:
             raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
-        diag = np.abs(np.diag(qr)[: min(m, n)])
+        diag = np.abs(qr.diagonal()[: min(m, n)])
         self.rank = int(np.count_nonzero(diag > rank_tol * diag[0])) if diag[0] > 0.0 else 0
         self._qr, self._perm = qr, jpvt - 1
         self.Q = _full_q(qr, tau)
@@ -152,7 +152,7 @@ def lstsq_step(
     if info != 0:
         raise np.linalg.LinAlgError(f"dgeqp3 failed (info={info})")
     k = min(m, n)
-    diag = np.abs(np.diag(qr)[:k])
+    diag = np.abs(qr.diagonal()[:k])
     if diag[0] == 0.0:
         return np.zeros(N.shape[0]), N, 0
     rank = int(np.count_nonzero(diag > rank_tol * diag[0]))
