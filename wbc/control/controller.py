@@ -45,6 +45,7 @@ class TickOutput:
     q_target: np.ndarray  # [rad], shape (n,)
     tau_ff: np.ndarray  # [N m], shape (n,)
     solve_time_s: float
+    v_target: np.ndarray | None = None  # [rad/s], shape (n,): the reference's velocity
 
 
 class CarryController:
@@ -124,6 +125,7 @@ class CarryController:
         self.impedance = ArmImpedance(robot, n_torque_joints=cfg.arm_torque_joints)
         self.impedance_active = False
         self.qp_failures = 0
+        self._q_ref_prev: np.ndarray | None = None
         self.hand_measured = {s: p.copy() for s, p in self.hand_nominal.items()}
         #: Grasp z axis (fingers -> wrist) while holding: wrist behind and above the fingers,
         #: so the forearm stays clear of the box.
@@ -248,12 +250,24 @@ class CarryController:
         solve_time = time.perf_counter() - t0
         tau_ff = self._feedforward(q_ref) if cfg.gravity_feedforward else np.zeros(len(q_ref) - 7)
         q_target = q_ref[7:].copy()
+        # Velocity feed-forward: with v* = 0 the joint damping brakes every planned motion
+        # (kd v, ~60 N m at the knees while walking) and the robot lags its reference.
+        v_target = None
+        if cfg.velocity_feedforward:
+            prev = self._q_ref_prev if self._q_ref_prev is not None else q_target
+            v_target = (q_target - prev) / self.dt
+        self._q_ref_prev = q_target.copy()
         if cfg.stabilizer.foot_damping:
             self.foot_damping.update(readings, r.feet, r.zmp_ref)
             self.foot_damping.apply(q_target)
         if self.impedance_active:
             self._arm_impedance(readings, q_target, tau_ff)
-        return TickOutput(q_target=q_target, tau_ff=tau_ff, solve_time_s=solve_time)
+            if v_target is not None and self.impedance.n_torque_joints:
+                for s in SIDES:
+                    v_target[self.impedance.joints[s][: self.impedance.n_torque_joints]] = 0.0
+        return TickOutput(
+            q_target=q_target, tau_ff=tau_ff, solve_time_s=solve_time, v_target=v_target
+        )
 
     def _arm_impedance(
         self, readings: SensorReadings, q_target: np.ndarray, tau_ff: np.ndarray

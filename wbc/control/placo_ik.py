@@ -91,6 +91,8 @@ class PlacoCarryIK:
         axes = palm_axis or {side: (1.0, 0.0, 0.0) for side in SIDES}
         self.palm_axis_local = {side: np.asarray(axes[side], dtype=float) for side in SIDES}
         self.weights = weights or IKWeights()
+        #: identified object (mass [kg], CoG in the left-hand frame [m]); see set_payload
+        self._payload: tuple[float, np.ndarray] | None = None
         path = urdf_with_extra_frames(robot)
         try:
             self.pr = placo.RobotWrapper(str(path), placo.Flags.ignore_collisions)
@@ -183,8 +185,24 @@ class PlacoCarryIK:
         self.feet[side].T_world_frame = T_world_sole
 
     def set_com(self, com: np.ndarray, axes: str = "xyz") -> None:
-        self.com.target_world = np.asarray(com, dtype=float)
+        """CoM target [m], shape (3,): the robot's, or the augmented CoM after set_payload."""
+        com = np.asarray(com, dtype=float)
+        if self._payload is not None:  # placo has no augmented CoM: robot-CoM target, eq. 16
+            m_o, local = self._payload
+            T = self.frame_pose("left_hand")
+            p_o = T[:3, :3] @ local + T[:3, 3]
+            com = ((self.robot.mass + m_o) * com - m_o * p_o) / self.robot.mass
+        self.com.target_world = com
         self.com.mask.set_axises(axes)
+
+    def set_payload(self, mass: float, point: np.ndarray) -> None:
+        """Identified object: mass [kg] and CoG [m], shape (3,), in the world at the current
+        reference, carried by the left hand from now on. ``mass <= 0`` removes it."""
+        if mass <= 0.0:
+            self._payload = None
+            return
+        T = self.frame_pose("left_hand")
+        self._payload = (float(mass), T[:3, :3].T @ (np.asarray(point, dtype=float) - T[:3, 3]))
 
     def set_waist(self, xy: np.ndarray | None) -> None:
         """Pelvis target in x, y [m]; None switches the task off (weight ~0)."""

@@ -100,7 +100,7 @@ def run_carry(
             cmd = ctrl.tick(guard.filter(hooks.on_readings(readings, now)))
             q_target = hooks.on_targets(sim.q_target, cmd.q_target, dt)
             hooks.before_step(sim.model, sim.data, now, ctrl.phase_name)
-            sim.step(q_target, tau_ff=cmd.tau_ff)
+            sim.step(q_target, v_target=cmd.v_target, tau_ff=cmd.tau_ff)
         except WbcError as exc:  # a failed run still writes its metrics and log
             error = f"{type(exc).__name__}: {exc}"
             break
