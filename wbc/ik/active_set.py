@@ -58,7 +58,7 @@ class ActiveSetMixin:
         """
         slack = 1e-12 * (1.0 + np.abs(d))
         excess = G @ Nz - d
-        if not np.any(excess > slack):
+        if not (excess > slack).any():
             return Nz
         if np.abs(A @ Nz - r).max() > 1e-10 * (1.0 + np.abs(r).max()):
             return None  # the level cannot be met exactly: its cost is not 0
@@ -124,7 +124,7 @@ class ActiveSetMixin:
         accepted only if it passes the KKT test (feasible, multipliers >= 0).
         """
         slack = 1e-12 * (1.0 + np.abs(d))  # rounding only: d already holds feas_tol
-        if not np.any(C @ z > d + slack):
+        if not (C @ z > d + slack).any():
             self._local_active = self._local_fixed = _NONE
             return z
         if M.shape[0] >= M.shape[1]:
@@ -142,7 +142,7 @@ class ActiveSetMixin:
                 break
             zc, lam, scale = guess
             excess = C @ zc - d
-            if np.all(excess <= slack):
+            if (excess <= slack).all():
                 if lam.min(initial=0.0) >= -1e-10 * scale:
                     return self._accept(idx, zc, lam, scale, "active set (warm)")
                 z_cur, work = zc, list(idx)
@@ -162,7 +162,7 @@ class ActiveSetMixin:
             p = z_eq - z_cur
             if np.abs(p).max() <= 1e-12 * (1.0 + np.abs(z_cur).max()):
                 if lam.size == 0 or lam.min() >= -1e-10 * scale:
-                    if np.all(C @ z_eq <= d + slack):
+                    if (C @ z_eq <= d + slack).all():
                         return self._accept(idx, z_eq, lam, scale, "active set")
                     self.stats["qp: infeasible iterate"] += 1
                     return None
@@ -209,9 +209,9 @@ class ActiveSetMixin:
         y, idx, lam, how = sol
         z = ld.z(y)
         slack = 1e-12 * (1.0 + np.abs(d))
-        if np.any(C @ z > d + slack):
+        if (C @ z > d + slack).any():
             z = ld.refine(z, idx)  # the rounding of R^-1 (ill-conditioned levels)
-            if np.any(C @ z > d + slack):
+            if (C @ z > d + slack).any():
                 return None
         g = M.T @ (M @ z - r)
         scale = 1.0 + float(np.abs(g).max())

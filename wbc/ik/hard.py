@@ -80,11 +80,11 @@ class HardConstraints:
                 bound_src.append((c, rows))
         hard = cls(
             nv,
-            np.vstack(A) if A else np.zeros((0, nv)),
-            np.concatenate(b) if b else np.zeros(0),
+            _stack(A, (0, nv)),
+            _stack(b, (0,)),
             [],
-            np.vstack(G) if G else np.zeros((0, nv)),
-            np.concatenate(h) if h else np.zeros(0),
+            _stack(G, (0, nv)),
+            _stack(h, (0,)),
             [],
             lb,
             ub,
@@ -144,6 +144,15 @@ class HardConstraints:
         active = np.flatnonzero(G @ v >= h - tol * (1.0 + np.abs(h)))
         names = self.inequality_names()
         return [names[i] for i in active]
+
+
+def _stack(parts: list[np.ndarray], empty: tuple[int, ...]) -> np.ndarray:
+    """Rows of all parts (one part is used as is: usually one constraint of each kind)."""
+    if not parts:
+        return np.zeros(empty)
+    if len(parts) == 1:
+        return parts[0]
+    return np.concatenate(parts)
 
 
 _EYES: dict[int, np.ndarray] = {}

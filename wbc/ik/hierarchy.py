@@ -345,7 +345,7 @@ class Cascade(ActiveSetMixin):
         """
         const = np.ones(d.size, dtype=bool)
         const[kept] = False
-        if np.any(d[const] < 0.0):
+        if (d[const] < 0.0).any():
             conflicts = find_conflicts(hard, self.solver)
             raise InfeasibleQP(
                 "hard constraints are infeasible", problem=hard, level=k, conflicts=conflicts
@@ -440,4 +440,4 @@ def _residual(level: Level, x: np.ndarray) -> float:
 
 
 def _feasible(G: np.ndarray, h: np.ndarray, x: np.ndarray, tol: float) -> bool:
-    return bool(G.shape[0] == 0 or np.all(G @ x <= h + tol))
+    return bool(G.shape[0] == 0 or (G @ x <= h + tol).all())

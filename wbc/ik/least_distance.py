@@ -111,7 +111,7 @@ class LeastDistance:
                 break
             y, lam = guess
             excess = B @ y - d
-            if np.all(excess <= slack):
+            if (excess <= slack).all():
                 if lam.min(initial=0.0) >= -1e-10 * (1.0 + float(np.abs(lam).max(initial=0.0))):
                     return y, idx, lam, "active set (warm)"
                 y_cur, work = y, list(idx)  # feasible: the iterations start here
