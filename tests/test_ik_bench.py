@@ -17,6 +17,7 @@ def test_bench_ik_writes_engines_with_the_required_keys(tmp_path: Path) -> None:
     assert ik.run(args) == 0
     data = json.loads(out.read_text())
     engines = data["engines"]
+    assert data["com_sway_m"] == ik.COM_SWAY["talos"]
     assert {e["name"] for e in engines} == {"wbc", "placo", "pink"}
     required = {"name", "solver", "median_us", "p90_us", "p99_us", "ratio_to_placo"}
     for e in engines:

@@ -1,7 +1,8 @@
 """``wbc bench ik``: per-tick time of the carry stack, wbc's engine vs placo vs pink.
 
 Every engine runs the same ``tasks/carry.yaml`` stack on the same robot with the
-same moving targets (CoM xy sinusoids, both hands moving up/down and forward),
+same moving targets (CoM xy sinusoids, 2 cm on Talos and 1 cm on G1, see
+:data:`COM_SWAY`; both hands moving up/down and forward),
 from the nominal posture, integrating its own solution. The time of one tick is
 the engine's ``solve(q, dt)`` call (kinematics update included). wbc runs once
 per installed QP backend with a QP on every level (``mode: qp``), plus its
@@ -35,6 +36,10 @@ from wbc.ik.tasks import CoMTask, PoseTask
 from wbc.robot import Robot, load_robot
 
 DT = 0.01  # [s] control period of the benchmark
+#: [m] amplitude of the CoM sway per robot: 2 cm on G1 (legs 40 % shorter than Talos's)
+#: stretches both knees to their limit with the pelvis height held, for every engine, and
+#: the hand errors then measure how each handles that singularity, not tracking
+COM_SWAY = {"talos": 0.02, "g1": 0.01}
 
 
 @dataclass
@@ -62,7 +67,8 @@ class EngineResult:
 class Targets:
     """Moving targets of the benchmark, applied to the stack's task objects."""
 
-    def __init__(self, stack: Stack, robot: Robot) -> None:
+    def __init__(self, stack: Stack, robot: Robot, com_sway: float | None = None) -> None:
+        self.com_sway = COM_SWAY.get(robot.name, 0.02) if com_sway is None else com_sway
         com = stack.task("com")
         hands = [stack.task("left_hand"), stack.task("right_hand")]
         if not isinstance(com, CoMTask) or not all(isinstance(h, PoseTask) for h in hands):
@@ -78,8 +84,8 @@ class Targets:
     def apply(self, t: float) -> None:
         """Set the targets for time ``t`` [s]."""
         w = 2 * np.pi * 0.5
-        self.com.target = self.com0 + np.array(
-            [0.02 * np.sin(w * t), 0.02 * np.sin(w * t / 2), 0.0]
+        self.com.target = self.com0 + self.com_sway * np.array(
+            [np.sin(w * t), np.sin(w * t / 2), 0.0]
         )
         for hand, T0 in zip(self.hands, self.hands0, strict=True):
             T = pin.SE3(T0)
@@ -139,9 +145,11 @@ def _run(
     return result
 
 
-def bench_wbc(robot: Robot, solver: str, shortcut: bool, ticks: int) -> EngineResult:
+def bench_wbc(
+    robot: Robot, solver: str, shortcut: bool, ticks: int, com_sway: float | None = None
+) -> EngineResult:
     stack = load_stack("carry", robot)
-    targets = Targets(stack, robot)
+    targets = Targets(stack, robot, com_sway)
     engine = TaskPrioritySolver(robot, stack, solver=solver, shortcut=shortcut)
     result = EngineResult("wbc", solver, "shortcut" if shortcut else "qp")
 
@@ -151,18 +159,20 @@ def bench_wbc(robot: Robot, solver: str, shortcut: bool, ticks: int) -> EngineRe
     return _run(robot, stack, targets, engine.solve, ticks, result, qp_levels)
 
 
-def bench_placo(robot: Robot, ticks: int) -> EngineResult:
+def bench_placo(robot: Robot, ticks: int, com_sway: float | None = None) -> EngineResult:
     stack = load_stack("carry", robot)
-    targets = Targets(stack, robot)
+    targets = Targets(stack, robot, com_sway)
     engine = PlacoEngine(robot, stack)
     return _run(
         robot, stack, targets, engine.solve, ticks, EngineResult("placo", "placo", "hard+soft")
     )
 
 
-def bench_pink(robot: Robot, ticks: int, solver: str = "proxqp") -> EngineResult:
+def bench_pink(
+    robot: Robot, ticks: int, solver: str = "proxqp", com_sway: float | None = None
+) -> EngineResult:
     stack = load_stack("carry", robot)
-    targets = Targets(stack, robot)
+    targets = Targets(stack, robot, com_sway)
     engine = PinkEngine(robot, stack, solver=solver)
     return _run(
         robot, stack, targets, engine.solve, ticks, EngineResult("pink", solver, "weighted")
@@ -177,6 +187,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--solvers", nargs="*", default=None, help="QP backends for wbc (default: all installed)"
     )
     parser.add_argument("--no-qp-mode", action="store_true", help="skip wbc's QP-every-level rows")
+    parser.add_argument(
+        "--com-sway",
+        type=float,
+        default=None,
+        help="CoM sway amplitude [m] (default: 0.02 on Talos, 0.01 on G1)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -184,19 +200,23 @@ def run(args: argparse.Namespace) -> int:
     warnings.filterwarnings("ignore")  # qpsolvers' dense-to-sparse conversion notes
     robot = load_robot(args.robot)
     solvers = args.solvers if args.solvers else available_solvers()
-    results = [bench_placo(robot, args.ticks), bench_wbc(robot, "proxqp", True, args.ticks)]
+    sway = args.com_sway if args.com_sway is not None else COM_SWAY.get(robot.name, 0.02)
+    results = [
+        bench_placo(robot, args.ticks, sway),
+        bench_wbc(robot, "proxqp", True, args.ticks, sway),
+    ]
     if "daqp" in available_solvers():
-        results.append(bench_wbc(robot, "daqp", True, args.ticks))
+        results.append(bench_wbc(robot, "daqp", True, args.ticks, sway))
     if not args.no_qp_mode:
-        results += [bench_wbc(robot, s, False, args.ticks) for s in solvers]
-    results.append(bench_pink(robot, args.ticks))
+        results += [bench_wbc(robot, s, False, args.ticks, sway) for s in solvers]
+    results.append(bench_pink(robot, args.ticks, com_sway=sway))
     placo, placo_cpu = results[0].median_us, results[0].median_cpu_us
     for r in results:
         if r.median_us is not None and placo:
             r.ratio_to_placo = r.median_us / placo
         if r.median_cpu_us is not None and placo_cpu:
             r.cpu_ratio_to_placo = r.median_cpu_us / placo_cpu
-    print(_table(results, robot.name, args.ticks))
+    print(_table(results, robot.name, args.ticks, sway))
     if args.json is not None:
         payload = {
             "benchmark": "ik",
@@ -204,6 +224,7 @@ def run(args: argparse.Namespace) -> int:
             "stack": "carry",
             "ticks": args.ticks,
             "dt": DT,
+            "com_sway_m": sway,
             "engines": [asdict(r) for r in results],
         }
         args.json.parent.mkdir(parents=True, exist_ok=True)
@@ -216,9 +237,10 @@ def _fmt(x: float | None, spec: str = ".0f") -> str:
     return "-" if x is None else format(x, spec)
 
 
-def _table(results: list[EngineResult], robot: str, ticks: int) -> str:
+def _table(results: list[EngineResult], robot: str, ticks: int, sway: float) -> str:
     head = (
-        f"carry stack on {robot}, {ticks} ticks, dt = {DT} s; times per tick [us] "
+        f"carry stack on {robot}, {ticks} ticks, dt = {DT} s, CoM sway {sway * 100:g} cm; "
+        "times per tick [us] "
         "(wall clock; cpu = thread CPU time)\n"
         f"{'engine':<7} {'solver':<9} {'mode':<9} {'median':>7} {'p90':>7} {'p99':>7} "
         f"{'/placo':>7} {'cpu':>6} {'/placo':>6} {'QP lv':>6} {'CoM mm':>7} {'hand mm':>8}  notes"
