@@ -8,7 +8,7 @@ to the position-controlled joints. Tasks (soft ones weighted):
 - ``left_sole`` / ``right_sole``: frame tasks (hard);
 - ``com``: robot-CoM position (per-axis mask, for the waist-shift mode only ``z``);
 - ``waist``: pelvis position in x, y (the paper's waist shift; weight 0 when unused);
-- ``torso``: torso orientation, upright;
+- ``torso``, ``pelvis``: torso and pelvis orientations, upright;
 - ``left_hand`` / ``right_hand``: grasp-point positions, the hand's palm normal (an axis
   of the grasp frame, ``palm_axis``) aligned with the direction into the box, and the
   grasp z axis (fingers to wrist) along a wrist direction;
@@ -41,6 +41,7 @@ class IKWeights:
     com: float = 100.0
     waist: float = 0.0
     torso: float = 1.0
+    pelvis: float = 0.5
     hands: float = 30.0
     palm_axis: float = 1.0
     wrist_axis: float = 0.5
@@ -148,6 +149,10 @@ class PlacoCarryIK:
         self.waist.mask.set_axises("xy")
         self.torso = s.add_orientation_task(self.frames["torso"], np.eye(3))
         self.torso.configure("torso", "soft", w.torso)
+        # The pelvis upright too: alone, the torso task lets a deep squat leave the pelvis
+        # pitched by ~45 deg with the torso joint at its limit, a posture it cannot walk from.
+        self.pelvis = s.add_orientation_task(self.frames["pelvis"], np.eye(3))
+        self.pelvis.configure("pelvis", "soft", max(w.pelvis, 1e-9))
         self.hands = {}
         self.palms = {}
         self.wrist_axes = {}

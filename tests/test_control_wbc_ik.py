@@ -1,0 +1,188 @@
+"""The carry controller's IK on wbc.ik (WbcCarryIK) against placo's (PlacoCarryIK).
+
+Same targets through both give close motions; the hierarchy is strict where it says so:
+the soles never move off their placements, held joints stay where they are held, and the
+(augmented) CoM tracks its target whatever the hands are asked.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from wbc.control.placo_ik import SIDES, PlacoCarryIK
+from wbc.control.wbc_ik import WbcCarryIK
+from wbc.robot import Robot, load_robot
+
+ROBOTS = ("talos", "g1")
+DT = 0.005  # [s], the controller's 200 Hz
+
+
+@cache
+def robot(name: str) -> Robot:
+    return load_robot(name)
+
+
+def drive(
+    ik: PlacoCarryIK | WbcCarryIK,
+    ticks: int,
+    *,
+    hand_amplitude: float = 0.05,
+    com_amplitude: tuple[float, float, float] = (0.02, 0.01, -0.05),
+    sole_drift: list[float] | None = None,
+) -> dict[str, np.ndarray]:
+    """Smooth CoM and hand targets (down and forward), palms and wrists held; returns them."""
+    com0 = ik.com_position()
+    hands0 = {s: ik.frame_pose(f"{s}_hand") for s in SIDES}
+    soles0 = {s: ik.frame_pose(f"{s}_sole") for s in SIDES}
+    targets: dict[str, np.ndarray] = {}
+    for k in range(ticks):
+        s = 0.5 * (1.0 - np.cos(np.pi * k * DT))  # 0 -> 1 -> 0 over 2 s
+        targets["com"] = com0 + s * np.asarray(com_amplitude)
+        ik.set_com(targets["com"])
+        for side, T in hands0.items():
+            targets[side] = T[:3, 3] + hand_amplitude * s * np.array([1.0, 0.0, 1.0])
+            ik.set_hand(side, targets[side], T[:3, :3] @ ik.palm_axis_local[side], T[:3, 2])
+        ik.solve()
+        if sole_drift is not None:
+            sole_drift.append(max(sole_error(ik, side, soles0[side]) for side in SIDES))
+    return targets
+
+
+def sole_error(ik: PlacoCarryIK | WbcCarryIK, side: str, T_ref: np.ndarray) -> float:
+    """Distance of a sole from its placement: position [m] + 0.1 m * rotation [rad]."""
+    T = ik.frame_pose(f"{side}_sole")
+    rotation = np.linalg.norm(pin.log3(T[:3, :3] @ T_ref[:3, :3].T))
+    return float(np.linalg.norm(T[:3, 3] - T_ref[:3, 3]) + 0.1 * rotation)
+
+
+@pytest.mark.parametrize("robot_name", ROBOTS)
+def test_same_targets_give_close_motions(robot_name: str) -> None:
+    r = robot(robot_name)
+    engines = (PlacoCarryIK(r, DT), WbcCarryIK(r, DT))
+    targets = [drive(ik, 300) for ik in engines]
+    placo, wbc = engines
+    for ik, tgt in zip(engines, targets, strict=True):  # both track (the test is not vacuous)
+        assert np.linalg.norm(ik.com_position() - tgt["com"]) < 5e-3  # placo's CoM is soft
+        for side in SIDES:
+            assert np.linalg.norm(ik.frame_pose(f"{side}_hand")[:3, 3] - tgt[side]) < 5e-3
+    assert np.linalg.norm(wbc.com_position() - targets[1]["com"]) < 1e-3  # strict level 0
+    assert np.linalg.norm(wbc.com_position() - placo.com_position()) < 5e-3
+    for role in ("left_hand", "right_hand", "left_sole", "right_sole", "pelvis"):
+        gap = wbc.frame_pose(role)[:3, 3] - placo.frame_pose(role)[:3, 3]
+        assert np.linalg.norm(gap) < 5e-3, role
+    assert np.max(np.abs(wbc.q[7:] - placo.q[7:])) < 0.1  # [rad]
+
+
+@pytest.mark.parametrize("robot_name", ROBOTS)
+def test_feet_never_move(robot_name: str) -> None:
+    """Contacts are hard: while the CoM drops 5 cm and the hands move 5 cm (with their
+    palm and wrist axes held), the soles stay at their placements to 20 um."""
+    drift: list[float] = []
+    drive(WbcCarryIK(robot(robot_name), DT), 300, sole_drift=drift)
+    assert max(drift) < 2e-5
+
+
+@pytest.mark.parametrize("robot_name", ROBOTS)
+def test_unreachable_hands_do_not_move_the_com_or_the_feet_more_than_placo(
+    robot_name: str,
+) -> None:
+    """Hands asked 1 m ahead: joints run at their velocity limits (up to 37 rad/s on G1),
+    so a one-step linearisation moves the soles by its second-order error (removed at the
+    next tick) in both engines; wbc.ik's is no larger, and its CoM (level 0) still tracks."""
+    r = robot(robot_name)
+    worst = {}
+    for engine in (PlacoCarryIK, WbcCarryIK):
+        ik = engine(r, DT)
+        soles = {s: ik.frame_pose(f"{s}_sole") for s in SIDES}
+        com0 = ik.com_position()
+        drift = []
+        for k in range(100):
+            ik.set_com(com0 + np.array([0.0, 0.0, -0.1 * k / 100]))
+            for side in SIDES:  # palms turned down, 1 m in front: out of reach
+                y = 0.3 if side == "left" else -0.3
+                ik.set_hand(side, com0 + np.array([1.0, y, 0.3]), np.array([0.0, 0.0, -1.0]))
+            ik.solve()
+            drift.append(max(sole_error(ik, side, soles[side]) for side in SIDES))
+        worst[engine.__name__] = max(drift)
+        if engine is WbcCarryIK:
+            assert np.linalg.norm(ik.com_position() - (com0 + np.array([0.0, 0.0, -0.099]))) < 5e-3
+    assert worst["WbcCarryIK"] <= 1.2 * worst["PlacoCarryIK"], worst
+
+
+def test_moved_foot_follows_its_placement() -> None:
+    """A swing foot is a hard constraint too: its placement target is reached each tick."""
+    r = robot("talos")
+    ik = WbcCarryIK(r, DT)
+    T0 = ik.frame_pose("left_sole")
+    for k in range(1, 61):
+        T = T0.copy()
+        T[:3, 3] += np.array([0.1, 0.0, 0.04]) * k / 60
+        ik.set_foot("left", T)
+        ik.solve()
+        np.testing.assert_allclose(ik.frame_pose("left_sole")[:3, 3], T[:3, 3], atol=1e-4)
+
+
+def test_follow_joints_holds_and_releases() -> None:
+    r = robot("talos")
+    ik = WbcCarryIK(r, DT)
+    names = [n for n in r.joint_names if n.startswith("arm_left_")][:4]
+    j = np.array([r.joint_index(n) for n in names])
+    rng = np.random.default_rng(0)
+    held = r.q_nominal[7 + j] + rng.uniform(-0.2, 0.2, size=j.size)
+    for _ in range(30):
+        ik.follow_joints(dict(zip(names, held, strict=True)))
+        drive(ik, 1, hand_amplitude=0.0)
+        ik.set_hand("left", ik.frame_pose("left_hand")[:3, 3] + [0.02, 0.0, 0.02], None)
+        ik.solve()
+        np.testing.assert_allclose(ik.q[7 + j], held, atol=1e-12)
+    ik.follow_joints(None)
+    for _ in range(20):
+        ik.solve()
+    assert np.max(np.abs(ik.q[7 + j] - held)) > 1e-3  # released: the posture pulls them back
+
+
+@pytest.mark.parametrize("engine", [PlacoCarryIK, WbcCarryIK])
+def test_payload_makes_the_com_target_augmented(engine: type) -> None:
+    """After set_payload, set_com targets the object-augmented CoM (eq. 16)."""
+    r = robot("talos")
+    ik = engine(r, DT)
+    mid = 0.5 * (ik.frame_pose("left_hand")[:3, 3] + ik.frame_pose("right_hand")[:3, 3])
+    m_o, p_o = 8.0, mid + np.array([0.05, 0.0, 0.0])
+    ik.set_payload(m_o, p_o)
+    T_left = ik.frame_pose("left_hand")
+    local = T_left[:3, :3].T @ (p_o - T_left[:3, 3])
+    target = ik.com_position() + np.array([0.03, 0.0, 0.0])
+    for _ in range(60):
+        ik.set_com(target)
+        for side in SIDES:
+            ik.set_hand(side, ik.frame_pose(f"{side}_hand")[:3, 3], None)
+        ik.solve()
+    T = ik.frame_pose("left_hand")
+    p_now = T[:3, :3] @ local + T[:3, 3]
+    c_aug = (r.mass * ik.com_position() + m_o * p_now) / (r.mass + m_o)
+    assert np.linalg.norm(c_aug - target) < 1e-3
+    ik.set_payload(0.0, p_o)  # removed: the robot CoM again
+    for _ in range(60):
+        ik.set_com(target)
+        ik.solve()
+    assert np.linalg.norm(ik.com_position() - target) < 1e-3
+
+
+def test_reset_restarts_from_a_configuration() -> None:
+    r = robot("g1")
+    ik = WbcCarryIK(r, DT)
+    drive(ik, 20)
+    v = np.zeros(r.model.nv)
+    v[6:] = np.random.default_rng(1).normal(scale=0.05, size=r.model.nv - 6)
+    q = pin.integrate(r.model, r.q_nominal, v)
+    ik.reset(q)
+    np.testing.assert_allclose(ik.q, q)
+    com, hand = ik.com_position(), ik.frame_pose("left_hand")[:3, 3]
+    for _ in range(5):  # targets captured from q; only the posture moves (back to nominal)
+        ik.solve()
+    assert np.linalg.norm(ik.com_position() - com) < 5e-4
+    assert np.linalg.norm(ik.frame_pose("left_hand")[:3, 3] - hand) < 2e-3
