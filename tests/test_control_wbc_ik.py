@@ -62,9 +62,9 @@ def sole_error(ik: PlacoCarryIK | WbcCarryIK, side: str, T_ref: np.ndarray) -> f
 @pytest.mark.parametrize("robot_name", ROBOTS)
 def test_same_targets_give_close_motions(robot_name: str) -> None:
     r = robot(robot_name)
-    engines = (PlacoCarryIK(r, DT), WbcCarryIK(r, DT))
+    placo, wbc = PlacoCarryIK(r, DT), WbcCarryIK(r, DT)
+    engines: tuple[PlacoCarryIK | WbcCarryIK, ...] = (placo, wbc)
     targets = [drive(ik, 300) for ik in engines]
-    placo, wbc = engines
     for ik, tgt in zip(engines, targets, strict=True):  # both track (the test is not vacuous)
         assert np.linalg.norm(ik.com_position() - tgt["com"]) < 5e-3  # placo's CoM is soft
         for side in SIDES:
