@@ -56,8 +56,10 @@ class ActiveSetMixin:
         used only if it meets the level exactly and every row holds. Returns the
         velocity step ``N z`` or None.
         """
-        slack = 1e-12 * (1.0 + np.abs(d))
         excess = G @ Nz - d
+        if excess.max(initial=0.0) <= 0.0:  # every row holds (the common case: no slack needed)
+            return Nz
+        slack = 1e-12 * (1.0 + np.abs(d))
         if not (excess > slack).any():
             return Nz
         if np.abs(A @ Nz - r).max() > 1e-10 * (1.0 + np.abs(r).max()):
@@ -124,7 +126,7 @@ class ActiveSetMixin:
         accepted only if it passes the KKT test (feasible, multipliers >= 0).
         """
         slack = 1e-12 * (1.0 + np.abs(d))  # rounding only: d already holds feas_tol
-        if not (C @ z > d + slack).any():
+        if not (C @ z - d > slack).any():
             self._local_active = self._local_fixed = _NONE
             return z
         if M.shape[0] >= M.shape[1]:

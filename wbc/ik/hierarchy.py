@@ -183,7 +183,10 @@ class Cascade(ActiveSetMixin):
             r = level.b - level.A @ x
             gap_all = hf - Gf @ x
             # rows that x already violates (backend tolerance of a higher level) may not get worse
-            dz_all = np.where(gap_all > -self.relax_tol, np.maximum(gap_all, 0.0), gap_all)
+            if gap_all.min(initial=0.0) > -self.relax_tol:  # no row violated beyond tolerance
+                dz_all = np.maximum(gap_all, 0.0)
+            else:
+                dz_all = np.where(gap_all > -self.relax_tol, np.maximum(gap_all, 0.0), gap_all)
             dz_all += self.feas_tol
             if self.shortcut and self.recorder is None and M.shape[0] >= M.shape[1]:
                 # rows of full column rank (the damped lowest level): one QR serves the
@@ -320,7 +323,8 @@ class Cascade(ActiveSetMixin):
         if not ld.ok:
             return None
         z = ld.z(ld.y0)
-        if not np.any(Cz @ z > d + 1e-12 * (1.0 + np.abs(d))):
+        excess = Cz @ z - d
+        if excess.max(initial=0.0) <= 0.0 or not (excess > 1e-12 * (1.0 + np.abs(d))).any():
             self.stats["least squares"] += 1
             self._active[k] = _NONE
             return z
