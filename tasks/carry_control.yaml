@@ -4,7 +4,7 @@
 #          joint position and velocity limits, joints held by follow_joints (added in code);
 #   0      balance: the CoM (augmented with the identified box once the controller sets the
 #          payload), never traded against the arms or the posture;
-#   1      grasp-point positions, palm-normal and wrist-axis alignment, torso upright, waist
+#   1      grasp-point positions, palm-normal and wrist-axis alignment, torso and pelvis upright, waist
 #          xy (weight 0 unless the controller shifts the waist), and the nominal posture and
 #          a damping as weak regularisers, weighted as placo's soft tasks.
 # Why the posture is not a level of its own: measured, a posture level below the hands gets
@@ -32,6 +32,7 @@ levels:
     - {name: left_wrist_axis, type: axis_align, frame: left_hand, axis: [0, 0, 1], gain: 1.0, weight: 0.0}
     - {name: right_wrist_axis, type: axis_align, frame: right_hand, axis: [0, 0, 1], gain: 1.0, weight: 0.0}
     - {name: torso, type: orientation, frame: torso, rpy: [0.0, 0.0, 0.0], gain: 1.0, weight: 1.0}
+    - {name: pelvis, type: orientation, frame: pelvis, rpy: [0.0, 0.0, 0.0], gain: 1.0, weight: 0.5}
     - {name: waist, type: position, frame: pelvis, gain: 1.0, weight: 0.0, mask: [true, true, false]}
     - {name: posture, type: posture, gain: 1.0, weight: 0.01}
     - {name: damping, type: damping, weight: 1.0e-4}

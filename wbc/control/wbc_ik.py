@@ -10,7 +10,7 @@ soft tasks. The stack is data, ``tasks/carry_control.yaml``:
 - level 0, balance: the CoM (the object-augmented CoM of eq. 16 once
   :meth:`WbcCarryIK.set_payload` gives an identified object);
 - level 1: grasp-point positions, palm-normal and wrist-axis alignment (``axis_align``),
-  torso upright, waist xy, and the nominal posture and a damping as weak regularisers,
+  torso and pelvis upright, waist xy, and the nominal posture and a damping as weak regularisers,
   weighted as placo's soft tasks.
 
 Why: the arms and the posture can never pull the CoM off its target (the balance loop
@@ -218,6 +218,7 @@ class WbcCarryIK:
         task = self.stack.task
         task("com").weight = w.com
         task("torso").weight = w.torso
+        task("pelvis").weight = w.pelvis
         task("waist").weight = 100.0 * max(w.waist, 1.0) if self._waist_on else 0.0
         for side in SIDES:
             task(f"{side}_hand").weight = w.hands
