@@ -41,7 +41,7 @@ class IKWeights:
     com: float = 100.0
     waist: float = 0.0
     torso: float = 1.0
-    pelvis: float = 0.5
+    pelvis: float = 0.0  # off: it did not help the walk with a box, and the lift got worse
     hands: float = 30.0
     palm_axis: float = 1.0
     wrist_axis: float = 0.5
