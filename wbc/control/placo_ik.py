@@ -229,6 +229,7 @@ class PlacoCarryIK:
         """Grasp-point target [m], shape (3,); palm (grasp x axis) along ``palm_normal``;
         the grasp z axis (from the fingers to the wrist) along ``wrist_axis``."""
         self.hands[side].target_world = np.asarray(position, dtype=float)
+        self.hands[side].configure(f"{side}_hand", "soft", self.weights.hands)
         if palm_normal is None:
             self.palms[side].configure(f"{side}_palm", "soft", 1e-9)
             self.wrist_axes[side].configure(f"{side}_wrist_axis", "soft", 1e-9)
