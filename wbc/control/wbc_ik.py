@@ -107,8 +107,10 @@ class WbcCarryIK:
         self._q = np.array(q, dtype=float)
         self._dirty = True
         self.stack: Stack = load_stack(self.stack_name, self.robot)
+        #: task handles by name (looked up every tick; Stack.task is a linear search)
+        self.tasks: dict[str, Any] = {t.name: t for t in self.stack.tasks}
         for side in SIDES:
-            self.stack.task(f"{side}_palm").axis = self.palm_axis_local[side]  # type: ignore[attr-defined]
+            self.tasks[f"{side}_palm"].axis = self.palm_axis_local[side]
         self.held = HeldJoints("held_joints", self.robot)
         self.stack.constraints.append(self.held)
         self.solver = TaskPrioritySolver(self.robot, self.stack, self.solver_name)
@@ -145,7 +147,7 @@ class WbcCarryIK:
     def set_com(self, com: np.ndarray, axes: str = "xyz") -> None:
         """CoM target [m], shape (3,), on the given axes: the robot's CoM, or the
         object-augmented CoM after :meth:`set_payload` with a positive mass."""
-        task: Any = self.stack.task("com")
+        task = self.tasks["com"]
         task.target = np.asarray(com, dtype=float)
         task.mask = [axis in axes for axis in "xyz"]
 
@@ -167,7 +169,7 @@ class WbcCarryIK:
             return
         target = self.frame_pose("pelvis")[:3, 3]
         target[:2] = xy
-        task: Any = self.stack.task("waist")
+        task = self.tasks["waist"]
         task.target = target
         self._waist_on = True
 
@@ -181,16 +183,16 @@ class WbcCarryIK:
         """Grasp-point target [m], shape (3,); palm (``palm_axis``) along ``palm_normal``;
         the grasp z axis (from the fingers to the wrist) along ``wrist_axis``. A None
         ``palm_normal`` frees both axes; a None ``wrist_axis`` keeps the wrist task as is."""
-        hand: Any = self.stack.task(f"{side}_hand")
+        hand = self.tasks[f"{side}_hand"]
         hand.target = np.asarray(position, dtype=float)
         if palm_normal is None:
             self._palm_on[side] = self._wrist_on[side] = False
             return
-        palm: Any = self.stack.task(f"{side}_palm")
+        palm = self.tasks[f"{side}_palm"]
         palm.target = palm_normal
         self._palm_on[side] = True
         if wrist_axis is not None:
-            wrist: Any = self.stack.task(f"{side}_wrist_axis")
+            wrist = self.tasks[f"{side}_wrist_axis"]
             wrist.target = wrist_axis
             self._wrist_on[side] = True
 
@@ -215,7 +217,7 @@ class WbcCarryIK:
 
     def _apply_weights(self) -> None:
         w = self.weights
-        task = self.stack.task
+        task = self.tasks.__getitem__
         task("com").weight = w.com
         task("torso").weight = w.torso
         task("pelvis").weight = w.pelvis
