@@ -8,14 +8,17 @@ the soles never move off their placements, held joints stay where they are held,
 from __future__ import annotations
 
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from wbc.control.placo_ik import SIDES, PlacoCarryIK
+from wbc.control.runner import run_carry
 from wbc.control.wbc_ik import WbcCarryIK
 from wbc.robot import Robot, load_robot
+from wbc.scenario import load_scenario
 
 ROBOTS = ("talos", "g1")
 DT = 0.005  # [s], the controller's 200 Hz
@@ -184,3 +187,13 @@ def test_reset_restarts_from_a_configuration() -> None:
         ik.solve()
     assert np.linalg.norm(ik.com_position() - com) < 5e-4
     assert np.linalg.norm(ik.frame_pose("left_hand")[:3, 3] - hand) < 2e-3
+
+
+def test_squat_scenario_on_the_wbc_engine(tmp_path: Path) -> None:
+    """The controller on wbc.ik in MuJoCo: the squat succeeds with the placo engine's ZMP
+    margin (measured 7.3 cm with either engine)."""
+    scenario = load_scenario("squat", ["controller.engine=wbc"])
+    m = run_carry(scenario, tmp_path, quiet=True).metrics
+    assert m["success"] and not m["fell"]
+    assert m["phases_completed"] == ["stand", "squat", "hold", "stand_up"]
+    assert m["min_zmp_margin_m"] > 0.05

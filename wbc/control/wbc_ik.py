@@ -113,8 +113,12 @@ class WbcCarryIK:
             self.tasks[f"{side}_palm"].axis = self.palm_axis_local[side]
         self.held = HeldJoints("held_joints", self.robot)
         self.stack.constraints.append(self.held)
+        old: TaskPrioritySolver | None = getattr(self, "solver", None)
         self.solver = TaskPrioritySolver(self.robot, self.stack, self.solver_name)
         self.solver.tags["engine"] = "wbc_carry"
+        if old is not None:  # a QP recorder plugged in (wbc run --record-qp) survives a reset
+            self.solver.recorder = old.recorder
+            self.solver.tags.update(old.tags)
         self._waist_on = False
         self._palm_on = dict.fromkeys(SIDES, False)
         self._wrist_on = dict.fromkeys(SIDES, False)
