@@ -13,6 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from wbc.cli import viewer
+from wbc.errors import ConfigError
+from wbc.paths import available
 from wbc.sim.runner import run_scenario
 from wbc.sim.scenario import load_scenario
 
@@ -60,6 +62,21 @@ def add_parser(subparsers: Any) -> None:
         help=f"output folder (default: a new timestamped folder under {RUNS_DIR}/)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress line and no summary")
+    p.add_argument(
+        "--record-qp",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="save every QP the task-priority IK poses (each level of each tick, with its warm "
+        "start) to FILE (.npz, docs/benchmarks.md); task scenarios with controller.engine=wbc",
+    )
+    p.add_argument(
+        "--record-every",
+        type=int,
+        default=1,
+        metavar="N",
+        help="with --record-qp, keep the QPs of every N-th tick only (default: 1)",
+    )
     viewer.add_arguments(p)  # --viewer meshcat, --video FILE.mp4 (wbc.cli.viewer)
     p.set_defaults(func=run)
 
@@ -84,6 +101,12 @@ def run(args: argparse.Namespace) -> int:
 
     if is_task_scenario(args.scenario):
         return _run_task(args)
+    if args.record_qp is not None:
+        raise ConfigError(
+            f"--record-qp: scenario '{args.scenario}' poses no QP (a plain scenario holds the "
+            "nominal posture); record a task scenario (one with phases:) on controller.engine=wbc",
+            choices=available("scenarios"),
+        )
     scenario = load_scenario(args.scenario, args.overrides)
     out = args.out if args.out is not None else _default_out(scenario.name)
     observers = viewer.build_observers(args, scenario.robot, scenario.world)
@@ -112,11 +135,20 @@ def _run_task(args: argparse.Namespace) -> int:
 
     task = load_task_scenario(args.scenario, args.overrides)
     out = args.out if args.out is not None else _default_out(task.name)
+    recorder = None
+    if args.record_qp is not None:
+        if args.record_every < 1:
+            raise ConfigError(f"--record-every must be at least 1, not {args.record_every}")
+        from wbc.qpbench.record import QPRecorder
+
+        recorder = QPRecorder(args.record_qp, every=args.record_every)
     observers = viewer.build_observers(args, task.robot, task.world)
     try:
-        result = run_carry(task, out, quiet=args.quiet, observers=observers)
+        result = run_carry(task, out, quiet=args.quiet, observers=observers, recorder=recorder)
     finally:
         viewer.close_observers(args, observers)
+        if recorder is not None:
+            recorder.close()
     if not args.quiet:
         print(json.dumps({k: result.metrics.get(k) for k in TASK_SUMMARY_KEYS}))
         print(f"outputs in {out}/")

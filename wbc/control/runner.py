@@ -18,8 +18,9 @@ import yaml
 
 from wbc.control.controller import CarryController
 from wbc.control.metrics import MetricsTracker
-from wbc.errors import WbcError
+from wbc.errors import ConfigError, WbcError
 from wbc.faults import FaultHooks, SensorGuard
+from wbc.ik import TaskPrioritySolver
 from wbc.robot.model import load_robot
 from wbc.scenario.model import Scenario
 from wbc.sim.fall import FallConfig, FallDetector
@@ -53,12 +54,19 @@ def _perception(scenario: Scenario) -> tuple[tuple[np.ndarray, np.ndarray] | Non
 
 
 def run_carry(
-    scenario: Scenario, out: Path, quiet: bool = False, observers: Any = None
+    scenario: Scenario,
+    out: Path,
+    quiet: bool = False,
+    observers: Any = None,
+    recorder: Any = None,
 ) -> CarryResult:
     """Run a scenario with phases; write the outputs into ``out``.
 
     ``observers`` (:class:`wbc.viz.observer.Observers`): live viewer / video recorder,
     their loop time reported as ``viewer_overhead_*`` metrics.
+    ``recorder`` (:class:`wbc.qpbench.record.QPRecorder`): receives every QP of the IK
+    cascade, tagged with robot, scenario and phase (``wbc run --record-qp``); needs
+    ``controller.engine: wbc``.
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -72,6 +80,7 @@ def run_carry(
     readings = sim.reset()
     box, place = _perception(scenario)
     ctrl = CarryController(robot, scenario, box, place)
+    qp_tags = _attach_recorder(ctrl, recorder, scenario) if recorder is not None else None
     # Faults (wbc.faults): the controller sees faulty-then-guarded readings; the tracker
     # and the log keep the simulator's sensor values.
     hooks = FaultHooks.build(scenario.faults, sim.mm, file=scenario.source)
@@ -96,6 +105,8 @@ def run_carry(
             settle_end = now + scenario.settle_time
         if (settle_end is not None and now >= settle_end) or now > budget:
             break
+        if qp_tags is not None:
+            qp_tags["phase"] = ctrl.phase_name or "settle"
         try:
             cmd = ctrl.tick(guard.filter(hooks.on_readings(readings, now)))
             q_target = hooks.on_targets(sim.q_target, cmd.q_target, dt)
@@ -148,3 +159,19 @@ def run_carry(
 
     make_figures(out / "log.npz", out / "plots")
     return CarryResult(metrics=metrics, out=out)
+
+
+def _attach_recorder(ctrl: CarryController, recorder: Any, scenario: Scenario) -> dict[str, Any]:
+    """Plug a QP recorder into the controller's wbc.ik solver; its tags dict (phase is set
+    by the loop each tick)."""
+    solver = getattr(ctrl.ik, "solver", None)
+    if not isinstance(solver, TaskPrioritySolver):
+        raise ConfigError(
+            f"recording QPs needs wbc's own IK, not engine '{scenario.controller.engine}'",
+            file=scenario.source,
+            key="controller.engine",
+            choices=["wbc"],
+        )
+    solver.recorder = recorder.add
+    solver.tags["scenario"] = scenario.name
+    return solver.tags
