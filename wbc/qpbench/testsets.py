@@ -3,9 +3,9 @@
 * built-in sets, generated on the fly from the robot models (a second or two):
   ``talos_builtin``, ``g1_builtin`` and ``builtin`` (both), see
   :mod:`wbc.qpbench.generate`; ``tiny`` holds a few QPs with analytic solutions;
-* recorded sets ``stand``, ``squat``, ``carry_box``, ``carry_box_g1``: QPs saved
-  by ``wbc run SCENARIO --record-qp FILE``, built into :data:`TESTSET_DIR` by
-  ``wbc bench solvers --build SCENARIO``;
+* recorded sets ``squat``, ``lift_box``, ``carry_box``, ``carry_box_g1``: QPs saved by
+  ``wbc run SCENARIO --set controller.engine=wbc --record-qp FILE``, built into
+  :data:`TESTSET_DIR` by ``wbc bench solvers --build SCENARIO``;
 * any ``.npz`` record file or folder of shards, given by path.
 """
 
@@ -28,8 +28,9 @@ from wbc.qpbench.record import load_records
 TESTSET_DIR = Path(os.environ.get("WBC_QPBENCH_DIR", "runs/qpbench")) / "testsets"
 #: Reference solvers of the ``builtin_piqp_reference`` variant (see generate.py).
 PIQP_REFERENCE = ("piqp", "clarabel")
-#: Scenarios whose recorded runs make test sets.
-RECORDED_SCENARIOS = ("stand", "squat", "carry_box", "carry_box_g1")
+#: Scenarios whose recorded runs make test sets. ``stand`` is a plain scenario (it holds
+#: the nominal posture without IK): its QPs are the ``stand`` phases of these runs.
+RECORDED_SCENARIOS = ("squat", "lift_box", "carry_box", "carry_box_g1")
 
 
 @dataclass
@@ -211,7 +212,11 @@ def build_recorded(scenario: str, every: int = 1) -> Path:
 
     out = recorded_path(scenario)
     out.parent.mkdir(parents=True, exist_ok=True)
-    argv = ["run", scenario, "--record-qp", str(out)]
+    import tempfile
+
+    run_dir = tempfile.mkdtemp(prefix=f"wbc-record-{scenario}-")
+    argv = ["run", scenario, "--set", "controller.engine=wbc", "--record-qp", str(out)]
+    argv += ["--out", run_dir, "--quiet"]
     if every > 1:
         argv += ["--record-every", str(every)]
     try:
