@@ -1,0 +1,69 @@
+# lift_box with the box held farther in front, for the compensation ablation (paper Fig. 8):
+# the same squat, squeeze and lift, then the box is brought out to a longer reach for the
+# hold, where eq. 11 puts the uncompensated load limit within what the grasp holds. The
+# squeeze force (180 N per hand) and the box friction (1.5) are raised so that the grasp holds
+# about 50 kg by friction (2 x 180 N x 1.5): a box slipping out must not decide the ablation.
+#   wbc sweep lift_box_far --grid world.object.mass=0,4,8,10,12,15,20,25 \
+#       --grid controller.compensation=none,waist_shift,augmented_com --jobs 2 --out runs/ablation
+name: lift_box_far
+description: lift_box with the box held at a long reach (compensation ablation, Fig. 8)
+robot: talos
+world:
+  floor_friction: 1.0
+  stands:
+    - {name: pick, size: [0.2, 0.25, 0.375], position: [0.45, 0.0, 0.1875]}
+    - {name: place, size: [0.2, 0.25, 0.55], position: [1.5, 0.0, 0.275]}
+  object:                      # the truth: hidden from the controller
+    size: [0.25, 0.35, 0.25]   # [m] x (depth), y (width, between the palms), z
+    mass: 10.0                 # [kg]
+    com_offset: [0.0, 0.0, 0.0]
+    friction: 1.5
+    position: [0.45, 0.0, 0.5]  # [m] centre, resting on the pick stand
+perception:
+  # object_position/object_size default to the box's initial pose and size (the grasp
+  # planner's perception input); never its mass or CoG.
+  place_position: [1.5, 0.0, 0.68]   # [m] box centre above the place stand (top at 0.55)
+controller:
+  rate_hz: 200.0
+  physics_dt: 0.001
+  engine: placo
+  compensation: augmented_com    # none | waist_shift | augmented_com
+  identification: true
+  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
+  ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
+  wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
+  squeeze: {force: 180.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0}
+  hand: {palm_axis: [-1.0, 0.0, 0.0], right_palm_axis: [1.0, 0.0, 0.0], palm_depth: 0.065}   # the pad on the gripper side (robots/talos.yaml)
+phases:
+  - {name: stand, action: stand, stack: carry, duration: 0.5}
+  - name: squat
+    action: squat
+    stack: squat
+    duration: 3.0
+    targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.0, 0.0, 0.04]}
+  - name: approach
+    action: approach
+    stack: carry
+    targets: {contact_force: 15.0}
+    exit: {done: true}
+    max_duration: 3.0
+  - name: squeeze
+    action: squeeze
+    stack: carry
+    duration: 1.0
+    exit: {all: [{timeout: 1.0}, {force_above: 45.0}]}
+    max_duration: 4.0
+  - name: lift
+    action: lift
+    stack: carry
+    duration: 1.5
+    targets: {lift_height: 0.06}
+    exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}   # an empty box never lifts off
+    max_duration: 4.0
+  - name: stand_up
+    action: stand_up
+    stack: carry
+    duration: 3.0
+    targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.47}
+  - {name: hold, action: stand, stack: carry, duration: 2.0}
+settle_time: 0.5
