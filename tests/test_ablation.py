@@ -115,8 +115,8 @@ def test_no_compensation_leaves_support_where_augmented_com_holds(tmp_path):
 
 def main(argv: list[str]) -> int:
     robot = load_robot("talos")
-    head = "| run | phase | com x [m] | load x [m] | toe x [m] | eq. 11 limit [kg] | with 2 cm [kg] |"
-    print(head)
+    print("| run | phase | com x [m] | load x [m] | toe x [m] | eq. 11 limit [kg] |", end="")
+    print(" with 2 cm [kg] |")
     print("|---|---|---|---|---|---|---|")
     for arg in argv:
         for phase in ("hold",):
