@@ -150,6 +150,8 @@ class CarryController:
             phase = self.phases[self.index]
             w = {**self.base_weights.__dict__, **phase.weights}
             self.ik.weights = IKWeights(**w)
+            if isinstance(self.ik, PlacoCarryIK):
+                self.ik.apply_weights()
             self.behaviour = make_behaviour(phase)
             self.behaviour.start(self)
 

@@ -172,9 +172,11 @@ class Walk(Behaviour):
         self.walk: WalkPlan = plan_walk(
             feet, c.refs.balance_xy, c.walk_height(), tg.steps, tg.step_length,
             tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
+            lateral=tg.step_lateral,
         )  # fmt: skip
         self.duration = self.walk.duration
         self.box_rel = self.box0[:2] - self.balance0
+        self.centre0 = c.refs.support_centre().copy()
         c.walk_plan = self.walk
         c.refs.walking = True
         if c.config.controller.walk_arm_position_control:
@@ -187,9 +189,9 @@ class Walk(Behaviour):
             r.feet[s][:3, 3] = self.walk.feet[s][i]
         r.balance_xy = self.walk.com[i].copy()
         r.zmp_override = self.walk.zmp[i].copy()
-        r.box_center[0] = (
-            self.walk.com[i][0] + self.box_rel[0]
-        )  # x only: no lateral sway of the box
+        r.box_center[0] = self.walk.com[i][0] + self.box_rel[0]
+        # Sideways the box follows the feet midpoint, not the CoM: no lateral sway of the box.
+        r.box_center[1] = self.box0[1] + (r.support_centre()[1] - self.centre0[1])
         for s in SIDES:
             r.hand_free[s][:2] = self.free0[s][:2] + (self.walk.com[i] - self.balance0)
         if i >= len(self.walk.com) - 1:

@@ -177,6 +177,17 @@ class PlacoCarryIK:
         self.posture.configure("posture", "soft", w.posture)
         s.add_regularization_task(w.regularization)
 
+    def apply_weights(self) -> None:
+        """Reconfigure the CoM, torso, pelvis and posture tasks with the current ``weights``.
+
+        placo keeps the weight given at configure time, so without this a phase's overrides of
+        these tasks had no effect (the hand tasks take theirs in :meth:`set_hand`)."""
+        w = self.weights
+        self.com.configure("com", "soft", w.com)
+        self.torso.configure("torso", "soft", w.torso)
+        self.pelvis.configure("pelvis", "soft", max(w.pelvis, 1e-9))
+        self.posture.configure("posture", "soft", w.posture)
+
     # -- targets ------------------------------------------------------------
     def frame_pose(self, role: str) -> np.ndarray:
         """Current reference pose of a frame role, homogeneous, shape (4, 4)."""

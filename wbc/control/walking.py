@@ -87,9 +87,10 @@ def plan_walk(
     double_support_ratio: float,
     step_height: float,
     dt: float,
-    first: str = "right",
+    first: str | None = None,
+    lateral: float = 0.0,
 ) -> WalkPlan:
-    """Plan ``steps`` steps straight ahead (x), the last one bringing the feet together.
+    """Plan ``steps`` steps ahead (x) and sideways (y), the last one bringing the feet together.
 
     Args:
         start_feet: sole positions at the start [m], shape (3,) by side.
@@ -101,7 +102,10 @@ def plan_walk(
         double_support_ratio: fraction of ``step_duration`` in double support.
         step_height: swing apex [m].
         dt: sample period [s].
-        first: the side that swings first.
+        first: the side that swings first; None: the right foot, or for a sideways walk the
+            foot on the side it goes to (the other way the feet would cross).
+        lateral: sideways displacement of each swing foot [m] (+y: to the left); the feet keep
+            their lateral distance, so the body moves ``lateral`` every two steps.
     """
     feet = {s: np.array(p, dtype=float) for s, p in start_feet.items()}
     t_ds = step_duration * double_support_ratio
@@ -122,6 +126,9 @@ def plan_walk(
 
     centre = 0.5 * (feet["left"][:2] + feet["right"][:2])
     hold(round(0.6 / dt), np.asarray(com_start[:2], float), centre, "double")
+    if first is None:
+        first = "left" if lateral > 0.0 else "right"
+    width = float(feet["left"][1] - feet["right"][1])  # [m] kept between the soles
     swing = first
     for k in range(steps):
         stance = "left" if swing == "right" else "right"
@@ -129,6 +136,10 @@ def plan_walk(
         target = feet[swing].copy()
         advance = 0.0 if last else (step_length / 2 if k == 0 else step_length)
         target[0] = feet[stance][0] + advance
+        target[1] = feet[stance][1] + (width if swing == "left" else -width)
+        leading = lateral != 0.0 and (swing == "left") == (lateral > 0.0)
+        if leading and not last:  # the leading foot opens the stance, the other closes it
+            target[1] += lateral
         hold(n_ds, zmp[-1], feet[stance][:2], "double")
         start = feet[swing].copy()
         for i in range(n_ss):

@@ -143,6 +143,7 @@ class PhaseTargets(StrictModel):
     steps: Annotated[int, Field(ge=0)] = 0
     step_length: float = 0.15  # [m]
     step_width: Positive = 0.2  # [m] lateral distance of the feet
+    step_lateral: float = 0.0  # [m] sideways move of each leading swing foot (+y: left)
     step_duration: Positive = 0.8  # [s] one step (single + double support)
     double_support_ratio: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.3
     step_height: NonNegative = 0.04  # [m] swing-foot apex
