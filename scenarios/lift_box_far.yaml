@@ -64,6 +64,6 @@ phases:
     action: stand_up
     stack: carry
     duration: 3.0
-    targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.47}
+    targets: {com_drop: 0.07, carry_height: 0.9, carry_reach: 0.47}
   - {name: hold, action: stand, stack: carry, duration: 2.0}
 settle_time: 0.5

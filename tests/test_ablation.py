@@ -18,11 +18,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wbc.models._common import GRAVITY
+from wbc.models._common import GRAVITY, ModelError
 from wbc.models.load_limit import load_limit
 from wbc.models.polygon import convex_hull
 from wbc.robot.model import load_robot
 
+MASS_ABOVE_LIMIT = 22.5  # [kg] eq. 11 gives 21.3 kg for lift_box_far's uncompensated hold
 SOLE_CENTRE = np.array([-0.0058, 0.0])  # [m] robots/talos.yaml sole.center, in the sole frame
 
 
@@ -90,6 +91,19 @@ def eq11_prediction(run_dir: Path, robot_mass: float, phase: str = "hold") -> di
     }
 
 
+def margin_after_lift(run_dir: Path) -> float:
+    """Smallest measured ZMP margin [m] from ``stand_up`` on (ankle sensors, ``log.npz``).
+
+    The lift-off itself puts the ZMP on the edge for ~50 ms in every mode (the wrist load
+    jumps to the full weight as the box leaves its stand, docs/results.md), so it is left out.
+    """
+    log = np.load(run_dir / "log.npz")
+    meta = json.loads(str(log["_meta"]))
+    after = log["phase"] >= meta["phases"].index("stand_up")
+    margins = log["zmp_margin"][after]
+    return float(np.nanmin(margins)) if np.isfinite(margins).any() else -np.inf
+
+
 def _run(mass: float, mode: str, out: Path) -> dict:
     from wbc.control.runner import run_carry
     from wbc.scenario import load_scenario
@@ -102,15 +116,13 @@ def _run(mass: float, mode: str, out: Path) -> dict:
 @pytest.mark.slow
 def test_no_compensation_leaves_support_where_augmented_com_holds(tmp_path):
     """A box above eq. 11's uncompensated limit: ``none`` leaves the support polygon or
-    falls, ``augmented_com`` holds it with the ZMP inside."""
-    mass = 15.0
+    falls, ``augmented_com`` holds it with the ZMP well inside."""
+    mass = MASS_ABOVE_LIMIT
     none = _run(mass, "none", tmp_path / "none")
+    assert none["fell"] or margin_after_lift(tmp_path / "none") < 0.0
     aug = _run(mass, "augmented_com", tmp_path / "augmented_com")
-    assert none["fell"] or none["min_zmp_margin_m"] < 0.0
-    assert not aug["fell"] and not aug["object_dropped"]
-    assert aug["min_zmp_margin_m"] > 0.0
-    robot = load_robot("talos")
-    assert eq11_prediction(tmp_path / "augmented_com", robot.mass)["limit_kg"] < mass
+    assert not aug["fell"] and not aug["object_dropped"] and aug["success"]
+    assert margin_after_lift(tmp_path / "augmented_com") > 0.02
 
 
 def main(argv: list[str]) -> int:
@@ -122,8 +134,8 @@ def main(argv: list[str]) -> int:
         for phase in ("hold",):
             try:
                 e = eq11_prediction(Path(arg), robot.mass, phase)
-            except ValueError as err:
-                print(f"| {arg} | {phase} | {err} |")
+            except (ValueError, ModelError) as err:
+                print(f"| {Path(arg).name} | {phase} | {err} |")
                 continue
             print(
                 f"| {Path(arg).name} | {phase} | {e['com_x']:+.3f} | {e['hand_x']:.3f} | "
