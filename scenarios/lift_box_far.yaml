@@ -2,9 +2,9 @@
 # the same squat, squeeze and lift, then the box is brought out to a longer reach for the
 # hold, where eq. 11 puts the uncompensated load limit within what the grasp holds. The
 # squeeze force (180 N per hand) and the box friction (1.5) are raised so that the grasp holds
-# about 50 kg by friction (2 x 180 N x 1.5): a box slipping out must not decide the ablation.
-#   wbc sweep lift_box_far --grid world.object.mass=0,4,8,10,12,15,20,25 \
-#       --grid controller.compensation=none,waist_shift,augmented_com --jobs 2 --out runs/ablation
+# about 55 kg by friction (2 x 180 N x 1.5): a box slipping out must not decide the ablation.
+#   wbc sweep lift_box_far --grid world.object.mass=0,5,10,15,20,22.5,25 \
+#       --grid controller.compensation=none,waist_shift,augmented_com --jobs 4   # docs/results.md
 name: lift_box_far
 description: lift_box with the box held at a long reach (compensation ablation, Fig. 8)
 robot: talos
