@@ -1,5 +1,6 @@
 # lift_box with the box held farther in front, for the compensation ablation (paper Fig. 8):
-# the same squat, squeeze and lift, then the box is brought out to a longer reach for the
+# the same squat, squeeze and lift, then the box is brought out to a longer reach (0.47 m from the
+# support centre) and higher (0.9 m: held lower, the compensated modes bend the torso too far) for the
 # hold, where eq. 11 puts the uncompensated load limit within what the grasp holds. The
 # squeeze force (180 N per hand) and the box friction (1.5) are raised so that the grasp holds
 # about 55 kg by friction (2 x 180 N x 1.5): a box slipping out must not decide the ablation.
