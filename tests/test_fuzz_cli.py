@@ -83,6 +83,15 @@ def test_validate_mutated_carry_box(tmp_path: Path, data: st.DataObject) -> None
         _check_message(stderr, None)
 
 
+def _phase_key(scenario: str, phase: str) -> str:
+    """``phases[i]`` of a named phase in a shipped scenario (messages name the index)."""
+    data = yaml.safe_load((data_dir("scenarios") / f"{scenario}.yaml").read_text())
+    names = [p.get("name") for p in data.get("phases", [])]
+    return f"phases[{names.index(phase)}]" if phase in names else f"phases.{phase}"
+
+
+WALK, SQUAT = _phase_key("carry_box", "walk"), _phase_key("carry_box", "squat")
+
 #: (scenario, override, words the message must contain): file, key, what is wrong, choices.
 BAD_OVERRIDES = [
     ("stand", "world.floor_friction=-1", ["stand.yaml", "world.floor_friction", "greater than"]),
@@ -104,8 +113,8 @@ BAD_OVERRIDES = [
     ("carry_box", "world.object.com_offset=[0.1]", ["world.object.com_offset"]),
     ("carry_box", "controller.solver=fastest", ["controller.solver", "proxqp"]),
     ("carry_box", "controller.weights.elbow=1", ["controller.weights.elbow", "posture"]),
-    ("carry_box", "phases.walk.weights.com=-1", ["phases[6].weights.com", "greater than"]),
-    ("carry_box", "phases.squat.stack=nostack", ["phases[1].stack", "carry", "squat"]),
+    ("carry_box", "phases.walk.weights.com=-1", [f"{WALK}.weights.com", "greater than"]),
+    ("carry_box", "phases.squat.stack=nostack", [f"{SQUAT}.stack", "carry", "squat"]),
 ]
 
 
