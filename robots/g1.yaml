@@ -17,8 +17,10 @@ extra_frames:
   # the URDF's foot contact spheres sit at z = -0.03 and x in [-0.05, 0.12] (ankle_roll frame)
   left_sole: {parent: left_ankle_roll_link, xyz: [0.035, 0.0, -0.035]}
   right_sole: {parent: right_ankle_roll_link, xyz: [0.035, 0.0, -0.035]}
-  left_grasp: {parent: left_rubber_hand, xyz: [0.0, 0.0, 0.0]}
-  right_grasp: {parent: right_rubber_hand, xyz: [0.0, 0.0, 0.0]}
+  # grasp frames mid-hand, z from the fingers to the wrist (the rubber hand's -x), y as the
+  # hand's: the left palm faces the hand's -y, the right the hand's +y (mirror images)
+  left_grasp: {parent: left_rubber_hand, xyz: [0.07, 0.0, 0.01], rpy: [0.0, -1.5708, 0.0]}
+  right_grasp: {parent: right_rubber_hand, xyz: [0.07, 0.0, 0.01], rpy: [0.0, -1.5708, 0.0]}
 nominal_posture:
   joints:
     left_hip_pitch_joint: -0.2
@@ -38,7 +40,14 @@ sole:
 pd:
   default: {kp: 100.0, kd: 3.0}
   overrides:
-    "*_hip_*": {kp: 400.0, kd: 10.0}
-    "*_knee_*": {kp: 400.0, kd: 10.0}
-    "*_ankle_*": {kp: 300.0, kd: 8.0}
+    "*_hip_*": {kp: 1000.0, kd: 20.0}
+    "*_knee_*": {kp: 1000.0, kd: 20.0}
+    "*_ankle_*": {kp: 600.0, kd: 12.0}
     "waist_*": {kp: 300.0, kd: 8.0}
+hand_pad:
+  # Four studs in a 5 x 6 cm square on the palm side of each rubber hand (its convex hull
+  # reaches y = -0.048 / +0.048), 1 cm proud of it: a squeezed box touches each hand at
+  # four known points whatever the hull's curvature (MuJoCo only, massless).
+  points: [[0.025, -0.05, 0.03], [-0.025, -0.05, 0.03], [0.025, -0.05, -0.03], [-0.025, -0.05, -0.03]]
+  right_points: [[0.025, 0.05, 0.03], [-0.025, 0.05, 0.03], [0.025, 0.05, -0.03], [-0.025, 0.05, -0.03]]
+  radius: 0.008

@@ -1,0 +1,64 @@
+# Unitree G1 squats, grasps a light box by squeezing it between its rubber hands (friction
+# only, no weld), lifts it while identifying its mass and CoG from the wrist sensors, stands
+# up and holds it for 2 s: lift_box scaled to the G1 (pelvis ~0.78 m, arms ~0.45 m).
+#   wbc run lift_box_g1 --set world.object.mass=3
+name: lift_box_g1
+description: G1 squats, grasps a 2 kg box by squeezing, lifts with identification, stands up and holds
+robot: g1
+world:
+  floor_friction: 1.0
+  stands:
+    - {name: pick, size: [0.16, 0.18, 0.3], position: [0.3, 0.0, 0.15]}
+  object:                      # the truth: hidden from the controller
+    size: [0.18, 0.22, 0.18]   # [m] x (depth), y (width, between the palms), z
+    mass: 2.0                  # [kg]
+    com_offset: [0.0, 0.0, 0.0]
+    friction: 1.2
+    position: [0.3, 0.0, 0.39]  # [m] centre, resting on the pick stand
+controller:
+  rate_hz: 200.0
+  physics_dt: 0.001
+  engine: placo
+  compensation: augmented_com    # none | waist_shift | augmented_com
+  identification: true
+  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
+  ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
+  wrist_pitch: 0.3   # [rad] forearm above horizontal
+  # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
+  # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
+  arm_torque_joints: 0
+  squeeze: {force: 30.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0}
+  hand: {palm_axis: [0.0, -1.0, 0.0], right_palm_axis: [0.0, 1.0, 0.0], palm_depth: 0.058}   # the studs of robots/g1.yaml hand_pad
+phases:
+  - {name: stand, action: stand, stack: carry, duration: 0.5}
+  - name: squat
+    action: squat
+    stack: squat
+    duration: 3.0
+    targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05, grasp_offset: [0.0, 0.0, 0.0]}
+  - name: approach
+    action: approach
+    stack: carry
+    targets: {contact_force: 6.0}
+    exit: {done: true}
+    max_duration: 3.0
+  - name: squeeze
+    action: squeeze
+    stack: carry
+    duration: 1.0
+    exit: {all: [{timeout: 1.0}, {force_above: 15.0}]}
+    max_duration: 4.0
+  - name: lift
+    action: lift
+    stack: carry
+    duration: 1.5
+    targets: {lift_height: 0.05}
+    exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}
+    max_duration: 4.0
+  - name: stand_up
+    action: stand_up
+    stack: carry
+    duration: 3.0
+    targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
+  - {name: hold, action: stand, stack: carry, duration: 2.0}
+settle_time: 0.5
