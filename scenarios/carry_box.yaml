@@ -1,17 +1,18 @@
 # Talos squats, grasps a 10 kg box by squeezing it (friction only, no weld), lifts it while
-# identifying its mass and CoG from the wrist sensors, stands up, walks 1.1 m forward,
-# places it on a second stand, lets go and steps back to standing.
-#   wbc run carry_box                                   (the default of `wbc run`)
+# identifying its mass and CoG from the wrist sensors, stands up, steps 0.4 m sideways
+# around the pick stand, walks 1.1 m forward, places it on a second stand, lets go and
+# steps back to standing. Does not succeed yet (docs/results.md, "Walking with the box").
+#   wbc run carry_box
 #   wbc run carry_box --set world.object.mass=15 --set world.object.com_offset=[0.04,0,0]
 #   wbc run carry_box --set controller.compensation=none
 name: carry_box
-description: squat, grasp by squeezing, lift with identification, walk 1.1 m, place, release
+description: squat, grasp by squeezing, lift with identification, side-step 0.4 m, walk 1.1 m, place, release
 robot: talos
 world:
   floor_friction: 1.0
   stands:
-    - {name: pick, size: [0.2, 0.25, 0.375], position: [0.45, 0.0, 0.1875]}
-    - {name: place, size: [0.2, 0.25, 0.55], position: [1.5, 0.0, 0.275]}
+    - {name: pick, size: [0.1, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}   # a narrow post: the knees clear it sooner
+    - {name: place, size: [0.2, 0.25, 0.55], position: [1.42, 0.4, 0.275]}
   object:                      # the truth: hidden from the controller
     size: [0.25, 0.35, 0.25]   # [m] x (depth), y (width, between the palms), z
     mass: 10.0                 # [kg]
@@ -21,7 +22,7 @@ world:
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
-  place_position: [1.5, 0.0, 0.68]   # [m] box centre above the place stand (top at 0.55)
+  place_position: [1.42, 0.4, 0.68]   # [m] box centre above the place stand (top at 0.55)
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
@@ -64,9 +65,26 @@ phases:
     stack: carry
     duration: 3.0
     targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.38}
+  # Walk-ready posture: the pelvis upright takes the torso joint off its limit (the squat
+  # leaves it there, pelvis pitched back), so the walk does not swing the torso.
+  - name: prepare_walk
+    action: stand_up
+    stack: carry
+    duration: 1.5
+    weights: {pelvis: 3.0}
+    targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.30}
+  # Sideways first: walking straight ahead from the grasp, the knees hit the pick stand
+  # (the bent knees are 0.19-0.22 m ahead of the ankles and 0.37 m high).
+  - name: side_step
+    action: walk
+    stack: carry
+    weights: {pelvis: 3.0}
+    targets: {steps: 8, step_length: 0.0, step_lateral: 0.1, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
+    exit: {done: true}
   - name: walk
     action: walk
     stack: carry
+    weights: {pelvis: 3.0}
     targets: {steps: 9, step_length: 0.15, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
     exit: {done: true}
   - name: place

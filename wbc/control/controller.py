@@ -149,11 +149,22 @@ class CarryController:
         if self.index < len(self.phases):
             phase = self.phases[self.index]
             w = {**self.base_weights.__dict__, **phase.weights}
-            self.ik.weights = IKWeights(**w)
-            if isinstance(self.ik, PlacoCarryIK):
-                self.ik.apply_weights()
+            # Blend to the phase's weights over controller.weight_blend_s: a sudden jump of a
+            # posture weight (e.g. the pelvis upright) jerks the reference.
+            self._weights_from = self.ik.weights
+            self._weights_to = IKWeights(**w)
+            self._weights_start = now
+            self._blend_weights(now)
             self.behaviour = make_behaviour(phase)
             self.behaviour.start(self)
+
+    def _blend_weights(self, now: float) -> None:
+        blend = self.config.controller.weight_blend_s
+        a = 1.0 if blend <= 0.0 else min(max((now - self._weights_start) / blend, 0.0), 1.0)
+        a0, a1 = self._weights_from.__dict__, self._weights_to.__dict__
+        self.ik.weights = IKWeights(**{k: (1 - a) * a0[k] + a * a1[k] for k in a0})
+        if isinstance(self.ik, PlacoCarryIK):
+            self.ik.apply_weights()
 
     def _phase_step(self, now: float) -> None:
         if self.finished or self.behaviour is None:
@@ -200,6 +211,8 @@ class CarryController:
         }
         self.estimator.update(readings, self.data.com[0].copy())
         self._phase_step(readings.time)
+        if readings.time - self._weights_start <= self.config.controller.weight_blend_s + self.dt:
+            self._blend_weights(readings.time)
         self._squeeze_step()
         r = self.refs
         cfg = self.config.controller
