@@ -38,7 +38,7 @@ sole:
   width: 0.07
   center: [0.0, 0.0]
 pd:
-  default: {kp: 100.0, kd: 3.0}
+  default: {kp: 200.0, kd: 5.0}   # arms: the squeeze torques bend softer arms up and back
   overrides:
     "*_hip_*": {kp: 1000.0, kd: 20.0}
     "*_knee_*": {kp: 1000.0, kd: 20.0}

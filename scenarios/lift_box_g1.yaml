@@ -27,6 +27,9 @@ controller:
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
   arm_torque_joints: 0
+  # a stiffer posture task keeps the IK off the waist pitch limit (+-0.52 rad) in the squat,
+  # where it otherwise twists the waist roll and hip yaw and rocks the robot
+  weights: {posture: 0.1}
   squeeze: {force: 30.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0}
   hand: {palm_axis: [0.0, -1.0, 0.0], right_palm_axis: [0.0, 1.0, 0.0], palm_depth: 0.058}   # the studs of robots/g1.yaml hand_pad
 phases:
