@@ -45,9 +45,9 @@ pd:
     "*_ankle_*": {kp: 600.0, kd: 12.0}
     "waist_*": {kp: 300.0, kd: 8.0}
 hand_pad:
-  # Four studs in a 5 x 6 cm square on the palm side of each rubber hand (its convex hull
+  # Four studs in a 6.5 x 9 cm rectangle on the palm side of each rubber hand (its convex hull
   # reaches y = -0.048 / +0.048), 1 cm proud of it: a squeezed box touches each hand at
   # four known points whatever the hull's curvature (MuJoCo only, massless).
-  points: [[0.025, -0.05, 0.03], [-0.025, -0.05, 0.03], [0.025, -0.05, -0.03], [-0.025, -0.05, -0.03]]
-  right_points: [[0.025, 0.05, 0.03], [-0.025, 0.05, 0.03], [0.025, 0.05, -0.03], [-0.025, 0.05, -0.03]]
+  points: [[0.035, -0.05, 0.045], [-0.03, -0.05, 0.045], [0.035, -0.05, -0.045], [-0.03, -0.05, -0.045]]
+  right_points: [[0.035, 0.05, 0.045], [-0.03, 0.05, 0.045], [0.035, 0.05, -0.045], [-0.03, 0.05, -0.045]]
   radius: 0.008
