@@ -56,7 +56,8 @@ ARM_JOINTS = {
 }
 
 #: Grasp points (left hand; the right one mirrored in y) [m], world, robot at the origin.
-GRASP_POINT = {"talos": (0.30, 0.19, 0.86), "g1": (0.25, 0.15, 0.75)}
+#: (G1: the grasp frame sits mid-hand, 7 cm past the rubber hand origin, robots/g1.yaml)
+GRASP_POINT = {"talos": (0.30, 0.19, 0.86), "g1": (0.32, 0.15, 0.75)}
 
 
 @dataclass(frozen=True)
