@@ -12,7 +12,7 @@ world:
   floor_friction: 1.0
   stands:
     - {name: pick, size: [0.1, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}   # a narrow post: the knees clear it sooner
-    - {name: place, size: [0.2, 0.25, 0.55], position: [1.42, 0.4, 0.275]}
+    - {name: place, size: [0.2, 0.25, 0.55], position: [1.52, 0.4, 0.275]}
   object:                      # the truth: hidden from the controller
     size: [0.25, 0.35, 0.25]   # [m] x (depth), y (width, between the palms), z
     mass: 10.0                 # [kg]
@@ -22,11 +22,14 @@ world:
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
-  place_position: [1.42, 0.4, 0.68]   # [m] box centre above the place stand (top at 0.55)
+  place_position: [1.52, 0.4, 0.68]   # [m] box centre above the place stand (top at 0.55)
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
   engine: placo
+  # The CoM above the hands: at the default 100 the IK left its CoM 4-5 cm behind the target
+  # with the box held ahead, and the real CoM fell 20 cm behind while walking.
+  weights: {com: 1000.0}
   compensation: augmented_com    # none | waist_shift | augmented_com
   identification: true
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
