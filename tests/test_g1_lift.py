@@ -31,3 +31,13 @@ def test_g1_lifts_box_and_identifies_its_mass(tmp_path, mass):
     log = np.load(tmp_path / "log.npz")
     z = log["true_object_position"][:, 2]
     assert z[-1] > z[0] + 0.08  # off the stand and carried up, not left behind
+    assert m["object_lifted"] and m["object_max_rise_m"] > 0.08
+
+
+@pytest.mark.slow
+def test_a_box_that_never_rises_is_no_success(tmp_path):
+    """Too slippery to hold: whatever phases complete, a lift scenario without a lift fails."""
+    scenario = load_scenario("lift_box_g1", ["world.object.friction=0.05"])
+    m = run_carry(scenario, tmp_path, quiet=True).metrics
+    assert m["object_max_rise_m"] < 0.02
+    assert not m["object_lifted"] and not m["success"] and m["failed_phase"] is not None

@@ -19,6 +19,8 @@ if TYPE_CHECKING:
     from wbc.control.controller import CarryController
 
 SIDES = ("left", "right")
+#: [m] the box must rise this much above its start for a lifting scenario to succeed
+MIN_LIFT_RISE = 0.02
 
 
 class MetricsTracker:
@@ -41,6 +43,7 @@ class MetricsTracker:
         self.com_error: float | None = None
         obj = sim.ground_truth.object_pose()
         self.obj_z0 = obj[0][2] if obj is not None else None
+        self.max_rise = 0.0  # [m] highest rise of the box above its start (truth)
 
     def _hands_mid(self) -> np.ndarray:
         d, mm = self.sim.data, self.sim.mm
@@ -63,6 +66,8 @@ class MetricsTracker:
         com_truth = truth.object_com() if obj is not None else None
         obj_com = com_truth if com_truth is not None else np.full(3, np.nan)
         holding = action in (Action.LIFT, Action.STAND_UP, Action.WALK, Action.PLACE)
+        if obj is not None and self.obj_z0 is not None and holding:
+            self.max_rise = max(self.max_rise, float(obj_pos[2] - self.obj_z0))
         if obj is not None and holding and action is not Action.LIFT:
             rel = obj_pos - self._hands_mid()
             if self.slip_ref is None:
@@ -140,15 +145,23 @@ class MetricsTracker:
         lift = np.array(self.lift_zmp)
         shift = float(np.max(np.linalg.norm(lift - lift[0], axis=1))) if len(lift) else None
         completed = list(c.completed)
-        success = (not fell and not self.object_dropped and c.failed is None
+        # A scenario that lifts succeeds only if the box really left its stand (truth:
+        # a grasp that never held the box completes every phase without lifting it).
+        lifts = self.obj_z0 is not None and any(
+            p.action is Action.LIFT for p in self.scenario.phases
+        )
+        lifted = not lifts or self.max_rise >= MIN_LIFT_RISE
+        success = (not fell and not self.object_dropped and c.failed is None and lifted
                    and len(completed) == len(self.scenario.phases))  # fmt: skip
         margin = float(np.min(self.margins)) if self.margins else None
         return {
             "success": bool(success),
             "fell": bool(fell),
             "object_dropped": bool(self.object_dropped),
+            "object_max_rise_m": self.max_rise if self.obj_z0 is not None else None,
+            "object_lifted": bool(lifted),
             "phases_completed": completed,
-            "failed_phase": None if success else (c.failed or c.phase_name),
+            "failed_phase": None if success else (c.failed or c.phase_name or "lift"),  # no rise
             "true_object_mass_kg": true_mass,
             "identified_object_mass_kg": ident,
             "mass_error_pct": err,
