@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from wbc.models.polygon import convex_hull
 from wbc.robot import Robot
 
 #: Joint speed cap [rad/s] on top of the URDF limits (G1's URDF allows 32 rad/s).
@@ -92,24 +93,9 @@ def pose_rows(
 
 
 def _convex_hull(points: np.ndarray) -> np.ndarray:
-    """Counter-clockwise convex hull of 2D points (monotone chain), shape (k, 2)."""
-    pts = sorted(map(tuple, np.round(points, 12)))
-    if len(pts) <= 2:
-        return np.array(pts)
-
-    def half(seq: list[tuple[float, ...]]) -> list[tuple[float, ...]]:
-        out: list[tuple[float, ...]] = []
-        for p in seq:
-            while len(out) >= 2:
-                (ax, ay), (bx, by) = out[-2], out[-1]
-                if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) > 0:
-                    break
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = half(pts), half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1])
+    """Counter-clockwise convex hull of 2D points, shape (k, 2) (fewer than 3: the points)."""
+    pts = np.unique(np.round(points, 12), axis=0)
+    return pts if len(pts) < 3 else convex_hull(pts)
 
 
 def support_polygon(kin: Kinematics) -> np.ndarray:

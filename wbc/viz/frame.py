@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from wbc.models import polygon
 from wbc.robot.model import Robot
 
 #: Force/torque sensors drawn as wrench arrows: name -> frame role of ``robot.config.frames``.
@@ -106,24 +107,9 @@ _CCW = ((1, 1), (-1, 1), (-1, -1), (1, -1))
 
 
 def convex_hull(points: np.ndarray) -> np.ndarray:
-    """Convex hull of 2-D points (monotone chain), shape (k, 2), counter-clockwise."""
-    pts = sorted({(float(x), float(y)) for x, y in np.asarray(points)})
-    if len(pts) < 3:
-        return np.array(pts).reshape(-1, 2)
-
-    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        out: list[tuple[float, float]] = []
-        for p in seq:
-            while len(out) >= 2:
-                (ax, ay), (bx, by) = out[-2], out[-1]
-                if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) > 0:
-                    break
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = half(pts), half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1])
+    """Convex hull of 2-D points, shape (k, 2), counter-clockwise (fewer than 3: the points)."""
+    pts = np.unique(np.asarray(points, dtype=float).reshape(-1, 2), axis=0)
+    return pts if len(pts) < 3 else polygon.convex_hull(pts)
 
 
 def synthetic_frames(robot: Robot, duration: float = 2.0, rate_hz: float = 30.0) -> list[VizFrame]:
