@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -32,6 +33,17 @@ def _phases(ax: plt.Axes, log: dict[str, np.ndarray], names: list[str]) -> None:
                     ha="center", va="bottom", fontsize=6, rotation=30)  # fmt: skip
 
 
+def _finish(fig: Any, axes: Any, log: dict[str, np.ndarray], names: list[str], path: Path) -> None:
+    """Phase bands, legends and grids on every axis; save the figure to ``path`` (PNG)."""
+    for ax in axes:
+        _phases(ax, log, names)
+        ax.legend(fontsize=7, loc="upper left")
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def fig_wrist_forces(log: dict[str, np.ndarray], names: list[str], path: Path) -> None:
     fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
     t = log["time"]
@@ -43,13 +55,7 @@ def fig_wrist_forces(log: dict[str, np.ndarray], names: list[str], path: Path) -
     axes[0].set_ylabel("wrist force [N]")
     axes[1].set_ylabel("squeeze force [N]")
     axes[1].set_xlabel("time [s]")
-    for ax in axes:
-        _phases(ax, log, names)
-        ax.legend(fontsize=7, loc="upper left")
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _finish(fig, axes, log, names, path)
 
 
 def fig_zmp_support(log: dict[str, np.ndarray], names: list[str], path: Path) -> None:
@@ -64,13 +70,7 @@ def fig_zmp_support(log: dict[str, np.ndarray], names: list[str], path: Path) ->
     axes[2].axhline(2.0, color="r", lw=0.8, label="2 cm")
     axes[2].set_ylabel("margin [cm]")
     axes[2].set_xlabel("time [s]")
-    for ax in axes:
-        _phases(ax, log, names)
-        ax.legend(fontsize=7, loc="upper left")
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _finish(fig, axes, log, names, path)
 
 
 def fig_walk(
@@ -111,13 +111,7 @@ def fig_identification(log: dict[str, np.ndarray], names: list[str], path: Path)
         axes[1].plot(t, log["true_object_com"][:, i], "--", lw=0.8, label=f"true CoG {axis}")
     axes[1].set_ylabel("CoG [m]")
     axes[1].set_xlabel("time [s]")
-    for ax in axes:
-        _phases(ax, log, names)
-        ax.legend(fontsize=7, loc="upper left")
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _finish(fig, axes, log, names, path)
 
 
 def make_figures(log_path: str | Path, out_dir: str | Path) -> list[Path]:
