@@ -26,7 +26,9 @@ from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.walking import WalkPlan
 from wbc.control.wbc_ik import WbcCarryIK
 from wbc.errors import ConfigError, InfeasibleQP
+from wbc.models._common import ModelError
 from wbc.models.compensation import Compensation, WaistShiftCompensator, robot_com_target
+from wbc.models.load_limit import check_lift
 from wbc.robot.model import Robot
 from wbc.scenario.conditions import PhaseStatus, evaluate
 from wbc.scenario.model import Scenario
@@ -112,6 +114,8 @@ class CarryController:
         self.status = PhaseStatus()
         self.completed: list[str] = []
         self.failed: str | None = None
+        self.lift_refused = False  # the lift met a load above eq. 11's limit
+        self.lift_limit_n: float | None = None  # [N] eq. 11 limit of the refused posture
         self.readings: SensorReadings | None = None
         self.com_target = self.com_nominal.copy()
         self.waist_offset = np.zeros(3)
@@ -181,6 +185,8 @@ class CarryController:
             for side in SIDES
         }  # fmt: skip
         s.task_errors["com"] = float(np.linalg.norm(self.ik.com_position() - self.com_target))
+        if self.lift_refused:  # lowering the refused box: no exit to the next phase
+            return
         exit_ok = evaluate(phase.exit, s) if phase.exit is not None else done
         if exit_ok:
             self.completed.append(phase.name)
@@ -192,6 +198,38 @@ class CarryController:
     def squeeze_force(self, side: str) -> float:
         """Measured inward force of one hand [N] (tared, filtered wrist sensor)."""
         return self.estimator.squeeze_force(side, PALM_NORMALS[side])
+
+    def overloaded(self) -> bool:
+        """Is the measured vertical hand load above eq. 11's limit for the current posture?
+
+        Sensors only: the tared wrist load, the CoM and wrist points from the encoders
+        (and base pose), the polygon of the soles the ankle sensors see in contact.
+        :func:`~wbc.models.load_limit.check_lift` applies its safety factor (1.5). With a
+        compensation on, the CoM it reads is the compensated one (shifted back against the
+        load), so the limit grows as the compensation works. Sets ``lift_refused`` and
+        ``lift_limit_n`` when it returns True.
+        """
+        # The 0.5 Hz low-passed load: the raw one spikes past 2 g as the box leaves its stand.
+        load = self.estimator.load_slow
+        if self.readings is None or load <= 0.0:
+            return False
+        polygon = self.estimator.support.support_polygon(self.readings)
+        if polygon is None:
+            return False
+        hands = np.array([self.hand_measured[s] for s in SIDES])
+        com = self.data.com[0]
+        # Uncompensated, the posture is all there is: keep check_lift's margin (1.5). A
+        # compensation shifts the CoM back as the load grows (the limit grows with it): refuse
+        # only a load the current compensated posture cannot hold (factor 1).
+        safety = 1.5 if self.config.controller.compensation is Compensation.NONE else 1.0
+        try:
+            check = check_lift(load / G, self.robot.mass, com, hands, polygon, safety, g=G)
+        except ModelError:  # the CoM already left the support polygon
+            return False
+        if check.ok:
+            return False
+        self.lift_refused, self.lift_limit_n = True, float(check.limit)
+        return True
 
     def walk_height(self) -> float:
         """Height of the augmented CoM above the ground [m], for the LIPM of the gait."""

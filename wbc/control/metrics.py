@@ -162,6 +162,8 @@ class MetricsTracker:
             "object_lifted": bool(lifted),
             "phases_completed": completed,
             "failed_phase": None if success else (c.failed or c.phase_name or "lift"),  # no rise
+            "lift_refused": bool(c.lift_refused),
+            "lift_limit_n": c.lift_limit_n,
             "true_object_mass_kg": true_mass,
             "identified_object_mass_kg": ident,
             "mass_error_pct": err,

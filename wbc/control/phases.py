@@ -132,8 +132,21 @@ class Lift(Behaviour):
         comply(c)  # lift from where the palms hold the box
         super().start(c)
         c.estimator.identifying = True
+        self.t_refused = 0.0  # [s] since the phase began, when the load was refused
+        self.box_refused = self.box0.copy()  # [m] box centre reference then, shape (3,)
+
+    LOWER_S = 1.0  # [s] to lower a refused box back to where the lift began
 
     def update(self, c: CarryController, t: float) -> bool:
+        if c.lift_refused:  # put the box back down, then end the run
+            a = smooth((t - self.t_refused) / self.LOWER_S)
+            c.refs.box_center = self.box_refused + a * (self.box0 - self.box_refused)
+            if a >= 1.0:
+                c.failed = self.phase.name
+            return False
+        if c.config.controller.refuse_overload and c.overloaded():
+            self.t_refused, self.box_refused = t, c.refs.box_center.copy()
+            return False
         c.refs.box_center = self.box0 + np.array([0.0, 0.0, self.targets.lift_height]) * (
             self.progress(t)
         )

@@ -116,6 +116,9 @@ class ControllerConfig(StrictModel):
     velocity_feedforward: bool = False  # joint velocity targets from the IK reference
     gravity_feedforward: bool = True  # arm/torso joint targets offset by tau_g / kp
     weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
+    #: during the lift, refuse a load above eq. 11's limit (``check_lift``'s safety factor):
+    #: lower the box back and end the run as ``lift_refused`` rather than fall.
+    refuse_overload: bool = True
 
 
 class Perception(StrictModel):
