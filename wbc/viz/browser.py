@@ -9,9 +9,12 @@ from __future__ import annotations
 
 import asyncio
 import base64
+import contextlib
 import json
+import os
 import re
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -52,7 +55,10 @@ class Browser:
     def __init__(self, width: int = 1024, height: int = 768, timeout: float = 60.0) -> None:
         self.width, self.height, self.timeout = width, height, timeout
         self._proc: subprocess.Popen[bytes] | None = None
-        self._profile = tempfile.TemporaryDirectory(prefix="wbc-chromium-")
+        # Chromium's helper processes may still write to the profile while it is removed.
+        self._profile = tempfile.TemporaryDirectory(
+            prefix="wbc-chromium-", ignore_cleanup_errors=True
+        )
         self._ws_url = ""
         self._id = 0
 
@@ -63,7 +69,9 @@ class Browser:
         args = [binary, *FLAGS, f"--user-data-dir={self._profile.name}"]
         args += [f"--window-size={self.width},{self.height}", "--remote-debugging-port=0"]
         args += ["about:blank"]
-        self._proc = subprocess.Popen(args, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL)
+        self._proc = subprocess.Popen(
+            args, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, start_new_session=True
+        )
         port = self._devtools_port()
         deadline = time.monotonic() + self.timeout
         while not self._ws_url:
@@ -79,13 +87,21 @@ class Browser:
 
     def __exit__(self, *exc: object) -> None:
         if self._proc is not None:
-            self._proc.terminate()
+            self._signal_group(signal.SIGTERM)
             try:
                 self._proc.wait(timeout=10)
             except subprocess.TimeoutExpired:
-                self._proc.kill()
+                self._signal_group(signal.SIGKILL)
                 self._proc.wait()
+            self._signal_group(signal.SIGKILL)  # helper processes (renderer, crashpad)
         self._profile.cleanup()
+
+    def _signal_group(self, sig: signal.Signals) -> None:
+        """Signal Chromium and every helper process it started (its own session)."""
+        if self._proc is None:
+            return
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(self._proc.pid, sig)
 
     def _devtools_port(self) -> int:
         assert self._proc is not None and self._proc.stderr is not None
