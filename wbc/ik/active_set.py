@@ -20,7 +20,7 @@ from collections import Counter
 import numpy as np
 
 from wbc.ik.least_distance import LeastDistance
-from wbc.ik.linalg import RowSpace, lstsq_nullspace, lstsq_step
+from wbc.ik.linalg import RowSpace, lstsq_nullspace, lstsq_step, ratio_test
 
 _NONE = np.zeros(0, dtype=int)
 
@@ -170,17 +170,7 @@ class ActiveSetMixin:
                     return None
                 work.remove(int(idx[int(np.argmin(lam))]))
                 continue
-            Cp = C @ p
-            room = d - C @ z_cur
-            can_block = Cp > 1e-14 * (1.0 + np.abs(room))
-            can_block[idx] = False  # rows of the working set stay active
-            moving = np.flatnonzero(can_block)
-            alpha, block = 1.0, -1
-            if moving.size:
-                ratios = np.maximum(room[moving], 0.0) / Cp[moving]
-                j = int(np.argmin(ratios))
-                if ratios[j] < 1.0:
-                    alpha, block = float(ratios[j]), int(moving[j])
+            alpha, block = ratio_test(C, d, z_cur, p, idx)
             z_cur = z_cur + alpha * p
             if block >= 0:
                 work.append(block)

@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import lapack
 
+from wbc.ik.linalg import ratio_test
+
 #: ``R`` with a diagonal below this times its largest entry is left to the general method
 _COND_TOL = 1e-8
 
@@ -130,17 +132,7 @@ class LeastDistance:
                     return y_eq, idx, lam, "active set"
                 work.remove(int(idx[int(np.argmin(lam))]))
                 continue
-            Bp = B @ p
-            room = d - B @ y_cur
-            can_block = Bp > 1e-14 * (1.0 + np.abs(room))
-            can_block[idx] = False  # rows of the working set stay active
-            moving = np.flatnonzero(can_block)
-            alpha, block = 1.0, -1
-            if moving.size:
-                ratios = np.maximum(room[moving], 0.0) / Bp[moving]
-                j = int(np.argmin(ratios))
-                if ratios[j] < 1.0:
-                    alpha, block = float(ratios[j]), int(moving[j])
+            alpha, block = ratio_test(B, d, y_cur, p, idx)
             y_cur = y_cur + alpha * p
             if block >= 0:
                 work.append(block)

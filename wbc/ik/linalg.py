@@ -166,3 +166,29 @@ def lstsq_step(
         raise np.linalg.LinAlgError(f"dormqr failed (info={info})")
     y, _ = lapack.dtrtrs(qr[:rank, :rank], r[jpvt - 1], lower=0, trans=1)
     return NQ[:, :rank] @ y, NQ[:, rank:], rank
+
+
+def ratio_test(
+    C: np.ndarray, d: np.ndarray, x: np.ndarray, p: np.ndarray, working: np.ndarray
+) -> tuple[float, int]:
+    """Primal active-set step: the largest ``alpha <= 1`` keeping ``C (x + alpha p) <= d``.
+
+    Args:
+        C, d: inequality rows, shapes (m, n) and (m,).
+        x: current feasible point, shape (n,); p: step direction, shape (n,).
+        working: indices of the working-set rows, which stay active and never block.
+
+    Returns:
+        ``(alpha, block)``: the step length and the blocking row (-1 when none blocks).
+    """
+    Cp = C @ p
+    room = d - C @ x
+    can_block = Cp > 1e-14 * (1.0 + np.abs(room))
+    can_block[working] = False  # rows of the working set stay active
+    moving = np.flatnonzero(can_block)
+    if moving.size:
+        ratios = np.maximum(room[moving], 0.0) / Cp[moving]
+        j = int(np.argmin(ratios))
+        if ratios[j] < 1.0:
+            return float(ratios[j]), int(moving[j])
+    return 1.0, -1
