@@ -57,3 +57,7 @@ hand_pad:
   points: [[-0.058, 0.035, 0.06], [-0.058, -0.035, 0.06], [-0.058, 0.035, -0.02], [-0.058, -0.035, -0.02]]
   right_points: [[0.058, 0.035, 0.06], [0.058, -0.035, 0.06], [0.058, 0.035, -0.02], [0.058, -0.035, -0.02]]
   radius: 0.008
+# The thigh mesh's convex hull is 0.28 m wide down to the knee (the hip actuator at its top):
+# cut into slabs, each with its own hull, the legs clear stands and a held box as the real
+# legs do (wbc.robot.mujoco_slices).
+collision_slices: {leg_left_3_link: 5, leg_right_3_link: 5, leg_left_4_link: 4, leg_right_4_link: 4}

@@ -108,6 +108,8 @@ class RobotConfig(StrictModel):
     effort_limits: dict[str, Positive] = Field(default_factory=dict)  # [N m] overrides of the URDF
     locked_joints: list[str] = Field(default_factory=list)  # held at their nominal value
     hand_pad: HandPad | None = None  # collision pad on both hands (MuJoCo), e.g. for squeezing
+    #: body -> number of slabs its collision mesh is cut into (MuJoCo; wbc.robot.mujoco_slices)
+    collision_slices: dict[str, Annotated[int, Field(ge=1, le=16)]] = Field(default_factory=dict)
     source: str | None = Field(default=None, exclude=True)  # file the config came from
 
 

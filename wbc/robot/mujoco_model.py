@@ -36,6 +36,7 @@ import pinocchio as pin
 
 from wbc.errors import SimulationError
 from wbc.robot.model import Robot
+from wbc.robot.mujoco_slices import slice_collisions
 from wbc.robot.mujoco_urdf import (
     ROBOT_CONAFFINITY,
     ROBOT_CONTYPE,
@@ -283,6 +284,10 @@ def build_mujoco(
         if geom.contype or geom.conaffinity:  # URDF collision geoms (visual ones have 0, 0)
             geom.contype, geom.conaffinity = ROBOT_CONTYPE, ROBOT_CONAFFINITY
 
+    slice_collisions(
+        spec, robot.config.collision_slices, ROBOT_CONTYPE, ROBOT_CONAFFINITY,
+        source=robot.config.source,
+    )  # fmt: skip
     # Sole boxes replace the foot collision meshes, whose hull is far smaller than the sole.
     sole = robot.config.sole
     sole_names: dict[str, str] = {}
