@@ -23,6 +23,7 @@ from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.placo_ik import IKWeights, PlacoCarryIK
 from wbc.control.references import PALM_NORMALS, SIDES, References
 from wbc.control.stabilizer import ZmpStabilizer
+from wbc.control.statics import standing_torques, support_share
 from wbc.control.walking import WalkPlan
 from wbc.control.wbc_ik import WbcCarryIK
 from wbc.errors import ConfigError, InfeasibleQP
@@ -386,17 +387,33 @@ class CarryController:
                 r.gap[s] = float(np.clip(gap, -cfg.max_offset, cfg.max_offset))
 
     def _feedforward(self, q_ref: np.ndarray) -> np.ndarray:
-        """Gravity torques of the upper body and of the measured hand load [N m], shape (n,)."""
+        """Gravity torques of the upper body and of the measured hand load [N m], shape (n,);
+        with ``controller.leg_feedforward`` the legs' too, by inverse statics on the soles
+        (:mod:`wbc.control.statics`), the weight split by the ZMP reference."""
         model, data = self.robot.model, self.data
-        tau = pin.rnea(model, data, q_ref, np.zeros(model.nv), np.zeros(model.nv))[6:].copy()
+        forces: dict[str, np.ndarray] = {}
         if self.refs.hands_active:
             load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
             f = np.array([0.0, 0.0, min(load[2], 0.0)])  # vertical, the squeeze cancels out
+            forces = {s: f for s in SIDES}
+        if self.config.controller.leg_feedforward:
+            r = self.refs
+            share = support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+            rd = self.readings
+            if self.config.controller.leg_feedforward_share == "measured" and rd is not None:
+                # the split the ankle sensors see: the feed-forward holds what each leg
+                # carries now, never pushes the body toward where the plan wants the weight
+                fz = [max(float(rd.wrenches[f"{s}_ankle_ft"].force[2]), 0.0) for s in SIDES]
+                if sum(fz) > 1.0:
+                    share = fz[0] / sum(fz)
+            return standing_torques(self.robot, data, q_ref, share, forces)
+        tau = pin.rnea(model, data, q_ref, np.zeros(model.nv), np.zeros(model.nv))[6:].copy()
+        if forces:
             pin.computeJointJacobians(model, data, q_ref)
             pin.updateFramePlacements(model, data)
             for s in SIDES:
                 fid = self.robot.frame_id(self.robot.frame(f"{s}_hand"))
                 J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-                tau -= J[:3, 6:].T @ f
+                tau -= J[:3, 6:].T @ forces[s]
         tau[~self._ff_mask] = 0.0
         return tau

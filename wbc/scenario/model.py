@@ -115,6 +115,11 @@ class ControllerConfig(StrictModel):
     weight_blend_s: NonNegative = 0.0  # [s] IK weights blend to a phase's overrides (0: at once)
     velocity_feedforward: bool = False  # joint velocity targets from the IK reference
     gravity_feedforward: bool = True  # arm/torso joint targets offset by tau_g / kp
+    #: the legs' static torques too (inverse statics on the soles, wbc.control.statics)
+    leg_feedforward: bool = False
+    #: how the legs' feed-forward splits the weight: by the ZMP reference, or as the ankle
+    #: sensors measure it
+    leg_feedforward_share: Literal["planned", "measured"] = "planned"
     weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
     #: during the lift, refuse a load above eq. 11's limit (``check_lift``'s safety factor):
     #: lower the box back and end the run as ``lift_refused`` rather than fall.
