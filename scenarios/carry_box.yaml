@@ -1,20 +1,23 @@
 # Talos squats, grasps a 10 kg box by squeezing it (friction only, no weld), lifts it while
-# identifying its mass and CoG from the wrist sensors, stands up, steps 0.4 m sideways
+# identifying its mass and CoG from the wrist sensors, stands up, steps 0.5 m sideways
 # around the pick stand, walks 1.1 m forward, places it on a second stand, lets go and
-# steps back to standing. Does not succeed yet (docs/results.md, "Walking with the box").
+# steps back to standing. Does not succeed yet: with 10 kg it now walks 1.0 m, the place
+# fails (docs/results.md, "Walking with the box").
 #   wbc run carry_box
 #   wbc run carry_box --set world.object.mass=15 --set world.object.com_offset=[0.04,0,0]
 #   wbc run carry_box --set controller.compensation=none
 name: carry_box
-description: squat, grasp by squeezing, lift with identification, side-step 0.4 m, walk 1.1 m, place, release
+description: squat, grasp by squeezing, lift with identification, side-step 0.5 m, walk 1.1 m, place, release
 robot: talos
 world:
   floor_friction: 1.0
   stands:
     - {name: pick, size: [0.1, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}   # a narrow post: the knees clear it sooner
-    - {name: place, size: [0.2, 0.25, 0.55], position: [1.52, 0.4, 0.275]}
+    # Lower than the carried box's bottom, and where the robot's feet really end (they land
+    # ~11 cm short of the plan over the walk and drift 6 cm to the right).
+    - {name: place, size: [0.2, 0.25, 0.45], position: [1.42, 0.45, 0.225]}
   object:                      # the truth: hidden from the controller
-    size: [0.25, 0.35, 0.25]   # [m] x (depth), y (width, between the palms), z
+    size: [0.15, 0.35, 0.25]   # [m] x (depth; 0.25 touched the thighs), y (between the palms), z
     mass: 10.0                 # [kg]
     com_offset: [0.0, 0.0, 0.0]
     friction: 1.0
@@ -22,7 +25,7 @@ world:
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
-  place_position: [1.52, 0.4, 0.68]   # [m] box centre above the place stand (top at 0.55)
+  place_position: [1.42, 0.45, 0.58]   # [m] box centre above the place stand (top at 0.45)
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
@@ -30,6 +33,11 @@ controller:
   # The CoM above the hands: at the default 100 the IK left its CoM 4-5 cm behind the target
   # with the box held ahead, and the real CoM fell 20 cm behind while walking.
   weights: {com: 1000.0}
+  # Inverse statics on the soles as the legs' feed-forward: without it the stance hip sags
+  # (kp 3000) and the swing foot touches down early; the 10 kg side step fell every time.
+  leg_feedforward: true
+  # Stiff (position-controlled) arms while walking: the grasp impedance let the box twist.
+  walk_arm_position_control: true
   compensation: augmented_com    # none | waist_shift | augmented_com
   identification: true
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
@@ -67,34 +75,26 @@ phases:
     action: stand_up
     stack: carry
     duration: 3.0
-    targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.38}
-  # Walk-ready posture: the pelvis upright takes the torso joint off its limit (the squat
-  # leaves it there, pelvis pitched back), so the walk does not swing the torso.
-  - name: prepare_walk
-    action: stand_up
-    stack: carry
-    duration: 1.5
-    weights: {pelvis: 3.0}
-    targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.30}
+    targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.34}
   # Sideways first: walking straight ahead from the grasp, the knees hit the pick stand
   # (the bent knees are 0.19-0.22 m ahead of the ankles and 0.37 m high).
+  # Slow steps (1.2 s, 40 % double support): at 0.9 s the lateral weight transfer with the box
+  # overshot and the robot fell; no pelvis-upright weight (a weight jump dropped the box).
   - name: side_step
     action: walk
     stack: carry
-    weights: {pelvis: 3.0}
-    targets: {steps: 8, step_length: 0.0, step_lateral: 0.1, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
+    targets: {steps: 10, step_length: 0.0, step_lateral: 0.1, step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
     exit: {done: true}
   - name: walk
     action: walk
     stack: carry
-    weights: {pelvis: 3.0}
-    targets: {steps: 9, step_length: 0.15, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
+    targets: {steps: 9, step_length: 0.15, step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
     exit: {done: true}
   - name: place
     action: place
     stack: carry
     duration: 2.5
-    targets: {com_drop: 0.09}
+    targets: {com_drop: 0.13}
   - name: release
     action: release
     stack: carry
