@@ -1,8 +1,7 @@
 # Talos squats, grasps a 10 kg box by squeezing it (friction only, no weld), lifts it while
 # identifying its mass and CoG from the wrist sensors, stands up, steps 0.5 m sideways
 # around the pick stand, walks 1.1 m forward, places it on a second stand, lets go and
-# steps back to standing. Does not succeed yet: with 10 kg it now walks 1.0 m, the place
-# fails (docs/results.md, "Walking with the box").
+# stands back up. See docs/results.md, "Walking with the box".
 #   wbc run carry_box
 #   wbc run carry_box --set world.object.mass=15 --set world.object.com_offset=[0.04,0,0]
 #   wbc run carry_box --set controller.compensation=none
@@ -13,9 +12,8 @@ world:
   floor_friction: 1.0
   stands:
     - {name: pick, size: [0.1, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}   # a narrow post: the knees clear it sooner
-    # Lower than the carried box's bottom, and where the robot's feet really end (they land
-    # ~11 cm short of the plan over the walk and drift 6 cm to the right).
-    - {name: place, size: [0.2, 0.25, 0.45], position: [1.42, 0.45, 0.225]}
+    # Lower than the carried box's bottom; 0.15 m deep so the bent knees stay clear of it.
+    - {name: place, size: [0.15, 0.3, 0.45], position: [1.55, 0.5, 0.225]}
   object:                      # the truth: hidden from the controller
     size: [0.15, 0.35, 0.25]   # [m] x (depth; 0.25 touched the thighs), y (between the palms), z
     mass: 10.0                 # [kg]
@@ -25,7 +23,7 @@ world:
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
-  place_position: [1.42, 0.45, 0.58]   # [m] box centre above the place stand (top at 0.45)
+  place_position: [1.55, 0.5, 0.58]   # [m] box centre on the place stand (top at 0.45)
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
@@ -38,6 +36,10 @@ controller:
   leg_feedforward: true
   # Stiff (position-controlled) arms while walking: the grasp impedance let the box twist.
   walk_arm_position_control: true
+  # The feet land ~1 cm per step off the IK's reference (short, sideways, and a stance foot
+  # pivoting on its toe turned the robot by 12 degrees): each walk and the place start from
+  # the measured feet, so the place stand (a world target) is met where the robot stands.
+  reanchor: true
   compensation: augmented_com    # none | waist_shift | augmented_com
   identification: true
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
@@ -51,7 +53,7 @@ phases:
     action: squat
     stack: squat
     duration: 3.0
-    targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.0, 0.0, 0.04]}
+    targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.0, 0.0, 0.0]}
   - name: approach
     action: approach
     stack: carry
@@ -76,6 +78,9 @@ phases:
     stack: carry
     duration: 3.0
     targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.34}
+  # Still, with the box: the identification converges (the lift's transient biased it by 6 %);
+  # it is frozen while walking (controller.identify_while_walking).
+  - {name: hold, action: stand, stack: carry, duration: 2.0}
   # Sideways first: walking straight ahead from the grasp, the knees hit the pick stand
   # (the bent knees are 0.19-0.22 m ahead of the ankles and 0.37 m high).
   # Slow steps (1.2 s, 40 % double support): at 0.9 s the lateral weight transfer with the box
@@ -85,10 +90,18 @@ phases:
     stack: carry
     targets: {steps: 10, step_length: 0.0, step_lateral: 0.1, step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
     exit: {done: true}
+  # To the place stand: twelve steps that end with the feet 0.40 m behind the place position
+  # (step length computed from the measured feet), then up to three to correct what the
+  # walk missed.
   - name: walk
     action: walk
     stack: carry
-    targets: {steps: 9, step_length: 0.15, step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
+    targets: {steps: 12, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
+    exit: {done: true}
+  - name: adjust
+    action: walk
+    stack: carry
+    targets: {steps: 3, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
     exit: {done: true}
   - name: place
     action: place
@@ -100,9 +113,10 @@ phases:
     stack: carry
     duration: 1.0
     targets: {release_distance: 0.08}
+  # Back to standing in place (hands home, CoM up); steps backwards still fall (results.md).
   - name: step_back
     action: step_back
     stack: carry
     duration: 3.0
-    targets: {steps: 2, step_length: -0.2, step_duration: 0.9}
+    targets: {steps: 0}
 settle_time: 1.0

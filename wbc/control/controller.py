@@ -21,7 +21,7 @@ from wbc.control.estimation import Estimator
 from wbc.control.foot_damping import FootDamping, FootDampingGains
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.placo_ik import IKWeights, PlacoCarryIK
-from wbc.control.references import PALM_NORMALS, SIDES, References
+from wbc.control.references import SIDES, References, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
 from wbc.control.walking import WalkPlan
@@ -32,13 +32,17 @@ from wbc.models.compensation import Compensation, WaistShiftCompensator, robot_c
 from wbc.models.load_limit import check_lift
 from wbc.robot.model import Robot
 from wbc.scenario.conditions import PhaseStatus, evaluate
-from wbc.scenario.model import Scenario
+from wbc.scenario.model import Action, Scenario
 from wbc.sim.sensors import SensorReadings
 
 G = 9.81
 #: Joints whose targets get a gravity feed-forward (legs are loaded through the feet).
 _FF_PREFIXES = ("arm_", "torso_", "head_", "gripper_", "left_shoulder", "right_shoulder",
                 "left_elbow", "right_elbow", "left_wrist", "right_wrist", "waist_")  # fmt: skip
+
+
+#: phases that start by moving the references onto the measured feet (controller.reanchor)
+_REANCHOR_ACTIONS = (Action.WALK, Action.PLACE, Action.STEP_BACK)
 
 
 @dataclass
@@ -107,6 +111,8 @@ class CarryController:
         self.support_nominal = self.refs.support_centre()
         self.squeezing = False
         self.holding = True
+        #: the box is being set down (place): the compensation follows the measured hand load
+        self.setting_down = False
         self.walk_plan: WalkPlan | None = None
         self.phases = list(scenario.phases)
         self.index = -1
@@ -130,6 +136,7 @@ class CarryController:
         self.impedance = ArmImpedance(robot, n_torque_joints=cfg.arm_torque_joints)
         self.impedance_active = False
         self.qp_failures = 0
+        self.reanchor_shifts: list[np.ndarray] = []  # [m, m, rad] of each reanchor(), (3,)
         self._q_ref_prev: np.ndarray | None = None
         self.hand_measured = {s: p.copy() for s, p in self.hand_nominal.items()}
         #: Grasp z axis (fingers -> wrist) while holding: wrist behind and above the fingers,
@@ -160,8 +167,37 @@ class CarryController:
             self._weights_to = IKWeights(**w)
             self._weights_start = now
             self._blend_weights(now)
+            if self.config.controller.reanchor and phase.action in _REANCHOR_ACTIONS:
+                self.reanchor()
             self.behaviour = make_behaviour(phase)
             self.behaviour.start(self)
+
+    def reanchor(self) -> None:
+        """Move the references onto the measured feet (ground-plane translation and yaw).
+
+        The IK integrates its own reference model; the real feet land a little off it
+        (about 1 cm per step with a box, short and to one side, and a stance foot pivoting
+        on its toe turns the robot by 10 degrees), so world targets drift away from the
+        robot. Moving the references and the reference model together leaves every joint
+        target unchanged; afterwards the references are where the encoders and the base
+        pose put the real feet, and the grasp's heading (:attr:`References.yaw`) turns with
+        them. Called in double support, at phase starts.
+        """
+        if self.readings is None:
+            return
+        meas = [self.data.oMf[self.robot.frame_id(self.robot.frame(f"{s}_sole"))] for s in SIDES]
+        ref = [self.refs.feet[s] for s in SIDES]
+        dyaw = float(np.mean([
+            np.arctan2(m.rotation[1, 0], m.rotation[0, 0]) - np.arctan2(r[1, 0], r[0, 0])
+            for m, r in zip(meas, ref, strict=True)
+        ]))  # fmt: skip
+        dyaw = float(np.arctan2(np.sin(dyaw), np.cos(dyaw)))
+        pivot = self.refs.support_centre()
+        d = 0.5 * (meas[0].translation[:2] + meas[1].translation[:2]) - pivot
+        self.refs.move(d, dyaw, pivot)
+        self.ik.shift_base(d, dyaw, pivot)
+        self.wrist_axis = rot_z(dyaw) @ self.wrist_axis
+        self.reanchor_shifts.append(np.r_[d, dyaw])
 
     def _blend_weights(self, now: float) -> None:
         blend = self.config.controller.weight_blend_s
@@ -198,7 +234,7 @@ class CarryController:
     # -- estimation helpers -------------------------------------------------
     def squeeze_force(self, side: str) -> float:
         """Measured inward force of one hand [N] (tared, filtered wrist sensor)."""
-        return self.estimator.squeeze_force(side, PALM_NORMALS[side])
+        return self.estimator.squeeze_force(side, self.refs.normal(side))
 
     def overloaded(self) -> bool:
         """Is the measured vertical hand load above eq. 11's limit for the current posture?
@@ -258,6 +294,8 @@ class CarryController:
         zmp_ref = r.zmp_override if r.zmp_override is not None else r.balance_xy
         r.zmp_ref = np.asarray(zmp_ref, dtype=float)
         m_o, p_o = self.estimator.object_model() if self.holding else (0.0, np.zeros(3))
+        if self.setting_down:  # the support takes the box over: compensate what the hands carry
+            m_o = min(m_o, max(self.estimator.load, 0.0) / G)
         com = np.array([r.balance_xy[0], r.balance_xy[1], r.com_z])
         # Compensate only once the lift has begun: before, the wrist load is the squeeze's
         # friction against a box still resting on its support, not the box's weight.
@@ -336,21 +374,19 @@ class CarryController:
         for s in SIDES:
             palm, wrist = r.palm_axis[s], r.wrist_axis[s]
             axes[s] = [
-                (self.ik.palm_axis_local[s], PALM_NORMALS[s] if palm is None else palm),
+                (self.ik.palm_axis_local[s], r.normal(s) if palm is None else palm),
                 (np.array([0.0, 0.0, 1.0]), self.wrist_axis if wrist is None else wrist),
             ]
         push_offset = {
             s: self.ik.palm_axis_local[s] * self.config.controller.hand.palm_depth for s in SIDES
         }
         if self.impedance.n_torque_joints == 0:  # position-controlled arms, pushed by torques
-            push = self.impedance.push_torques(
-                readings.q, PALM_NORMALS, self.f_squeeze, push_offset
-            )
+            push = self.impedance.push_torques(readings.q, r.normals, self.f_squeeze, push_offset)
             for s in SIDES:
                 tau_ff[self.impedance.joints[s]] += push[s]
             return
         tau = self.impedance.torques(
-            readings.q, readings.v, {s: r.hand_target(s) for s in SIDES}, axes, PALM_NORMALS,
+            readings.q, readings.v, {s: r.hand_target(s) for s in SIDES}, axes, r.normals,
             self.f_squeeze, {s: f_load for s in SIDES}, free_normal=self.squeezing,
             hold_x=self.estimator.identifying,
             push_offset=push_offset,
@@ -382,7 +418,7 @@ class CarryController:
             # by ``preload``), so the joint PD holds the posture without fighting the push.
             r = self.refs
             for s in SIDES:
-                gap = float((self.hand_measured[s] - r.box_center) @ (-PALM_NORMALS[s]))
+                gap = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
                 gap -= r.half_width + cfg.preload
                 r.gap[s] = float(np.clip(gap, -cfg.max_offset, cfg.max_offset))
 

@@ -62,6 +62,8 @@ class Estimator:
         self._tare_n = 0
         self.tared = False
         self.identifying = False
+        #: estimate frozen (e.g. while walking): identifying stays on for the compensation
+        self.frozen = False
         self.estimate: ObjectEstimate | None = None
         self.zmp: np.ndarray | None = None
         self.zmp_margin = float("nan")
@@ -101,7 +103,7 @@ class Estimator:
             h.point = w.point.copy()
         self.load_slow += self._alpha_load * (self.load - self.load_slow)
         self.zmp_margin, self.zmp = self.support.zmp_margin(readings)
-        if self.identification and self.identifying:
+        if self.identification and self.identifying and not self.frozen:
             self.estimate = self.identifier.update(self._sample(readings, tared=False))
 
     def squeeze_force(self, side: str, palm_normal: np.ndarray) -> float:

@@ -151,8 +151,9 @@ class MetricsTracker:
             p.action is Action.LIFT for p in self.scenario.phases
         )
         lifted = not lifts or self.max_rise >= MIN_LIFT_RISE
+        placed = place_err is None or place_err <= self.scenario.place_tolerance
         success = (not fell and not self.object_dropped and c.failed is None and lifted
-                   and len(completed) == len(self.scenario.phases))  # fmt: skip
+                   and placed and len(completed) == len(self.scenario.phases))  # fmt: skip
         margin = float(np.min(self.margins)) if self.margins else None
         return {
             "success": bool(success),
@@ -161,7 +162,10 @@ class MetricsTracker:
             "object_max_rise_m": self.max_rise if self.obj_z0 is not None else None,
             "object_lifted": bool(lifted),
             "phases_completed": completed,
-            "failed_phase": None if success else (c.failed or c.phase_name or "lift"),  # no rise
+            # no rise: "lift"; every phase done but the box off its target: "place"
+            "failed_phase": None
+            if success
+            else (c.failed or c.phase_name or ("place" if not placed else "lift")),
             "lift_refused": bool(c.lift_refused),
             "lift_limit_n": c.lift_limit_n,
             "true_object_mass_kg": true_mass,
@@ -172,6 +176,8 @@ class MetricsTracker:
             "max_zmp_shift_lift_m": shift,
             "walked_distance_m": walked,
             "place_error_m": place_err,
+            # [x m, y m, yaw rad] each reanchor moved the references by (controller.reanchor)
+            "reanchor_shifts": [[float(v) for v in d] for d in c.reanchor_shifts],
             "squeeze_force_n": float(np.median(self.squeeze)) if self.squeeze else None,
             "object_slip_m": self.slip_max if self.slip_ref is not None else None,
             "solve_time_us": {"median": float(np.median(st)), "p99": float(np.percentile(st, 99))},

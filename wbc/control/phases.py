@@ -11,9 +11,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from wbc.control.references import PALM_NORMALS, SIDES, blend_axis, smooth
+from wbc.control.references import SIDES, blend_axis, smooth
 from wbc.control.walking import WalkPlan, plan_walk
 from wbc.scenario.model import Action, PhaseConfig
+
+G = 9.81  # [m/s^2]
 
 if TYPE_CHECKING:
     from wbc.control.controller import CarryController
@@ -58,7 +60,7 @@ class Squat(Behaviour):
         self.box_target = box + np.array([gx, 0.0, gz])
         self.half_width = 0.5 * size[1] + c.config.controller.hand.palm_depth
         self.pregrasp = {
-            s: self.box_target - (self.half_width + self.targets.hand_clearance) * PALM_NORMALS[s]
+            s: self.box_target - (self.half_width + self.targets.hand_clearance) * c.refs.normal(s)
             for s in SIDES
         }
         # Turn the hands gradually: a sudden orientation task would jerk the arms.
@@ -75,7 +77,7 @@ class Squat(Behaviour):
             return t >= self.duration
         for s in SIDES:
             r.hand_free[s] = self.free0[s] + a * (self.pregrasp[s] - self.free0[s])
-            r.palm_axis[s] = blend_axis(self.palm0[s], PALM_NORMALS[s], a)
+            r.palm_axis[s] = blend_axis(self.palm0[s], r.normal(s), a)
             r.wrist_axis[s] = blend_axis(self.wrist0[s], c.wrist_axis, a)
         if t >= self.duration - 0.3 and c.readings is not None:
             c.estimator.tare(c.readings)  # hands nearly still, nothing touched yet
@@ -175,17 +177,51 @@ class StandUp(Behaviour):
         return t >= self.duration
 
 
+def goal_steps(
+    centre: np.ndarray, goal: np.ndarray, steps: int, max_step: float, tolerance: float
+) -> tuple[float, float, int]:
+    """Step length, sideways step and step count that bring the feet centre from ``centre``
+    to ``goal`` [m], shape (2,), in ``steps`` steps (see :func:`plan_walk`: the centre moves
+    ``(steps - 1.5) * length`` forward, ``lateral`` per leading step sideways).
+
+    Returns ``(0, 0, 0)`` when the goal is within ``tolerance``. More steps than asked are
+    taken when a step would exceed ``max_step``.
+    """
+    d = np.asarray(goal, float)[:2] - np.asarray(centre, float)[:2]
+    if float(np.abs(d).max()) <= tolerance:
+        return 0.0, 0.0, 0
+    steps = max(steps, 2)
+    while True:
+        length = float(d[0]) / (steps - 1.5)
+        lateral = float(d[1]) / ((steps - 1 + 1) // 2)  # leading steps among the first steps-1
+        if max(abs(length), abs(lateral)) <= max_step or steps >= 40:
+            return length, lateral, steps
+        steps += 1
+
+
 class Walk(Behaviour):
     """Walk ``steps`` steps of ``step_length`` straight ahead, carrying what the hands hold."""
 
     def start(self, c: CarryController) -> None:
         super().start(c)
         tg = self.targets
+        if not c.config.controller.identify_while_walking:
+            c.estimator.frozen = True
         feet = {s: c.refs.feet[s][:3, 3].copy() for s in SIDES}
+        length, lateral, steps = tg.step_length, tg.step_lateral, tg.steps
+        if tg.goal_from_place is not None:
+            length, lateral, steps = goal_steps(
+                c.refs.support_centre(), np.asarray(c.place_position[:2]) + tg.goal_from_place,
+                steps, tg.max_step_length, tg.goal_tolerance,
+            )  # fmt: skip
+        self.goal_reached = steps == 0
+        if self.goal_reached:
+            self.duration = 0.0
+            return
         self.walk: WalkPlan = plan_walk(
-            feet, c.refs.balance_xy, c.walk_height(), tg.steps, tg.step_length,
+            feet, c.refs.balance_xy, c.walk_height(), steps, length,
             tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
-            lateral=tg.step_lateral,
+            lateral=lateral,
         )  # fmt: skip
         self.duration = self.walk.duration
         self.box_rel = self.box0[:2] - self.balance0
@@ -196,6 +232,8 @@ class Walk(Behaviour):
             c.impedance.n_torque_joints = 0  # stiff arms while walking (see ControllerConfig)
 
     def update(self, c: CarryController, t: float) -> bool:
+        if self.goal_reached:
+            return True
         i = min(round(t / c.dt), len(self.walk.com) - 1)
         r = c.refs
         for s in SIDES:
@@ -215,20 +253,32 @@ class Walk(Behaviour):
 
 
 class Place(Behaviour):
-    """Bring the box centre to the place position (CoM lowered by ``com_drop``)."""
+    """Bring the box centre to the place position (CoM lowered by ``com_drop``); stop going
+    down as soon as the support carries the box (the wrist sensors' load falls below
+    :attr:`SUPPORTED` of its weight), so the hands never press it into the stand."""
+
+    SUPPORTED = 0.3  # share of the box's weight left on the hands once it rests on the stand
+    SETTLE_S = 0.3  # [s] held still after touch-down
 
     def start(self, c: CarryController) -> None:
         super().start(c)
         self.box1 = np.array(c.place_position, dtype=float)
+        c.setting_down = True
         self.com_z1 = c.com_nominal[2] - self.targets.com_drop
-        shift = self.box1[:2] - self.box0[:2]
-        self.balance1 = self.balance0 + 0.0 * shift
+        self.weight = c.estimator.object_model()[0] * G  # [N]
+        self.touched: float | None = None  # [s] since the phase began, at touch-down
 
     def update(self, c: CarryController, t: float) -> bool:
-        a = self.progress(t)
         r = c.refs
+        if self.touched is not None:
+            return t - self.touched >= self.SETTLE_S
+        a = self.progress(t)
         r.box_center = self.box0 + a * (self.box1 - self.box0)
         r.com_z = self.com_z0 + a * (self.com_z1 - self.com_z0)
+        if a > 0.3 and self.weight > 0.0 and c.estimator.load < self.SUPPORTED * self.weight:
+            self.touched = t
+            comply(c)  # hold the box where it rests
+            return False
         return t >= self.duration
 
 

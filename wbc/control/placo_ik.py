@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import placo
 
+from wbc.control.references import move_base
 from wbc.errors import InfeasibleQP
 from wbc.robot.model import Robot
 
@@ -187,6 +188,16 @@ class PlacoCarryIK:
         self.torso.configure("torso", "soft", w.torso)
         self.pelvis.configure("pelvis", "soft", max(w.pelvis, 1e-9))
         self.posture.configure("posture", "soft", w.posture)
+
+    def shift_base(self, d: np.ndarray, dyaw: float = 0.0, pivot: np.ndarray | None = None) -> None:
+        """Move the reference model rigidly in the ground plane: turn by ``dyaw`` [rad] about
+        the vertical through ``pivot`` [m], shape (2,) (default the origin), then translate by
+        ``d`` [m], shape (2,). The joints stay as they are (the caller moves the targets
+        the same way)."""
+        q = np.array(self.pr.state.q, dtype=float).copy()
+        q[:7] = move_base(q[:7], d, dyaw, pivot)
+        self.pr.state.q = q
+        self.pr.update_kinematics()
 
     # -- targets ------------------------------------------------------------
     def frame_pose(self, role: str) -> np.ndarray:

@@ -7,8 +7,31 @@ from dataclasses import dataclass, field
 import numpy as np
 
 SIDES = ("left", "right")
-#: Palm normal (grasp-frame x axis) of each hand, pointing into the box (world frame).
+#: Palm normal (grasp-frame x axis) of each hand, pointing into the box, at heading 0 (world).
 PALM_NORMALS = {"left": np.array([0.0, -1.0, 0.0]), "right": np.array([0.0, 1.0, 0.0])}
+
+
+def rot_z(yaw: float) -> np.ndarray:
+    """Rotation about the world z axis by ``yaw`` [rad], shape (3, 3)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def move_base(
+    base: np.ndarray, d: np.ndarray, dyaw: float = 0.0, pivot: np.ndarray | None = None
+) -> np.ndarray:
+    """A floating-base pose ``[x, y, z, qx, qy, qz, qw]``, shape (7,), turned by ``dyaw``
+    [rad] about the vertical through ``pivot`` [m], shape (2,) (default the origin), then
+    translated by ``d`` [m], shape (2,) in the ground plane."""
+    out = np.array(base, dtype=float)
+    c = np.zeros(2) if pivot is None else np.asarray(pivot, dtype=float)[:2]
+    R = rot_z(dyaw)
+    out[:2] = R[:2, :2] @ (out[:2] - c) + c + np.asarray(d, dtype=float)[:2]
+    x, y, z, w = out[3:7]
+    h = 0.5 * dyaw  # q_turn * q: the turn about z applied in the world frame
+    cz, sz = np.cos(h), np.sin(h)
+    out[3:7] = [cz * x - sz * y, cz * y + sz * x, cz * z + sz * w, cz * w - sz * z]
+    return out
 
 
 def blend_axis(a: np.ndarray, b: np.ndarray, w: float) -> np.ndarray:
@@ -55,13 +78,53 @@ class References:
     #: per hand, palm normal and wrist axis targets (world, unit); None: orientation free
     palm_axis: dict[str, np.ndarray | None] = field(default_factory=lambda: dict.fromkeys(SIDES))
     wrist_axis: dict[str, np.ndarray | None] = field(default_factory=lambda: dict.fromkeys(SIDES))
+    #: [rad] heading of the grasp: the palm normals turn with it (see :meth:`move`)
+    yaw: float = 0.0
+
+    def normal(self, side: str) -> np.ndarray:
+        """Palm normal of one hand (world, unit, into the box) at the current heading."""
+        return rot_z(self.yaw) @ PALM_NORMALS[side]
+
+    @property
+    def normals(self) -> dict[str, np.ndarray]:
+        return {s: self.normal(s) for s in SIDES}
 
     def hand_target(self, side: str) -> np.ndarray:
         """Grasp-point target of one hand [m], shape (3,)."""
         if not self.hands_active:
             return self.hand_free[side]
-        outward = -PALM_NORMALS[side]
+        outward = -self.normal(side)
         return self.box_center + (self.half_width + self.gap[side]) * outward
 
     def support_centre(self) -> np.ndarray:
         return 0.5 * (self.feet["left"][:2, 3] + self.feet["right"][:2, 3])
+
+    def move(self, d: np.ndarray, dyaw: float = 0.0, pivot: np.ndarray | None = None) -> None:
+        """Turn every world-frame reference by ``dyaw`` [rad] about the vertical through
+        ``pivot`` [m], shape (2,) (default the support centre), then translate it by ``d``
+        [m], shape (2,) (see :meth:`wbc.control.controller.CarryController.reanchor`)."""
+        d = np.asarray(d, dtype=float)[:2]
+        c = self.support_centre() if pivot is None else np.asarray(pivot, dtype=float)[:2]
+        R = rot_z(dyaw)
+
+        def point(p: np.ndarray) -> np.ndarray:
+            out = np.array(p, dtype=float)
+            out[:2] = R[:2, :2] @ (out[:2] - c) + c + d
+            return out
+
+        for side in SIDES:
+            T = self.feet[side]
+            T[:3, :3] = R @ T[:3, :3]
+            T[:3, 3] = point(T[:3, 3])
+            if side in self.hand_free:
+                self.hand_free[side] = point(self.hand_free[side])
+            for axes in (self.palm_axis, self.wrist_axis):
+                v = axes[side]
+                if v is not None:
+                    axes[side] = R @ v
+        self.box_center = point(self.box_center)
+        self.balance_xy = point(self.balance_xy)
+        self.zmp_ref = point(self.zmp_ref)
+        if self.zmp_override is not None:
+            self.zmp_override = point(self.zmp_override)
+        self.yaw += dyaw

@@ -31,6 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from wbc.control.placo_ik import SIDES, IKWeights
+from wbc.control.references import move_base
 from wbc.errors import InfeasibleQP, QPError
 from wbc.ik import Stack, TaskPrioritySolver, load_stack
 from wbc.ik.configuration import Configuration
@@ -126,6 +127,16 @@ class WbcCarryIK:
         for side in SIDES:
             self.set_foot(side, self.frame_pose(f"{side}_sole"))
         self.set_com(self.com_position())
+
+    def shift_base(self, d: np.ndarray, dyaw: float = 0.0, pivot: np.ndarray | None = None) -> None:
+        """Move the reference model rigidly in the ground plane: turn by ``dyaw`` [rad] about
+        the vertical through ``pivot`` [m], shape (2,) (default the origin), then translate by
+        ``d`` [m], shape (2,). The joints stay as they are (the caller moves the targets
+        the same way)."""
+        q = self._q.copy()
+        q[:7] = move_base(q[:7], d, dyaw, pivot)
+        self._q = q
+        self._dirty = True
 
     def _kinematics(self) -> pin.Data:
         if self._dirty:

@@ -109,6 +109,12 @@ class ControllerConfig(StrictModel):
     #: while walking, hold the box with position-controlled arms (the squeeze as a torque
     #: feed-forward) rather than the grasp impedance, whose compliant arms sway the box.
     walk_arm_position_control: bool = False
+    #: at the start of each walk and place phase, move the references (and the IK's reference
+    #: model) onto the measured feet, so that world targets (the place stand) are met where the
+    #: robot really stands, not where its drifting reference thinks it does
+    reanchor: bool = False
+    #: keep identifying the object while walking (the walk's accelerations bias the estimate)
+    identify_while_walking: bool = False
     arm_torque_joints: Annotated[int, Field(ge=0, le=7)] = 7  # per arm, from the shoulder,
     # under grasp impedance (torque) control while holding; 0: position control + push
     wrist_pitch: float = 0.3  # [rad] of the forearm above horizontal while holding
@@ -157,6 +163,11 @@ class PhaseTargets(StrictModel):
     double_support_ratio: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.3
     step_height: NonNegative = 0.04  # [m] swing-foot apex
     release_distance: NonNegative = 0.08  # [m] hands open outwards
+    #: walk to a goal: the feet centre ends at the place position plus this offset [m] (x, y);
+    #: ``step_length`` and ``step_lateral`` are then computed for ``steps`` steps
+    goal_from_place: tuple[float, float] | None = None
+    max_step_length: Positive = 0.2  # [m] bound of a computed step (forward and sideways)
+    goal_tolerance: NonNegative = 0.01  # [m] closer than this to the goal: no step at all
 
 
 class PhaseConfig(StrictModel):
@@ -183,6 +194,9 @@ class Scenario(StrictModel):
     perception: Perception = Field(default_factory=Perception)
     phases: list[PhaseConfig] = Field(default_factory=list)
     settle_time: NonNegative = 0.5  # [s] after the last phase, to check the final state
+    #: [m] a scenario with a ``place`` phase succeeds only with the box's centre this close to
+    #: ``perception.place_position`` at the end
+    place_tolerance: Positive = 0.05
     faults: FaultsConfig = Field(default_factory=FaultsConfig)  # pushes, F/T faults (wbc.faults)
     sensor_guard: SensorGuardConfig = Field(default_factory=SensorGuardConfig)  # NaN/absurd filter
     source: str | None = Field(default=None, exclude=True)
