@@ -42,7 +42,10 @@ controller:
   reanchor: true
   compensation: augmented_com    # none | waist_shift | augmented_com
   identification: true
-  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
+  # com_integral_gain 0.3 (default 1.0): with the legs' feed-forward there is little static
+  # sag left, and at 1.0 the integral rocked the robot toe-to-heel after the release (5 kg
+  # and 10 kg; at 0 the 5 kg box was released off the stand).
+  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02, com_integral_gain: 0.3}
   ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
   wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
   squeeze: {force: 110.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0}

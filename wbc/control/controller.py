@@ -135,6 +135,8 @@ class CarryController:
         )
         self.impedance = ArmImpedance(robot, n_torque_joints=cfg.arm_torque_joints)
         self.impedance_active = False
+        #: arm joint values [rad] the IK holds (stiff, position-controlled arms while walking)
+        self.arms_held: dict[str, float] | None = None
         self.qp_failures = 0
         self.reanchor_shifts: list[np.ndarray] = []  # [m, m, rad] of each reanchor(), (3,)
         self._q_ref_prev: np.ndarray | None = None
@@ -268,6 +270,30 @@ class CarryController:
         self.lift_refused, self.lift_limit_n = True, float(check.limit)
         return True
 
+    def hold_arms(self) -> None:
+        """Switch the arms from grasp impedance to position control, frozen at their measured
+        configuration: released into the IK, they found another solution and turned the box
+        by 80 degrees in the grasp."""
+        if self.arms_held is not None or self.readings is None:
+            return
+        names = self.robot.joint_names
+        self.impedance.n_torque_joints = 0
+        self.arms_held = {
+            names[j]: float(self.readings.q[7 + j]) for s in SIDES for j in self.impedance.joints[s]
+        }
+
+    def release_arms(self) -> None:
+        """Back from :meth:`hold_arms` to the grasp impedance, its targets where the palms are."""
+        if self.arms_held is None:
+            return
+        self.arms_held = None
+        self.impedance.n_torque_joints = self.config.controller.arm_torque_joints
+        r = self.refs
+        r.box_center = 0.5 * (self.hand_measured["left"] + self.hand_measured["right"])
+        for s in SIDES:
+            out = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
+            r.gap[s] = out - r.half_width
+
     def walk_height(self) -> float:
         """Height of the augmented CoM above the ground [m], for the LIPM of the gait."""
         m_o, p_o = self.estimator.object_model() if self.holding else (0.0, np.zeros(3))
@@ -325,7 +351,9 @@ class CarryController:
         for s in SIDES:
             self.ik.set_foot(s, r.feet[s])
             self.ik.set_hand(s, r.hand_target(s), r.palm_axis[s], r.wrist_axis[s])
-        if self.impedance_active and self.impedance.n_torque_joints:
+        if self.arms_held is not None:  # stiff arms while walking: frozen where they were
+            self.ik.follow_joints(self.arms_held)
+        elif self.impedance_active and self.impedance.n_torque_joints:
             names = self.robot.joint_names
             self.ik.follow_joints({
                 names[j]: float(readings.q[7 + j])

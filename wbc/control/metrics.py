@@ -165,7 +165,12 @@ class MetricsTracker:
             # no rise: "lift"; every phase done but the box off its target: "place"
             "failed_phase": None
             if success
-            else (c.failed or c.phase_name or ("place" if not placed else "lift")),
+            else (
+                c.failed
+                or c.phase_name
+                or ("settle" if fell else None)
+                or ("place" if not placed else "lift")
+            ),
             "lift_refused": bool(c.lift_refused),
             "lift_limit_n": c.lift_limit_n,
             "true_object_mass_kg": true_mass,

@@ -229,7 +229,7 @@ class Walk(Behaviour):
         c.walk_plan = self.walk
         c.refs.walking = True
         if c.config.controller.walk_arm_position_control:
-            c.impedance.n_torque_joints = 0  # stiff arms while walking (see ControllerConfig)
+            c.hold_arms()  # stiff arms while walking (see ControllerConfig)
 
     def update(self, c: CarryController, t: float) -> bool:
         if self.goal_reached:
@@ -261,6 +261,7 @@ class Place(Behaviour):
     SETTLE_S = 0.3  # [s] held still after touch-down
 
     def start(self, c: CarryController) -> None:
+        c.release_arms()  # the box is set down under grasp impedance (as it was lifted)
         super().start(c)
         self.box1 = np.array(c.place_position, dtype=float)
         c.setting_down = True
