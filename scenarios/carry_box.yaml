@@ -48,7 +48,13 @@ controller:
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02, com_integral_gain: 0.3}
   ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
   wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
-  squeeze: {force: 110.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0}
+  # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
+  # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
+  # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig).
+  squeeze: {force: 150.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0, safety: 1.5}
+  # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
+  # between the palms in the hold and the robot fell.
+  arm_impedance: {d_linear: 150.0}
   hand: {palm_axis: [-1.0, 0.0, 0.0], right_palm_axis: [1.0, 0.0, 0.0], palm_depth: 0.065}   # the pad on the gripper side (robots/talos.yaml)
 phases:
   - {name: stand, action: stand, stack: carry, duration: 0.5}

@@ -34,11 +34,11 @@ def test_help():
         assert word in out.stdout.lower()
 
 
-def test_run_default_scenario_writes_outputs(tmp_path):
-    out = _wbc("run", "--set", "duration=0.3", cwd=tmp_path)
+def test_run_stand_writes_outputs(tmp_path):
+    out = _wbc("run", "stand", "--set", "duration=0.3", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     runs = list((tmp_path / "runs").iterdir())
-    assert len(runs) == 1 and DEFAULT_SCENARIO in runs[0].name
+    assert len(runs) == 1 and "stand" in runs[0].name
     metrics = json.loads((runs[0] / "metrics.json").read_text())
     for key in ("success", "fell", "sim_time_s", "realtime_factor", "min_zmp_margin_m"):
         assert key in metrics
@@ -49,6 +49,24 @@ def test_run_default_scenario_writes_outputs(tmp_path):
     assert columns["time"].shape == (300,) and columns["q"].shape == (300, 39)
     assert meta["robot"] == "talos" and len(meta["joint_names"]) == 32
     assert "duration: 0.3" in (runs[0] / "scenario.yaml").read_text()
+
+
+def test_run_default_is_the_whole_carry_task(tmp_path):
+    """`wbc run` alone: Talos carries the 10 kg box from one stand to the other."""
+    assert DEFAULT_SCENARIO == "carry_box"
+    out = _wbc("run", "--quiet", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    runs = list((tmp_path / "runs").iterdir())
+    assert len(runs) == 1 and "carry_box" in runs[0].name
+    m = json.loads((runs[0] / "metrics.json").read_text())
+    assert m["success"] is True and not m["fell"] and not m["object_dropped"]
+    assert m["true_object_mass_kg"] == 10.0 and m["mass_error_pct"] < 3.0
+    assert m["walked_distance_m"] >= 1.0
+    assert m["place_error_m"] < 0.05
+    assert m["object_slip_m"] < 0.01
+    assert m["phases_completed"][-1] == "step_back"
+    for fig in ("fig6_wrist_forces", "fig7_zmp_support", "fig9_walk", "fig10_identification"):
+        assert (runs[0] / "plots" / f"{fig}.png").is_file()
 
 
 def test_run_g1(tmp_path):

@@ -19,7 +19,7 @@ from wbc.sim.runner import run_scenario
 from wbc.sim.scenario import load_scenario
 
 #: The scenario ``wbc run`` runs without argument.
-DEFAULT_SCENARIO = "stand"
+DEFAULT_SCENARIO = "carry_box"
 
 #: Where outputs go without ``--out``: a new timestamped folder in here.
 RUNS_DIR = Path("runs")

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from wbc.control.arm_impedance import ArmImpedance
+from wbc.control.arm_impedance import ArmImpedance, ImpedanceGains
+from wbc.control.dcm import DcmFeedback
 from wbc.control.estimation import Estimator
 from wbc.control.foot_damping import FootDamping, FootDampingGains
 from wbc.control.phases import Behaviour, make_behaviour
@@ -26,7 +27,8 @@ from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
 from wbc.control.walking import WalkPlan
 from wbc.control.wbc_ik import WbcCarryIK
-from wbc.errors import ConfigError, InfeasibleQP
+from wbc.errors import ConfigError
+from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import ModelError
 from wbc.models.compensation import Compensation, WaistShiftCompensator, robot_com_target
 from wbc.models.load_limit import check_lift
@@ -127,17 +129,24 @@ class CarryController:
         self.com_target = self.com_nominal.copy()
         self.waist_offset = np.zeros(3)
         self.com_integral = np.zeros(2)
+        self.dcm: DcmFeedback | None = None  # while walking, with stabilizer.dcm_gain > 0
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
         self.f_squeeze = 0.0  # [N] commanded push per hand
         self.foot_damping = FootDamping(
             robot, self.dt, FootDampingGains(k=cfg.stabilizer.foot_damping_gain)
         )
-        self.impedance = ArmImpedance(robot, n_torque_joints=cfg.arm_torque_joints)
+        self.impedance = ArmImpedance(
+            robot, ImpedanceGains(**cfg.arm_impedance.model_dump()), cfg.arm_torque_joints
+        )
         self.impedance_active = False
         #: arm joint values [rad] the IK holds (stiff, position-controlled arms while walking)
         self.arms_held: dict[str, float] | None = None
-        self.qp_failures = 0
+        #: an infeasible or failed IK solve: relax the lowest levels (wbc engine), else hold the
+        #: last reference (up to 50 ticks, then the run ends as a failure), every event logged
+        self.qp_policy: QPFailurePolicy[np.ndarray] = QPFailurePolicy(
+            QPFailureConfig(max_relaxed_levels=2 if cfg.engine == "wbc" else 0)
+        )
         self.reanchor_shifts: list[np.ndarray] = []  # [m, m, rad] of each reanchor(), (3,)
         self._q_ref_prev: np.ndarray | None = None
         self.hand_measured = {s: p.copy() for s, p in self.hand_nominal.items()}
@@ -344,6 +353,15 @@ class CarryController:
         bound = cfg.stabilizer.com_integral_max
         self.com_integral = np.clip(self.com_integral, -bound, bound)
         com[:2] += self.com_integral
+        st = cfg.stabilizer
+        if st.dcm_gain > 0.0 and r.walking:
+            if self.dcm is None:
+                self.dcm = DcmFeedback(
+                    st.dcm_gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
+                )
+            com[:2] += self.dcm.update(com[:2], self.data.com[0][:2])
+        elif self.dcm is not None:
+            self.dcm = None  # restarts (filters empty) at the next walk
         if cfg.stabilizer.enabled and self.estimator.zmp is not None:
             com[:2] += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
         self.com_target = com
@@ -362,11 +380,9 @@ class CarryController:
         else:
             self.ik.follow_joints(None)
         t0 = time.perf_counter()
-        try:
-            q_ref = self.ik.solve()
-        except InfeasibleQP:
-            self.qp_failures += 1  # hold the last reference for this tick
-            q_ref = self.ik.q
+        if self.qp_policy.last_command is None:
+            self.qp_policy.last_command = self.ik.q  # a failure at the first tick holds this
+        q_ref = self.qp_policy.solve(self._solve_ik, t=readings.time, phase=self.phase_name or "-")
         solve_time = time.perf_counter() - t0
         tau_ff = self._feedforward(q_ref) if cfg.gravity_feedforward else np.zeros(len(q_ref) - 7)
         q_target = q_ref[7:].copy()
@@ -436,6 +452,17 @@ class CarryController:
             self.f_squeeze = 0.0
             return
         cfg = self.config.controller.squeeze
+        target = cfg.force
+        if cfg.safety > 0.0 and self.estimator.lifted:  # friction carries the identified box
+            m_o, p_o = self.estimator.object_model()
+            mid = 0.5 * (self.estimator.hands["left"].point + self.estimator.hands["right"].point)
+            d = np.r_[p_o[:2] - mid[:2], 0.0]
+            n = self.refs.normal("right")  # the torque about the palm normal: d across it
+            lever = 1.0 + float(np.linalg.norm(d - (d @ n) * n)) / cfg.pad_radius
+            need = cfg.safety * m_o * G * lever / (2.0 * cfg.friction)
+            target = max(target, min(need, cfg.max_force))
+        step = cfg.rate * self.dt
+        self.f_squeeze_des += float(np.clip(target - self.f_squeeze_des, -step, step))
         f_meas = 0.5 * sum(self.squeeze_force(s) for s in SIDES)
         self.f_integral += cfg.gain * (self.f_squeeze_des - f_meas) * self.dt
         bound = cfg.integral_limit * self.f_squeeze_des
@@ -449,6 +476,13 @@ class CarryController:
                 gap = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
                 gap -= r.half_width + cfg.preload
                 r.gap[s] = float(np.clip(gap, -cfg.max_offset, cfg.max_offset))
+
+    def _solve_ik(self, n_dropped: int) -> np.ndarray:
+        """One IK solve without the ``n_dropped`` lowest priority levels (wbc engine only:
+        placo solves one weighted QP, nothing to relax)."""
+        if n_dropped == 0 or not isinstance(self.ik, WbcCarryIK):
+            return self.ik.solve()
+        return without_lowest_levels(self.ik.stack, n_dropped, self.ik.solve)
 
     def _feedforward(self, q_ref: np.ndarray) -> np.ndarray:
         """Gravity torques of the upper body and of the measured hand load [N m], shape (n,);

@@ -148,6 +148,7 @@ def run_carry(
         error=error,
         faults=hooks.summary(),
         sensor_rejections=dict(guard.rejections),
+        **ctrl.qp_policy.summary(),
     )
     if error is not None:
         metrics["success"] = False

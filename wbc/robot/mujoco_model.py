@@ -74,6 +74,9 @@ __all__ = [
 
 #: Roles of ``robot.config.frames`` that carry a force/torque sensor.
 FT_ROLES = ("left_wrist_ft", "right_wrist_ft", "left_ankle_ft", "right_ankle_ft")
+#: MuJoCo's soft contacts let a squeezed box creep in the grasp under a steady load (it
+#: turned 37 degrees over a walk); the no-slip pass after each solve removes the creep.
+NOSLIP_ITERATIONS = 3
 SOLE_ROLES = {"left": "left_sole", "right": "right_sole"}
 ANKLE_ROLES = {"left": "left_ankle_ft", "right": "right_ankle_ft"}
 
@@ -272,6 +275,7 @@ def build_mujoco(
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0  # stiffer friction: grasped boxes slip less
+    spec.option.noslip_iterations = NOSLIP_ITERATIONS
 
     bodies = {b.name: b for b in spec.bodies if b.name}
     root = spec.worldbody.first_body()

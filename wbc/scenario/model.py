@@ -57,6 +57,10 @@ class StabilizerConfig(StrictModel):
     foot_damping_gain: NonNegative = 2.0  # [rad / (m s)]
     com_integral_gain: NonNegative = 1.0  # [1/s] on the measured-CoM error
     com_integral_max: NonNegative = 0.05  # [m]
+    #: [m/m] DCM feedback on the CoM reference while walking (wbc.control.dcm; 0: off)
+    dcm_gain: NonNegative = 0.0
+    dcm_cutoff_hz: Positive = 8.0  # low-pass of the measured CoM velocity [Hz]
+    dcm_max_offset: NonNegative = 0.04  # [m]
 
 
 class FTConfig(StrictModel):
@@ -76,6 +80,30 @@ class SqueezeConfig(StrictModel):
     approach_speed: Positive = 0.08  # inward speed before contact [m/s]
     max_offset: Positive = 0.12  # bound of the inward hand offset [m]
     compliance: NonNegative = 0.0  # [m / (N s)] x, z admittance of the held point while grasping
+    #: squeeze at least ``safety * m g (1 + |d| / pad_radius) / (2 friction)`` per hand once
+    #: the box's mass m and CoG offset d (horizontal, from the grasp midpoint) are identified
+    #: (0: ``force`` only); ``friction`` is the controller's assumption, not the truth
+    safety: NonNegative = 0.0
+    friction: Positive = 0.8
+    #: [m] torsional lever of a palm's contact: an identified CoG offset d from the grasp
+    #: needs ``(1 + |d| / pad_radius)`` times the squeeze, or the box turns in the grasp
+    pad_radius: Positive = 0.04
+    rate: Positive = 60.0  # [N/s] at which the desired squeeze may change
+    max_force: Positive = 400.0  # [N] bound of the adaptive squeeze per hand
+
+
+class ArmImpedanceConfig(StrictModel):
+    """Grasp-point impedance of the arms while holding (wbc.control.arm_impedance)."""
+
+    k_normal: NonNegative = 1500.0  # [N/m] along the palm normal before contact
+    k_mid: NonNegative = 1500.0  # [N/m] on the midpoint of both palms, while squeezing
+    k_tangent: NonNegative = 2500.0  # [N/m]
+    d_linear: NonNegative = 60.0  # [N s/m]
+    k_tilt: NonNegative = 300.0  # [N m/rad] palm normal alignment
+    k_twist: NonNegative = 300.0  # [N m/rad] rotation about the palm normal
+    d_rot: NonNegative = 6.0  # [N m s/rad]
+    max_force: Positive = 250.0  # [N] bound of the impedance force (squeeze and load apart)
+    max_moment: Positive = 80.0  # [N m]
 
 
 class HandConfig(StrictModel):
@@ -106,6 +134,7 @@ class ControllerConfig(StrictModel):
     ft: FTConfig = Field(default_factory=FTConfig)
     squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
     hand: HandConfig = Field(default_factory=HandConfig)
+    arm_impedance: ArmImpedanceConfig = Field(default_factory=ArmImpedanceConfig)
     #: while walking, hold the box with position-controlled arms (the squeeze as a torque
     #: feed-forward) rather than the grasp impedance, whose compliant arms sway the box.
     walk_arm_position_control: bool = False

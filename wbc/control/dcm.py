@@ -1,0 +1,74 @@
+"""DCM feedback on the CoM reference, for position-controlled legs.
+
+The gait plans a CoM ``c_r`` for the linear inverted pendulum of height ``z``; the real
+CoM ``c`` (encoders + base pose) drifts from it. The divergent component of motion
+``xi = c + cdot / omega`` (``omega = sqrt(g / z)``) obeys ``xi_dot = omega (xi - p)``:
+once the real DCM runs ahead of the planned one, the ZMP needed to bring it back grows
+exponentially, and a ZMP stuck on a sole edge is what tipped the robot in single
+support. Catching the error early, the commanded CoM is moved against it,
+
+``c_c = c_r - k (xi - xi_r)``,   bounded by ``max_offset``,
+
+so the joint PD pulls the body back (or on) before the ZMP saturates. The velocities
+come from finite differences of the plan and of the measured CoM (the latter low-passed).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+G = 9.81  # [m/s^2]
+
+
+class DcmFeedback:
+    """CoM-reference offset (x, y) from the measured DCM error.
+
+    Args:
+        gain: ``k`` [m/m] on the DCM error.
+        height: pendulum height [m].
+        dt: control period [s].
+        cutoff_hz: low-pass of the measured CoM velocity [Hz].
+        max_offset: bound of the offset [m].
+    """
+
+    def __init__(
+        self,
+        gain: float,
+        height: float,
+        dt: float,
+        cutoff_hz: float = 4.0,
+        max_offset: float = 0.04,
+    ) -> None:
+        self.gain = gain
+        self.omega = float(np.sqrt(G / height))
+        self.dt = dt
+        self.alpha = 1.0 - float(np.exp(-2.0 * np.pi * cutoff_hz * dt))
+        self.max_offset = max_offset
+        self._c_plan: np.ndarray | None = None
+        self._c_meas: np.ndarray | None = None
+        self.cd_meas = np.zeros(2)  # [m/s] filtered
+        self.error = np.zeros(2)  # [m] DCM error
+        self.offset = np.zeros(2)  # [m]
+
+    def reset(self) -> None:
+        self._c_plan = self._c_meas = None
+        self.cd_meas[:] = 0.0
+        self.error[:] = 0.0
+        self.offset[:] = 0.0
+
+    def update(self, c_plan: np.ndarray, c_meas: np.ndarray) -> np.ndarray:
+        """One tick with the planned and measured CoM [m], shape (2,); the offset [m], (2,)."""
+        c_plan = np.asarray(c_plan, float)[:2].copy()
+        c_meas = np.asarray(c_meas, float)[:2].copy()
+        cd_plan = np.zeros(2) if self._c_plan is None else (c_plan - self._c_plan) / self.dt
+        if self._c_meas is not None:
+            self.cd_meas += self.alpha * ((c_meas - self._c_meas) / self.dt - self.cd_meas)
+        self._c_plan, self._c_meas = c_plan, c_meas
+        w = self.omega
+        self.error = (c_meas + self.cd_meas / w) - (c_plan + cd_plan / w)
+        offset = -self.gain * self.error
+        norm = float(np.linalg.norm(offset))
+        if norm > self.max_offset:
+            offset *= self.max_offset / norm
+        self.offset = offset
+        return offset.copy()
