@@ -98,6 +98,7 @@ def test_fall_is_exit_code_1(tmp_path):
     code = main(
         [
             "run",
+            "stand",
             "--set",
             "duration=0.2",
             "--set",
@@ -116,11 +117,12 @@ def test_fall_is_exit_code_1(tmp_path):
     ("args", "words"),
     [
         (["no_such_scenario"], ["stand"]),
-        (["--set", "duration=-1"], ["duration", "stand.yaml"]),
-        (["--set", "world.floor_fricton=0.5"], ["world.floor_fricton", "floor_friction"]),
-        (["--set", "robot=nobot"], ["nobot", "talos", "g1", "key 'robot'"]),
-        (["--set", "duration.x=1"], ["duration.x"]),
-        (["--set", "duration"], ["dotted.key=value"]),
+        (["stand", "--set", "duration=-1"], ["duration", "stand.yaml"]),
+        (["stand", "--set", "world.floor_fricton=0.5"], ["world.floor_fricton", "floor_friction"]),
+        (["stand", "--set", "robot=nobot"], ["nobot", "talos", "g1", "key 'robot'"]),
+        (["stand", "--set", "duration.x=1"], ["duration.x"]),
+        (["stand", "--set", "duration"], ["dotted.key=value"]),
+        (["--set", "world.object.mass=-5"], ["carry_box", "world.object.mass"]),
     ],
 )
 def test_bad_input_is_exit_code_2(args, words, tmp_path):
