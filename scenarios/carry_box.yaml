@@ -11,7 +11,8 @@ robot: talos
 world:
   floor_friction: 1.0
   stands:
-    - {name: pick, size: [0.1, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}   # a narrow post: the knees clear it sooner
+    # 0.15 m deep: a box with its CoG 5 cm off its centre still rests on it
+    - {name: pick, size: [0.15, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}
     # Lower than the carried box's bottom; 0.15 m deep so the bent knees stay clear of it.
     - {name: place, size: [0.15, 0.3, 0.45], position: [1.55, 0.5, 0.225]}
   object:                      # the truth: hidden from the controller
