@@ -51,8 +51,9 @@ controller:
   wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
   # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
   # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
-  # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig).
-  squeeze: {force: 150.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0, safety: 1.5}
+  # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
+  # at most 190 N: at 240 N the shoulders saturated and the arms dropped a 15 kg box.
+  squeeze: {force: 150.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0, safety: 1.5, max_force: 190.0}
   # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
   # between the palms in the hold and the robot fell.
   arm_impedance: {d_linear: 150.0}
