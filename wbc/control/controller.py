@@ -328,42 +328,7 @@ class CarryController:
         cfg = self.config.controller
         zmp_ref = r.zmp_override if r.zmp_override is not None else r.balance_xy
         r.zmp_ref = np.asarray(zmp_ref, dtype=float)
-        m_o, p_o = self.estimator.object_model() if self.holding else (0.0, np.zeros(3))
-        if self.setting_down:  # the support takes the box over: compensate what the hands carry
-            m_o = min(m_o, max(self.estimator.load, 0.0) / G)
-        com = np.array([r.balance_xy[0], r.balance_xy[1], r.com_z])
-        # Compensate only once the lift has begun: before, the wrist load is the squeeze's
-        # friction against a box still resting on its support, not the box's weight.
-        if r.hands_active and self.holding and self.estimator.identifying and m_o > 0.0:
-            mid = 0.5 * (self.estimator.hands["left"].point + self.estimator.hands["right"].point)
-            p_o_ref = r.box_center + (p_o - mid)
-            if cfg.compensation is Compensation.AUGMENTED_COM:
-                com = robot_com_target(r.balance_xy, com, self.robot.mass, m_o, p_o_ref)
-            elif cfg.compensation is Compensation.WAIST_SHIFT:
-                p_h = np.array([self.estimator.hands[s].point for s in SIDES])
-                f_h = np.array([self.estimator.hands[s].force for s in SIDES])
-                self.waist_offset = self.waist.update(r.zmp_ref, p_h, f_h)
-                com[:2] += self.waist_offset[:2]
-        # Slow integral on the measured CoM (encoders + base pose): removes the static error
-        # the joint PD sag leaves between the reference model and the robot.
-        if not r.walking:  # while walking the lag is dynamic, not a static offset: hold it
-            self.com_integral += (
-                cfg.stabilizer.com_integral_gain * self.dt * (com[:2] - self.data.com[0][:2])
-            )
-        bound = cfg.stabilizer.com_integral_max
-        self.com_integral = np.clip(self.com_integral, -bound, bound)
-        com[:2] += self.com_integral
-        st = cfg.stabilizer
-        if st.dcm_gain > 0.0 and r.walking:
-            if self.dcm is None:
-                self.dcm = DcmFeedback(
-                    st.dcm_gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
-                )
-            com[:2] += self.dcm.update(com[:2], self.data.com[0][:2])
-        elif self.dcm is not None:
-            self.dcm = None  # restarts (filters empty) at the next walk
-        if cfg.stabilizer.enabled and self.estimator.zmp is not None:
-            com[:2] += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
+        com = self._com_target()
         self.com_target = com
         self.ik.set_com(com)
         for s in SIDES:
@@ -476,6 +441,50 @@ class CarryController:
                 gap = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
                 gap -= r.half_width + cfg.preload
                 r.gap[s] = float(np.clip(gap, -cfg.max_offset, cfg.max_offset))
+
+    def _com_target(self) -> np.ndarray:
+        """The IK's CoM target [m], shape (3,): the phase's balance point and height, the
+        compensation of the held object (augmented CoM or waist shift), the slow integral of
+        the measured CoM error, and the optional DCM and ZMP feedback."""
+        r = self.refs
+        cfg = self.config.controller
+        m_o, p_o = self.estimator.object_model() if self.holding else (0.0, np.zeros(3))
+        if self.setting_down:  # the support takes the box over: compensate what the hands carry
+            m_o = min(m_o, max(self.estimator.load, 0.0) / G)
+        com = np.array([r.balance_xy[0], r.balance_xy[1], r.com_z])
+        # Compensate only once the lift has begun: before, the wrist load is the squeeze's
+        # friction against a box still resting on its support, not the box's weight.
+        if r.hands_active and self.holding and self.estimator.identifying and m_o > 0.0:
+            mid = 0.5 * (self.estimator.hands["left"].point + self.estimator.hands["right"].point)
+            p_o_ref = r.box_center + (p_o - mid)
+            if cfg.compensation is Compensation.AUGMENTED_COM:
+                com = robot_com_target(r.balance_xy, com, self.robot.mass, m_o, p_o_ref)
+            elif cfg.compensation is Compensation.WAIST_SHIFT:
+                p_h = np.array([self.estimator.hands[s].point for s in SIDES])
+                f_h = np.array([self.estimator.hands[s].force for s in SIDES])
+                self.waist_offset = self.waist.update(r.zmp_ref, p_h, f_h)
+                com[:2] += self.waist_offset[:2]
+        # Slow integral on the measured CoM (encoders + base pose): removes the static error
+        # the joint PD sag leaves between the reference model and the robot.
+        if not r.walking:  # while walking the lag is dynamic, not a static offset: hold it
+            self.com_integral += (
+                cfg.stabilizer.com_integral_gain * self.dt * (com[:2] - self.data.com[0][:2])
+            )
+        bound = cfg.stabilizer.com_integral_max
+        self.com_integral = np.clip(self.com_integral, -bound, bound)
+        com[:2] += self.com_integral
+        st = cfg.stabilizer
+        if st.dcm_gain > 0.0 and r.walking:
+            if self.dcm is None:
+                self.dcm = DcmFeedback(
+                    st.dcm_gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
+                )
+            com[:2] += self.dcm.update(com[:2], self.data.com[0][:2])
+        elif self.dcm is not None:
+            self.dcm = None  # restarts (filters empty) at the next walk
+        if cfg.stabilizer.enabled and self.estimator.zmp is not None:
+            com[:2] += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
+        return com
 
     def _solve_ik(self, n_dropped: int) -> np.ndarray:
         """One IK solve without the ``n_dropped`` lowest priority levels (wbc engine only:
