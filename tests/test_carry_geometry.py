@@ -57,3 +57,15 @@ def test_dcm_feedback_moves_the_com_against_the_error_and_is_bounded():
     assert np.linalg.norm(offset) == pytest.approx(0.03)
     fb.reset()
     assert np.allclose(fb.update(plan, plan), 0.0)
+
+
+def test_single_support_zmp_is_inset_and_set_back():
+    feet = {"left": np.array([0.0, 0.085, 0.0]), "right": np.array([0.0, -0.085, 0.0])}
+    args = (feet, np.zeros(2), 0.8, 4, 0.15, 0.8, 0.3, 0.04, 0.01)
+    plain, moved = plan_walk(*args), plan_walk(*args, zmp_inset=0.02, zmp_setback=0.03)
+    for k, side in enumerate(plain.support):
+        if side == "double":
+            continue
+        delta = moved.zmp[k] - plain.zmp[k]
+        inward = -0.02 if side == "left" else 0.02  # towards the other foot
+        assert delta == pytest.approx([-0.03, inward], abs=1e-12)

@@ -89,6 +89,8 @@ def plan_walk(
     dt: float,
     first: str | None = None,
     lateral: float = 0.0,
+    zmp_inset: float = 0.0,
+    zmp_setback: float = 0.0,
 ) -> WalkPlan:
     """Plan ``steps`` steps ahead (x) and sideways (y), the last one bringing the feet together.
 
@@ -104,6 +106,10 @@ def plan_walk(
         dt: sample period [s].
         first: the side that swings first; None: the right foot, or for a sideways walk the
             foot on the side it goes to (the other way the feet would cross).
+        zmp_inset: the single-support ZMP this far inside the stance sole [m], towards the
+            other foot (the measured ZMP overshoots the reference outwards at each step).
+        zmp_setback: the single-support ZMP this far behind the stance ankle [m] (-x; the
+            measured ZMP runs onto the toes in single support).
         lateral: sideways displacement of each swing foot [m] (+y: to the left); the feet keep
             their lateral distance, so the body moves ``lateral`` every two steps.
     """
@@ -129,6 +135,7 @@ def plan_walk(
     if first is None:
         first = "left" if lateral > 0.0 else "right"
     width = float(feet["left"][1] - feet["right"][1])  # [m] kept between the soles
+    inset = float(zmp_inset)
     swing = first
     for k in range(steps):
         stance = "left" if swing == "right" else "right"
@@ -140,13 +147,16 @@ def plan_walk(
         leading = lateral != 0.0 and (swing == "left") == (lateral > 0.0)
         if leading and not last:  # the leading foot opens the stance, the other closes it
             target[1] += lateral
-        hold(n_ds, zmp[-1], feet[stance][:2], "double")
+        p_stance = feet[stance][:2] + np.array(
+            [-float(zmp_setback), inset if stance == "right" else -inset]
+        )
+        hold(n_ds, zmp[-1], p_stance, "double")
         start = feet[swing].copy()
         for i in range(n_ss):
             a = _smooth(np.array((i + 1) / n_ss)).item()
             p = start + a * (target - start)
             p[2] = start[2] + step_height * np.sin(np.pi * (i + 1) / n_ss)
-            zmp.append(feet[stance][:2].copy())
+            zmp.append(p_stance.copy())
             traj[stance].append(feet[stance].copy())
             traj[swing].append(p)
             support.append(stance)

@@ -197,6 +197,8 @@ class PhaseTargets(StrictModel):
     goal_from_place: tuple[float, float] | None = None
     max_step_length: Positive = 0.2  # [m] bound of a computed step (forward and sideways)
     goal_tolerance: NonNegative = 0.01  # [m] closer than this to the goal: no step at all
+    zmp_inset: NonNegative = 0.0  # [m] single-support ZMP inside the stance sole, towards the other
+    zmp_setback: float = 0.0  # [m] single-support ZMP behind the stance ankle (world -x)
 
 
 class PhaseConfig(StrictModel):
