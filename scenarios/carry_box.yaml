@@ -119,15 +119,17 @@ phases:
     stack: carry
     duration: 2.5
     targets: {com_drop: 0.13}
+  # Slowly (2 s, 4 s): at 1 s and 3 s the measured ZMP spent 60 % and 14 % of these phases
+  # within 2 cm of a sole edge while the robot re-balanced without the box; now 28 % and 1 %.
   - name: release
     action: release
     stack: carry
-    duration: 1.0
+    duration: 2.0
     targets: {release_distance: 0.08}
   # Back to standing in place (hands home, CoM up); steps backwards still fall (results.md).
   - name: step_back
     action: step_back
     stack: carry
-    duration: 3.0
+    duration: 4.0
     targets: {steps: 0}
 settle_time: 1.0
