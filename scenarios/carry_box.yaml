@@ -42,6 +42,9 @@ controller:
   # the measured feet, so the place stand (a world target) is met where the robot stands.
   reanchor: true
   compensation: augmented_com    # none | waist_shift | augmented_com
+  # Faded in over 1 s as the lift starts: switched on at once the CoM target jumped 3 cm back
+  # and the ZMP hit the toes (the lift spent 28 % of its time within 2 cm of an edge, now 7 %).
+  compensation_ramp_s: 1.0
   identification: true
   # com_integral_gain 0.3 (default 1.0): with the legs' feed-forward there is little static
   # sag left, and at 1.0 the integral rocked the robot toe-to-heel after the release (5 kg

@@ -22,7 +22,7 @@ from wbc.control.estimation import Estimator
 from wbc.control.foot_damping import FootDamping, FootDampingGains
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.placo_ik import IKWeights, PlacoCarryIK
-from wbc.control.references import SIDES, References, rot_z
+from wbc.control.references import SIDES, References, rot_z, smooth
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
 from wbc.control.walking import WalkPlan
@@ -129,6 +129,7 @@ class CarryController:
         self.com_target = self.com_nominal.copy()
         self.waist_offset = np.zeros(3)
         self.com_integral = np.zeros(2)
+        self._compensating_since: float | None = None  # [s] when the compensation began
         self.dcm: DcmFeedback | None = None  # while walking, with stabilizer.dcm_gain > 0
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
@@ -455,8 +456,16 @@ class CarryController:
         # Compensate only once the lift has begun: before, the wrist load is the squeeze's
         # friction against a box still resting on its support, not the box's weight.
         if r.hands_active and self.holding and self.estimator.identifying and m_o > 0.0:
+            # Faded in over compensation_ramp_s: switched on at once, the CoM target jumped
+            # 3 cm back at the lift's start and the ZMP hit the toes.
+            now = self.readings.time if self.readings is not None else 0.0
+            if self._compensating_since is None:
+                self._compensating_since = now
+            ramp_s = cfg.compensation_ramp_s
+            w = 1.0 if ramp_s <= 0.0 else smooth((now - self._compensating_since) / ramp_s)
             mid = 0.5 * (self.estimator.hands["left"].point + self.estimator.hands["right"].point)
             p_o_ref = r.box_center + (p_o - mid)
+            base = com.copy()
             if cfg.compensation is Compensation.AUGMENTED_COM:
                 com = robot_com_target(r.balance_xy, com, self.robot.mass, m_o, p_o_ref)
             elif cfg.compensation is Compensation.WAIST_SHIFT:
@@ -464,6 +473,7 @@ class CarryController:
                 f_h = np.array([self.estimator.hands[s].force for s in SIDES])
                 self.waist_offset = self.waist.update(r.zmp_ref, p_h, f_h)
                 com[:2] += self.waist_offset[:2]
+            com = base + w * (com - base)
         # Slow integral on the measured CoM (encoders + base pose): removes the static error
         # the joint PD sag leaves between the reference model and the robot.
         if not r.walking:  # while walking the lag is dynamic, not a static offset: hold it

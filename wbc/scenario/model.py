@@ -129,6 +129,7 @@ class ControllerConfig(StrictModel):
     engine: Literal["placo", "wbc"] = "placo"
     solver: str = "proxqp"  # for engine wbc
     compensation: Compensation = Compensation.AUGMENTED_COM
+    compensation_ramp_s: NonNegative = 0.0  # [s] the compensation fades in over this at the lift
     identification: bool = True
     stabilizer: StabilizerConfig = Field(default_factory=StabilizerConfig)
     ft: FTConfig = Field(default_factory=FTConfig)
