@@ -197,3 +197,20 @@ class Task(ABC):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(name={self.name!r}, gain={self.gain}, weight={self.weight})"
+
+
+class PairedTask(Task):
+    """A task whose error and Jacobian come from the same kinematics (a frame placement and
+    its Jacobian): it computes both at once, and either alone is half of that pair."""
+
+    @abstractmethod
+    def compute_error_and_jacobian(
+        self, configuration: Configuration
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Error ``e(q)``, shape (m,), and Jacobian ``de/dq``, shape (m, nv)."""
+
+    def compute_error(self, configuration: Configuration) -> np.ndarray:
+        return self.compute_error_and_jacobian(configuration)[0]
+
+    def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
+        return self.compute_error_and_jacobian(configuration)[1]

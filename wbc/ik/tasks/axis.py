@@ -16,7 +16,7 @@ from wbc.ik.configuration import Configuration
 from wbc.ik.naming import resolve_frame
 from wbc.ik.params import BuildContext, TaskParams
 from wbc.ik.registry import TASKS
-from wbc.ik.task import Task
+from wbc.ik.task import PairedTask
 
 if TYPE_CHECKING:
     from wbc.robot import Robot
@@ -33,7 +33,7 @@ def _unit(value: Any, what: str) -> np.ndarray:
 
 
 @TASKS.register("axis_align")
-class AxisAlignTask(Task):
+class AxisAlignTask(PairedTask):
     """Align ``a_world = R a_local`` with a world direction ``t``: error ``R a - t``, shape (3,).
 
     The error is the difference of two unit vectors (dimensionless, ~ the angle
@@ -105,12 +105,6 @@ class AxisAlignTask(Task):
         # d(R a)/dt = w x (R a) = -[R a]x w, w the world angular velocity
         J = -pin.skew(a_world) @ configuration.frame_jacobian(self.frame_id)[3:]
         return a_world - self._target, J
-
-    def compute_error(self, configuration: Configuration) -> np.ndarray:
-        return self.compute_error_and_jacobian(configuration)[0]
-
-    def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
-        return self.compute_error_and_jacobian(configuration)[1]
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> AxisAlignTask:

@@ -17,7 +17,7 @@ from wbc.ik.configuration import Configuration
 from wbc.ik.naming import resolve_frame
 from wbc.ik.params import BuildContext, TaskParams
 from wbc.ik.registry import TASKS
-from wbc.ik.task import ArrayAttribute, Task
+from wbc.ik.task import ArrayAttribute, PairedTask, Task
 
 if TYPE_CHECKING:
     from wbc.robot import Robot
@@ -80,7 +80,7 @@ class _FrameTask(Task):
 
 
 @TASKS.register("pose")
-class PoseTask(_FrameTask):
+class PoseTask(_FrameTask, PairedTask):
     """Pose of a frame: error ``[p - p*; log3(R R*^T)]``, shape (6,), world axes.
 
     Attributes:
@@ -123,12 +123,6 @@ class PoseTask(_FrameTask):
         e_rot, D = rotation_error(T.rotation, self._target.rotation)
         e = np.concatenate((T.translation - self._target.translation, e_rot))
         return e, np.vstack((J[:3], D @ J[3:]))
-
-    def compute_error(self, configuration: Configuration) -> np.ndarray:
-        return self.compute_error_and_jacobian(configuration)[0]
-
-    def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
-        return self.compute_error_and_jacobian(configuration)[1]
 
     def write_qp_objective(
         self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
@@ -180,7 +174,7 @@ class PositionTask(_FrameTask):
 
 
 @TASKS.register("orientation")
-class OrientationTask(_FrameTask):
+class OrientationTask(_FrameTask, PairedTask):
     """Orientation of a frame: error ``log3(R R*^T)`` [rad], shape (3,), world axes.
 
     Attributes:
@@ -210,9 +204,3 @@ class OrientationTask(_FrameTask):
         R = configuration.T_world_frame(self.frame_id).rotation
         e, D = rotation_error(R, self.target)
         return e, D @ configuration.frame_jacobian(self.frame_id)[3:]
-
-    def compute_error(self, configuration: Configuration) -> np.ndarray:
-        return self.compute_error_and_jacobian(configuration)[0]
-
-    def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
-        return self.compute_error_and_jacobian(configuration)[1]

@@ -16,7 +16,7 @@ from wbc.ik.configuration import Configuration
 from wbc.ik.naming import resolve_frame
 from wbc.ik.params import BuildContext, TaskParams
 from wbc.ik.registry import TASKS
-from wbc.ik.task import Task
+from wbc.ik.task import PairedTask
 from wbc.ik.tasks.frame import as_se3, rotation_error
 
 if TYPE_CHECKING:
@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 
 
 @TASKS.register("relative_pose")
-class RelativePoseTask(Task):
+class RelativePoseTask(PairedTask):
     """Pose of frame ``b`` in frame ``a``; error shape (6,), in frame ``a`` axes.
 
     Attributes:
@@ -81,12 +81,6 @@ class RelativePoseTask(Task):
         J_rot = D @ (Ra_T @ (Jb[3:] - Ja[3:]))
         e = np.concatenate((p_ab - self._target.translation, e_rot))
         return e, np.vstack((J_pos, J_rot))
-
-    def compute_error(self, configuration: Configuration) -> np.ndarray:
-        return self.compute_error_and_jacobian(configuration)[0]
-
-    def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
-        return self.compute_error_and_jacobian(configuration)[1]
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> RelativePoseTask:
