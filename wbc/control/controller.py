@@ -280,6 +280,11 @@ class CarryController:
         self.lift_refused, self.lift_limit_n = True, float(check.limit)
         return True
 
+    @property
+    def palm_midpoint(self) -> np.ndarray:
+        """Midpoint of the two grasp points from the encoders [m], shape (3,)."""
+        return 0.5 * (self.hand_measured["left"] + self.hand_measured["right"])
+
     def hold_arms(self) -> None:
         """Switch the arms from grasp impedance to position control, frozen at their measured
         configuration: released into the IK, they found another solution and turned the box
@@ -299,7 +304,7 @@ class CarryController:
         self.arms_held = None
         self.impedance.n_torque_joints = self.config.controller.arm_torque_joints
         r = self.refs
-        r.box_center = 0.5 * (self.hand_measured["left"] + self.hand_measured["right"])
+        r.box_center = self.palm_midpoint
         for s in SIDES:
             out = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
             r.gap[s] = out - r.half_width
@@ -421,7 +426,7 @@ class CarryController:
         target = cfg.force
         if cfg.safety > 0.0 and self.estimator.lifted:  # friction carries the identified box
             m_o, p_o = self.estimator.object_model()
-            mid = 0.5 * (self.estimator.hands["left"].point + self.estimator.hands["right"].point)
+            mid = self.estimator.sensor_midpoint
             d = np.r_[p_o[:2] - mid[:2], 0.0]
             n = self.refs.normal("right")  # the torque about the palm normal: d across it
             lever = 1.0 + float(np.linalg.norm(d - (d @ n) * n)) / cfg.pad_radius
@@ -463,7 +468,7 @@ class CarryController:
                 self._compensating_since = now
             ramp_s = cfg.compensation_ramp_s
             w = 1.0 if ramp_s <= 0.0 else smooth((now - self._compensating_since) / ramp_s)
-            mid = 0.5 * (self.estimator.hands["left"].point + self.estimator.hands["right"].point)
+            mid = self.estimator.sensor_midpoint
             p_o_ref = r.box_center + (p_o - mid)
             base = com.copy()
             if cfg.compensation is Compensation.AUGMENTED_COM:

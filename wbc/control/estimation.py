@@ -119,13 +119,18 @@ class Estimator:
     def lifted(self) -> bool:
         return bool(self.identifier.detector.lifted)
 
+    @property
+    def sensor_midpoint(self) -> np.ndarray:
+        """Midpoint of the two wrist sensor points [m], shape (3,)."""
+        return 0.5 * (self.hands["left"].point + self.hands["right"].point)
+
     def object_model(self) -> tuple[float, np.ndarray]:
         """Mass [kg] and CoG [m] of the held object the controller believes in.
 
         Identified values once available; before, the measured load (low-passed, 0.5 Hz)
         at the hands' midpoint.
         """
-        mid = 0.5 * (self.hands["left"].point + self.hands["right"].point)
+        mid = self.sensor_midpoint
         est = self.estimate
         if self.identification and est is not None and est.lifted and np.isfinite(est.mass):
             com = mid.copy()

@@ -93,7 +93,7 @@ class Squat(Behaviour):
 def comply(c: CarryController) -> None:
     """Move the held point (x, z) to where the palms are (encoders), so holding a box that
     still rests on its support neither presses it down nor pushes it away."""
-    mid = 0.5 * (c.hand_measured["left"] + c.hand_measured["right"])
+    mid = c.palm_midpoint
     c.refs.box_center[0] = mid[0]
     c.refs.box_center[2] = mid[2]
 
