@@ -49,6 +49,10 @@ controller:
   # (a reset target jolted the body, the ankles' load fell to 300 N). Walk: 11 % of the time
   # within 2 cm of a sole edge -> 0 %; at 0.05 m/s the box slipped 12 cm and the robot fell.
   ik_hand_speed: 0.1
+  # The arms go back to grasp impedance at the place: the compensation's box moves from its
+  # old reference to the palms (5 cm) over 1 s, not in one tick (the CoM target jumped 5 mm,
+  # the ZMP 8 cm towards the toes: place margin 1.7 -> 4.1 cm).
+  box_reference_blend_s: 1.0
   # Inverse statics on the soles as the legs' feed-forward: without it the stance hip sags
   # (kp 3000) and the swing foot touches down early; the 10 kg side step fell every time.
   leg_feedforward: true
@@ -147,7 +151,12 @@ phases:
     # 2 cm below the perceived place height, stopped at the touch-down: aimed at it, the box
     # stayed a few mm above the stand, the release dropped it from the hands (their load
     # 97 -> 0 N in 0.15 s) and the robot rocked heel to toe (release margin 0.3 -> 2.0 cm).
-    targets: {com_drop: 0.13, place_depth: 0.02}
+    # From the touch-down the hands' load is ramped to 0 over 1 s (unload_time) and the box
+    # compensation is kept until the hands have let go: the stretched arms are struts
+    # between the stiff legs and a box on its stand, and following the measured load the
+    # body settled on the box, the CoM target moved 5 cm forward through the held box and
+    # the ZMP sat at the heels (place margin 0.3 -> 4.1 cm; results.md).
+    targets: {com_drop: 0.13, place_depth: 0.02, unload_time: 1.0}
   # Slowly (2 s, 4 s): at 1 s and 3 s the measured ZMP spent 60 % and 14 % of these phases
   # within 2 cm of a sole edge while the robot re-balanced without the box; now 28 % and 1 %.
   - name: release

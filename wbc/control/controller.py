@@ -19,7 +19,7 @@ import pinocchio as pin
 from wbc.control.arm_impedance import ArmImpedance
 from wbc.control.dcm import DcmFeedback
 from wbc.control.estimation import Estimator
-from wbc.control.filters import FallingLowPass
+from wbc.control.filters import FallingLowPass, Unload
 from wbc.control.foot_damping import FootDamping, FootDampingGains
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.placo_ik import IKWeights, PlacoCarryIK
@@ -118,6 +118,9 @@ class CarryController:
         self.setting_down = False
         #: the mass [kg] the compensation keeps while setting down (None: not started)
         self.set_down_mass: FallingLowPass | None = None
+        #: from the place's touch-down: the box handed over to its support (None: before)
+        self.unload: Unload | None = None
+        self._box_blend: tuple[float, np.ndarray] | None = None
         #: the IK's hand targets [m] by side, rate-limited (None: restart from the references)
         self.ik_hand: dict[str, np.ndarray] | None = None
         self.walk_plan: WalkPlan | None = None
@@ -309,6 +312,11 @@ class CarryController:
         self.arms_held = None
         self.impedance.n_torque_joints = self.config.controller.arm_torque_joints
         r = self.refs
+        # The compensation's box moves from the old reference to the palms over
+        # controller.box_reference_blend_s: moved at once (Talos: 5 cm), it jumped the CoM
+        # target by 5 mm in one tick and the measured ZMP by 8 cm towards the toes.
+        now = self.readings.time if self.readings is not None else 0.0
+        self._box_blend = (now, r.box_center - self.palm_midpoint)
         r.box_center = self.palm_midpoint
         for s in SIDES:
             out = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
@@ -386,10 +394,7 @@ class CarryController:
     ) -> None:
         """Arms under grasp-point impedance: ``q* = q_measured``, torques as feed-forward."""
         r = self.refs
-        load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
-        f_load = (
-            np.array([0.0, 0.0, -min(load[2], 0.0)]) if self.estimator.identifying else np.zeros(3)
-        )
+        f_load = -self._hand_load() if self.estimator.identifying else np.zeros(3)
         axes: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
         for s in SIDES:
             palm, wrist = r.palm_axis[s], r.wrist_axis[s]
@@ -471,7 +476,8 @@ class CarryController:
         # Compensate only once the lift has begun: before, the wrist load is the squeeze's
         # friction against a box still resting on its support, not the box's weight.
         lifted = self.estimator.identifying or filtered_set_down
-        if r.hands_active and carrying and lifted and m_o > 0.0:
+        holding_pose = r.hands_active or self.unload is not None
+        if holding_pose and carrying and lifted and m_o > 0.0:
             # Faded in over compensation_ramp_s: switched on at once, the CoM target jumped
             # 3 cm back at the lift's start and the ZMP hit the toes.
             now = self.readings.time if self.readings is not None else 0.0
@@ -480,7 +486,7 @@ class CarryController:
             ramp_s = cfg.compensation_ramp_s
             w = 1.0 if ramp_s <= 0.0 else smooth((now - self._compensating_since) / ramp_s)
             mid = self.estimator.sensor_midpoint
-            p_o_ref = r.box_center + (p_o - mid)
+            p_o_ref = r.box_center + (p_o - mid) + self._box_offset(now)
             base = com.copy()
             if cfg.compensation is Compensation.AUGMENTED_COM:
                 com = robot_com_target(r.balance_xy, com, self.robot.mass, m_o, p_o_ref)
@@ -541,6 +547,29 @@ class CarryController:
         self.ik_hand[side] = self.ik_hand[side] + step
         return self.ik_hand[side].copy()
 
+    def _box_offset(self, now: float) -> np.ndarray:
+        """What is left [m], shape (3,), of the jump of the box reference when the arms went
+        back to grasp impedance (:meth:`release_arms`), fading out over
+        ``controller.box_reference_blend_s``."""
+        blend_s = self.config.controller.box_reference_blend_s
+        if self._box_blend is None or blend_s <= 0.0:
+            return np.zeros(3)
+        t0, delta = self._box_blend
+        return delta * (1.0 - smooth((now - t0) / blend_s))
+
+    def _hand_load(self) -> np.ndarray:
+        """Vertical force of the box on each hand [N], shape (3,) (negative: pulling down):
+        the wrist sensors' mean, or on the unload ramp its value at the touch-down, ramped to 0.
+
+        Past the touch-down the arms are struts between the stiff legs and a box that rests
+        on its stand: what the feed-forward assumes they carry, they press or lift; following
+        the measured load, the body settled on the box (60 N for 0.3 s) and sprang back up
+        at the release."""
+        if self.unload is not None and self.readings is not None:
+            return np.array([0.0, 0.0, -0.5 * self.unload.hand_load(self.readings.time)])
+        load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
+        return np.array([0.0, 0.0, min(float(load[2]), 0.0)])
+
     def _set_down_mass(self, m_o: float) -> float:
         """The object mass [kg] to compensate while the box is set down: the load the wrist
         sensors measure, low-passed (``controller.set_down_cutoff_hz``) and never rising.
@@ -549,6 +578,8 @@ class CarryController:
         jumped 5 mm per tick with it, the stiff legs followed, the hands shook and the load
         swung by 40 N (the measured ZMP jumped by 10 cm between ticks in the place phase).
         """
+        if self.unload is not None and self.readings is not None:
+            return self.unload.compensated_mass(self.readings.time)
         measured = min(m_o, max(self.estimator.load, 0.0) / G)
         cfg = self.config.controller
         if not cfg.set_down_filter:
@@ -571,8 +602,7 @@ class CarryController:
         model, data = self.robot.model, self.data
         forces: dict[str, np.ndarray] = {}
         if self.refs.hands_active:
-            load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
-            f = np.array([0.0, 0.0, min(load[2], 0.0)])  # vertical, the squeeze cancels out
+            f = self._hand_load()  # vertical, the squeeze cancels out
             forces = {s: f for s in SIDES}
         if self.config.controller.leg_feedforward:
             r = self.refs

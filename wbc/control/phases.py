@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from wbc.control.filters import Unload
 from wbc.control.references import SIDES, blend_axis, smooth
 from wbc.control.walking import WalkPlan, plan_walk
 from wbc.models._common import GRAVITY as G
@@ -271,6 +272,7 @@ class Place(Behaviour):
         self.box1 = np.array(c.place_position, dtype=float)
         self.box1[2] -= self.targets.place_depth
         c.set_down_mass = None  # starts from the identified mass
+        c.unload = None
         c.setting_down = not c.config.controller.set_down_filter  # unfiltered: at once
         self.com_z1 = c.com_nominal[2] - self.targets.com_drop
         self.weight = c.estimator.object_model()[0] * G  # [N]
@@ -279,7 +281,7 @@ class Place(Behaviour):
     def update(self, c: CarryController, t: float) -> bool:
         r = c.refs
         if self.touched is not None:
-            return t - self.touched >= self.SETTLE_S
+            return t - self.touched >= max(self.SETTLE_S, self.targets.unload_time)
         a = self.progress(t)
         r.box_center = self.box0 + a * (self.box1 - self.box0)
         r.com_z = self.com_z0 + a * (self.com_z1 - self.com_z0)
@@ -293,6 +295,10 @@ class Place(Behaviour):
         ):
             self.touched = t
             comply(c)  # hold the box where it rests
+            if self.targets.unload_time > 0.0 and c.readings is not None:
+                m = c.set_down_mass.value if c.set_down_mass is not None else self.weight / G
+                load = max(c.estimator.load, 0.0)
+                c.unload = Unload(c.readings.time, m, load, self.targets.unload_time)
             return False
         return t >= self.duration
 
@@ -316,6 +322,8 @@ class Release(Behaviour):
 class StepBack(Behaviour):
     """Hands back to the nominal posture, CoM to nominal height, optional steps back."""
 
+    HOME_S = 2.0  # [s] hands home, CoM up, the set-down box's compensation faded out
+
     def start(self, c: CarryController) -> None:
         super().start(c)
         r = c.refs
@@ -324,6 +332,8 @@ class StepBack(Behaviour):
         # the IK at once, its solution jumped by 3 mm for a tick and the measured ZMP left
         # the soles (step-back margin -0.1 -> 4.9 cm).
         r.hands_active = False
+        if c.unload is not None and c.readings is not None:  # the hands are open now
+            c.unload.fade_out(c.readings.time, self.HOME_S)
         r.palm_axis = dict.fromkeys(SIDES)
         r.wrist_axis = dict.fromkeys(SIDES)
         self.plan: WalkPlan | None = None
@@ -345,7 +355,7 @@ class StepBack(Behaviour):
             r.balance_xy = self.plan.com[i].copy()
             r.zmp_override = self.plan.zmp[i].copy()
             r.walking = i < len(self.plan.com) - 1
-        a = smooth(min(t / 2.0, 1.0))
+        a = smooth(min(t / self.HOME_S, 1.0))
         r.com_z = self.com_z0 + a * (c.com_nominal[2] - self.com_z0)
         for s in SIDES:
             home = c.hand_nominal[s].copy()

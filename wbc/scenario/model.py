@@ -138,6 +138,9 @@ class ControllerConfig(StrictModel):
     #: False: the load as measured, from the place's start, dropped at the release
     set_down_filter: bool = True
     set_down_cutoff_hz: NonNegative = 0.5  # [Hz] of that low-pass (0: follows falls at once)
+    #: [s] when the arms go back to grasp impedance at the place, the compensation's box
+    #: moves from its old reference to the palms over this time (0: at once)
+    box_reference_blend_s: NonNegative = 0.0
     identification: bool = True
     #: [m/s] the IK's grasp-point targets follow the references at most this fast (0: at once)
     ik_hand_speed: NonNegative = 0.0
@@ -207,6 +210,10 @@ class PhaseTargets(StrictModel):
     #: touch-down (the wrist load falling below 30 %), so the stand, not the release, takes
     #: the box's weight even when the perceived height is a few millimetres off
     place_depth: NonNegative = 0.0
+    #: [s] place: from the touch-down, the load the hands carried then is ramped to 0 over
+    #: this time in every model that uses it (feed-forward, compensation); 0: the measured
+    #: load is followed
+    unload_time: NonNegative = 0.0
     #: walk to a goal: the feet centre ends at the place position plus this offset [m] (x, y);
     #: ``step_length`` and ``step_lateral`` are then computed for ``steps`` steps
     goal_from_place: tuple[float, float] | None = None

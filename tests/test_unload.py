@@ -1,0 +1,81 @@
+"""The hand-over of a set-down box to its support (phases.place.targets.unload_time): from
+the touch-down the hands' load is ramped to 0, the compensation keeps the box's mass until
+the hands let go; and the compensation's box reference blends to the palms
+(controller.box_reference_blend_s)."""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from wbc.control.controller import CarryController
+from wbc.control.filters import Unload
+
+
+def test_the_hand_load_ramps_from_its_touch_down_value_to_zero():
+    u = Unload(start=10.0, mass=9.9, load=30.0, duration=1.0)
+    t = np.linspace(10.0, 11.5, 301)
+    load = np.array([u.hand_load(x) for x in t])
+    assert load[0] == pytest.approx(30.0)
+    assert np.all(np.diff(load) <= 1e-12)  # never back up
+    assert load[-1] == pytest.approx(0.0)
+    assert u.hand_load(10.5) == pytest.approx(15.0)  # half way at half the time
+    # smooth: no step larger than the ramp's peak rate (1.875 load / duration) allows
+    assert np.max(-np.diff(load)) <= 1.875 * 30.0 * (t[1] - t[0]) + 1e-9
+
+
+def test_without_a_duration_the_load_goes_at_once():
+    assert Unload(start=0.0, mass=1.0, load=50.0, duration=0.0).hand_load(0.0) == 0.0
+
+
+def test_the_compensation_keeps_the_mass_until_the_fade_out():
+    u = Unload(start=0.0, mass=9.9, load=30.0, duration=1.0)
+    assert [u.compensated_mass(x) for x in (0.0, 1.0, 5.0)] == [9.9, 9.9, 9.9]
+    u.fade_out(6.0, 2.0)
+    assert u.compensated_mass(6.0) == pytest.approx(9.9)
+    assert u.compensated_mass(7.0) == pytest.approx(4.95)
+    assert u.compensated_mass(8.0) == pytest.approx(0.0)
+    u.fade_out(9.0, 0.0)
+    assert u.compensated_mass(9.0) == 0.0
+
+
+def _controller(time, unload=None, blend_s=0.0, box_blend=None):
+    hands = {s: SimpleNamespace(force=np.array([0.0, 0.0, -40.0])) for s in ("left", "right")}
+    return SimpleNamespace(
+        unload=unload,
+        readings=SimpleNamespace(time=time),
+        estimator=SimpleNamespace(hands=hands),
+        config=SimpleNamespace(controller=SimpleNamespace(box_reference_blend_s=blend_s)),
+        _box_blend=box_blend,
+    )
+
+
+def test_the_feed_forward_hand_load_is_measured_before_the_touch_down_and_ramped_after():
+    c = _controller(1.0)
+    assert CarryController._hand_load(c) == pytest.approx([0.0, 0.0, -40.0])
+    c.unload = Unload(start=1.0, mass=9.9, load=60.0, duration=1.0)
+    # at the touch-down: half the load it carried then on each hand, whatever is measured
+    assert CarryController._hand_load(c) == pytest.approx([0.0, 0.0, -30.0])
+    c.readings.time = 2.5
+    assert CarryController._hand_load(c) == pytest.approx([0.0, 0.0, 0.0])
+
+
+def test_a_measured_push_up_is_no_load():
+    c = _controller(0.0)
+    for h in c.estimator.hands.values():
+        h.force = np.array([0.0, 0.0, 25.0])
+    assert CarryController._hand_load(c)[2] == 0.0
+
+
+@pytest.mark.parametrize("blend_s", [0.0, 1.0])
+def test_the_box_reference_jump_fades_out(blend_s):
+    delta = np.array([0.05, 0.0, 0.02])
+    c = _controller(0.0, blend_s=blend_s, box_blend=(3.0, delta))
+    offsets = [CarryController._box_offset(c, t) for t in (3.0, 3.5, 4.0, 5.0)]
+    if blend_s == 0.0:  # off: the reference moves at once
+        assert all(np.allclose(o, 0.0) for o in offsets)
+        return
+    assert offsets[0] == pytest.approx(delta)
+    assert offsets[1] == pytest.approx(0.5 * delta)
+    assert np.allclose(offsets[2], 0.0) and np.allclose(offsets[3], 0.0)
+    assert np.allclose(CarryController._box_offset(_controller(0.0, blend_s=1.0), 3.0), 0.0)
