@@ -10,6 +10,7 @@ import pytest
 
 from wbc.control.controller import CarryController
 from wbc.control.filters import Unload
+from wbc.control.phases import Place
 
 
 def test_the_hand_load_ramps_from_its_touch_down_value_to_zero():
@@ -79,3 +80,10 @@ def test_the_box_reference_jump_fades_out(blend_s):
     assert offsets[1] == pytest.approx(0.5 * delta)
     assert np.allclose(offsets[2], 0.0) and np.allclose(offsets[3], 0.0)
     assert np.allclose(CarryController._box_offset(_controller(0.0, blend_s=1.0), 3.0), 0.0)
+
+
+@pytest.mark.parametrize(("mass", "bound"), [(0.05, -10.0), (2.0, 0.7 * 19.62), (10.0, 68.67)])
+def test_the_touch_down_load_suits_light_and_heavy_boxes(mass, bound):
+    # a share of the weight for a G1 (2 kg) or Talos box; for the 50 g "empty" box no share
+    # can be told from the sensors' noise: the stand pushing it up into the hands
+    assert Place.touch_down_load(mass * 9.81) == pytest.approx(bound)

@@ -260,11 +260,26 @@ class Walk(Behaviour):
 class Place(Behaviour):
     """Bring the box centre to the place position (CoM lowered by ``com_drop``); stop going
     down as soon as the support carries the box (the wrist sensors' load falls below
-    :attr:`SUPPORTED` of its weight), so the hands never press it into the stand."""
+    :attr:`SUPPORTED` of its weight, or for a box lighter than :attr:`MIN_WEIGHT` the stand
+    pushes it up into the hands), so the hands never press it into the stand."""
 
-    SUPPORTED = 0.3  # share of the box's weight left on the hands once it rests on the stand
+    #: share of the box's weight below which the hands' load means the stand has the box: at
+    #: 0.3 (the stand holding 70 %) the descending body had already pressed the 15 kg box
+    #: into the stand through the stretched arms (a foot unloaded to 7 N; margin -4.6 cm),
+    #: at 0.7 the touch-down is one tick earlier (0.9 cm; 10 kg unchanged)
+    SUPPORTED = 0.7
+    #: [N] below this identified weight (0.5 kg) the share cannot be told from the sensors'
+    #: noise: the touch-down is the stand pushing the box up into the hands by PRESS_N (the
+    #: 50 g box of the 0 kg runs was pressed into the stand with 130 N: margin 0.02 cm)
+    MIN_WEIGHT = 5.0
+    PRESS_N = 10.0  # [N]
     SETTLE_S = 0.3  # [s] held still after touch-down
     TOUCH_FROM = 0.3  # progress of the descent before which no touch-down is looked for
+
+    @classmethod
+    def touch_down_load(cls, weight: float) -> float:
+        """The hands' load [N] below which the stand has a box of ``weight`` [N]."""
+        return cls.SUPPORTED * weight if weight >= cls.MIN_WEIGHT else -cls.PRESS_N
 
     def start(self, c: CarryController) -> None:
         c.release_arms()  # the box is set down under grasp impedance (as it was lifted)
@@ -276,6 +291,7 @@ class Place(Behaviour):
         c.setting_down = not c.config.controller.set_down_filter  # unfiltered: at once
         self.com_z1 = c.com_nominal[2] - self.targets.com_drop
         self.weight = c.estimator.object_model()[0] * G  # [N]
+        self.touch_load = self.touch_down_load(self.weight)
         self.touched: float | None = None  # [s] since the phase began, at touch-down
 
     def update(self, c: CarryController, t: float) -> bool:
@@ -288,11 +304,7 @@ class Place(Behaviour):
         # The compensation follows the measured load from where a touch-down may come: the
         # switch from stiff to impedance-held arms at the phase's start shakes it for 0.3 s.
         c.setting_down = a > self.TOUCH_FROM or not c.config.controller.set_down_filter
-        if (
-            a > self.TOUCH_FROM
-            and self.weight > 0.0
-            and c.estimator.load < self.SUPPORTED * self.weight
-        ):
+        if a > self.TOUCH_FROM and c.estimator.load < self.touch_load:
             self.touched = t
             comply(c)  # hold the box where it rests
             if self.targets.unload_time > 0.0 and c.readings is not None:
