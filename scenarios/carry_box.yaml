@@ -53,6 +53,13 @@ controller:
   # old reference to the palms (5 cm) over 1 s, not in one tick (the CoM target jumped 5 mm,
   # the ZMP 8 cm towards the toes: place margin 1.7 -> 4.1 cm).
   box_reference_blend_s: 1.0
+  # The lift as a gradual hand-over too: the hands' load in the feed-forward and the arms'
+  # impedance is none before the lift and rises at most 60 N/s (followed as measured it is a
+  # positive feedback through the stretched arms: the 15 kg box jumped onto the hands in
+  # 0.15 s, before the compensation could follow), and the compensation goes from the
+  # measured load to the identified box over 1.5 s (it jumped 3 cm at the lift-off).
+  load_rise_rate: 60.0
+  identified_blend_s: 1.5
   # Inverse statics on the soles as the legs' feed-forward: without it the stance hip sags
   # (kp 3000) and the swing foot touches down early; the 10 kg side step fell every time.
   leg_feedforward: true

@@ -42,12 +42,16 @@ def test_the_compensation_keeps_the_mass_until_the_fade_out():
 
 def _controller(time, unload=None, blend_s=0.0, box_blend=None):
     hands = {s: SimpleNamespace(force=np.array([0.0, 0.0, -40.0])) for s in ("left", "right")}
+    cfg = SimpleNamespace(box_reference_blend_s=blend_s, load_rise_rate=0.0)
     return SimpleNamespace(
         unload=unload,
         readings=SimpleNamespace(time=time),
-        estimator=SimpleNamespace(hands=hands),
-        config=SimpleNamespace(controller=SimpleNamespace(box_reference_blend_s=blend_s)),
+        estimator=SimpleNamespace(hands=hands, identifying=True),
+        config=SimpleNamespace(controller=cfg),
         _box_blend=box_blend,
+        dt=0.005,
+        _f_load=0.0,
+        _f_load_time=float("nan"),
     )
 
 
@@ -87,3 +91,64 @@ def test_the_touch_down_load_suits_light_and_heavy_boxes(mass, bound):
     # a share of the weight for a G1 (2 kg) or Talos box; for the 50 g "empty" box no share
     # can be told from the sensors' noise: the stand pushing it up into the hands
     assert Place.touch_down_load(mass * 9.81) == pytest.approx(bound)
+
+
+def _lifting(rate, identifying, load_n, time=0.0):
+    hands = {
+        s: SimpleNamespace(force=np.array([0.0, 0.0, -0.5 * load_n])) for s in ("left", "right")
+    }
+    return SimpleNamespace(
+        unload=None,
+        readings=SimpleNamespace(time=time),
+        estimator=SimpleNamespace(hands=hands, identifying=identifying),
+        config=SimpleNamespace(controller=SimpleNamespace(load_rise_rate=rate)),
+        dt=0.005,
+        _f_load=0.0,
+        _f_load_time=float("nan"),
+    )
+
+
+def test_before_the_lift_no_load_is_assumed_with_a_rise_rate():
+    c = _lifting(60.0, identifying=False, load_n=80.0)
+    assert CarryController._hand_load(c)[2] == 0.0
+    c = _lifting(0.0, identifying=False, load_n=80.0)  # off: the measured load
+    assert CarryController._hand_load(c)[2] == pytest.approx(-40.0)
+
+
+def test_the_assumed_load_rises_at_the_rate_and_falls_at_once():
+    c = _lifting(60.0, identifying=True, load_n=150.0)
+    per_hand = []
+    for i in range(400):  # 2 s
+        c.readings.time = i * c.dt
+        per_hand.append(-CarryController._hand_load(c)[2])
+    assert per_hand[199] == pytest.approx(0.5 * 60.0 * 1.0, rel=0.01)  # 30 N per hand after 1 s
+    assert max(per_hand) <= 75.0 + 1e-9 and per_hand[-1] == pytest.approx(60.0, rel=0.01)
+    # the same tick again: no second step of the limit
+    assert -CarryController._hand_load(c)[2] == per_hand[-1]
+    for h in c.estimator.hands.values():
+        h.force = np.array([0.0, 0.0, -10.0])
+    c.readings.time += c.dt
+    assert -CarryController._hand_load(c)[2] == pytest.approx(10.0)
+
+
+def test_the_compensated_object_blends_to_the_identified_one():
+    from wbc.control.estimation import Estimator
+
+    est = SimpleNamespace(lifted=True, mass=15.0, com_grasp=np.array([0.04, 0.0, 0.0]))
+    e = SimpleNamespace(
+        sensor_midpoint=np.array([0.5, 0.0, 0.6]),
+        estimate=est,
+        identification=True,
+        load_slow=9.81 * 12.0,  # the measured load says 12 kg at the midpoint
+        readings=SimpleNamespace(time=7.0),
+        model_blend_s=1.5,
+        _identified_since=None,
+    )
+    m0, p0 = Estimator.object_model(e)
+    assert m0 == pytest.approx(12.0) and p0 == pytest.approx([0.5, 0.0, 0.6])
+    e.readings.time = 7.75
+    m1, p1 = Estimator.object_model(e)
+    assert m1 == pytest.approx(13.5) and p1[0] == pytest.approx(0.52)
+    e.readings.time = 8.5
+    m2, p2 = Estimator.object_model(e)
+    assert m2 == 15.0 and p2[0] == pytest.approx(0.54)

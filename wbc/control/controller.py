@@ -96,6 +96,7 @@ class CarryController:
         else:
             self.ik = PlacoCarryIK(robot, self.dt, weights, palm_axes)
         self.estimator = Estimator(robot, self.dt, cfg.ft.cutoff_hz, cfg.identification)
+        self.estimator.model_blend_s = cfg.identified_blend_s
         self.stabilizer = ZmpStabilizer(cfg.stabilizer, self.dt)
         self.waist = WaistShiftCompensator(robot.mass, self.dt, cutoff=2.0)
         self.perceived_box = perceived_box
@@ -121,6 +122,8 @@ class CarryController:
         #: from the place's touch-down: the box handed over to its support (None: before)
         self.unload: Unload | None = None
         self._box_blend: tuple[float, np.ndarray] | None = None
+        self._f_load = 0.0  # [N] the load each hand is assumed to carry (load_rise_rate)
+        self._f_load_time = float("nan")  # [s] the tick it was computed at
         #: the IK's hand targets [m] by side, rate-limited (None: restart from the references)
         self.ik_hand: dict[str, np.ndarray] | None = None
         self.walk_plan: WalkPlan | None = None
@@ -565,10 +568,19 @@ class CarryController:
         on its stand: what the feed-forward assumes they carry, they press or lift; following
         the measured load, the body settled on the box (60 N for 0.3 s) and sprang back up
         at the release."""
-        if self.unload is not None and self.readings is not None:
-            return np.array([0.0, 0.0, -0.5 * self.unload.hand_load(self.readings.time)])
+        now = self.readings.time if self.readings is not None else 0.0
+        if self.unload is not None:
+            return np.array([0.0, 0.0, -0.5 * self.unload.hand_load(now)])
+        if now == self._f_load_time:  # once per tick: the rate limit below has a state
+            return np.array([0.0, 0.0, -self._f_load])
         load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
-        return np.array([0.0, 0.0, min(float(load[2]), 0.0)])
+        down = max(-float(load[2]), 0.0)
+        rate = self.config.controller.load_rise_rate
+        if rate > 0.0:  # none before the lift, then rising at most this fast (both hands)
+            limit = self._f_load + 0.5 * rate * self.dt if self.estimator.identifying else 0.0
+            down = min(down, limit)
+        self._f_load, self._f_load_time = down, now
+        return np.array([0.0, 0.0, -down])
 
     def _set_down_mass(self, m_o: float) -> float:
         """The object mass [kg] to compensate while the box is set down: the load the wrist

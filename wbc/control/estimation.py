@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wbc.control.references import smooth
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import lowpass_alpha
 from wbc.models.identification import ObjectEstimate, ObjectIdentifier, WristSample
@@ -71,6 +72,9 @@ class Estimator:
         self.readings: SensorReadings | None = None
         self._alpha_load = lowpass_alpha(0.5, dt)
         self.load_slow = 0.0  # [N] the load low-passed at 0.5 Hz, for compensation
+        #: [s] the model goes from the measured load to the identified one over this time
+        self.model_blend_s = 0.0
+        self._identified_since: float | None = None
 
     def tare(self, readings: SensorReadings) -> None:
         """Add a pre-contact sample to the hands' tare (their own weight)."""
@@ -133,8 +137,16 @@ class Estimator:
         """
         mid = self.sensor_midpoint
         est = self.estimate
+        m_load = max(self.load_slow, 0.0) / G
         if self.identification and est is not None and est.lifted and np.isfinite(est.mass):
             com = mid.copy()
             com[:2] = mid[:2] + est.com_grasp[:2]
+            now = self.readings.time if self.readings is not None else 0.0
+            if self.model_blend_s > 0.0:
+                if self._identified_since is None:
+                    self._identified_since = now
+                w = smooth((now - self._identified_since) / self.model_blend_s)
+                if w < 1.0:
+                    return m_load + w * (float(est.mass) - m_load), mid + w * (com - mid)
             return float(est.mass), com
-        return max(self.load_slow, 0.0) / G, mid
+        return m_load, mid

@@ -141,6 +141,13 @@ class ControllerConfig(StrictModel):
     #: [s] when the arms go back to grasp impedance at the place, the compensation's box
     #: moves from its old reference to the palms over this time (0: at once)
     box_reference_blend_s: NonNegative = 0.0
+    #: [N/s] the hands' load in the feed-forward and the arms' impedance: none before the
+    #: lift, then the measured load rising at most this fast (both hands together; 0: the
+    #: measured load throughout)
+    load_rise_rate: NonNegative = 0.0
+    #: [s] at the lift-off the compensated object goes from the measured load at the hands'
+    #: midpoint to the identified mass and CoG over this time (0: at once)
+    identified_blend_s: NonNegative = 0.0
     identification: bool = True
     #: [m/s] the IK's grasp-point targets follow the references at most this fast (0: at once)
     ik_hand_speed: NonNegative = 0.0
