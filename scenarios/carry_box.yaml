@@ -115,7 +115,8 @@ phases:
     action: lift
     stack: carry
     duration: 1.5
-    targets: {lift_height: 0.06}
+    # from the reference's height, not the palms' (docs/results.md, item 22)
+    targets: {lift_height: 0.06, lift_from_reference: true}
     exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}   # an empty box never lifts off
     max_duration: 4.0
   - name: stand_up

@@ -90,12 +90,14 @@ class Squat(Behaviour):
         return False
 
 
-def comply(c: CarryController) -> None:
-    """Move the held point (x, z) to where the palms are (encoders), so holding a box that
-    still rests on its support neither presses it down nor pushes it away."""
+def comply(c: CarryController, height: bool = True) -> None:
+    """Move the held point (x, and z with ``height``) to where the palms are (encoders), so
+    holding a box that still rests on its support neither presses it down nor pushes it
+    away."""
     mid = c.palm_midpoint
     c.refs.box_center[0] = mid[0]
-    c.refs.box_center[2] = mid[2]
+    if height:
+        c.refs.box_center[2] = mid[2]
 
 
 class Approach(Behaviour):
@@ -136,7 +138,11 @@ class Lift(Behaviour):
     """Raise the box by ``lift_height``; identification runs from here on."""
 
     def start(self, c: CarryController) -> None:
-        comply(c)  # lift from where the palms hold the box
+        # Lift from where the palms hold the box; with ``lift_from_reference`` from the
+        # reference's height: moved up to the palms (4 mm above it after the squeeze), the
+        # IK's hand target rose with it in 40 ms, the IK raised the body and, through the
+        # stretched arms, the hands took 26 N of the box at once (15 kg: 1.9 -> 3.0 cm).
+        comply(c, height=not self.targets.lift_from_reference)
         super().start(c)
         c.estimator.identifying = True
         self.t_refused = 0.0  # [s] since the phase began, when the load was refused

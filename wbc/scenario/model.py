@@ -203,6 +203,9 @@ class PhaseTargets(StrictModel):
     grasp_offset: Vec3 = (0.0, 0.0, 0.0)  # [m] grasp point from the box centre (x, z used)
     contact_force: Positive = 15.0  # [N] inward force that counts as contact
     lift_height: NonNegative = 0.05  # [m]
+    #: lift: from the held point's reference height, not the palms' (carry_box: moved up to
+    #: the palms at the lift's start, the IK raised the body and the hands took 26 N at once)
+    lift_from_reference: bool = False
     carry_height: float | None = None  # [m] hand height while carrying (None: keep)
     carry_reach: float | None = None  # [m] box centre ahead of the CoM while carrying
     steps: Annotated[int, Field(ge=0)] = 0
