@@ -166,7 +166,10 @@ phases:
     # between the stiff legs and a box on its stand, and following the measured load the
     # body settled on the box, the CoM target moved 5 cm forward through the held box and
     # the ZMP sat at the heels (place margin 0.3 -> 4.1 cm; results.md).
-    targets: {com_drop: 0.13, place_depth: 0.02, unload_time: 1.0}
+    # After the touch-down the held point keeps going down at 1 cm/s (1 cm at most) while the
+    # hands carry more than 10 % of the box: the 15 kg box with its CoG 4 cm forward was
+    # still 32 N on the hands at the release, which dropped it (release 1.6 -> 2.9 cm).
+    targets: {com_drop: 0.13, place_depth: 0.02, unload_time: 1.0, sink_speed: 0.01}
   # Slowly (2 s, 4 s): at 1 s and 3 s the measured ZMP spent 60 % and 14 % of these phases
   # within 2 cm of a sole edge while the robot re-balanced without the box; now 28 % and 1 %.
   - name: release

@@ -152,3 +152,37 @@ def test_the_compensated_object_blends_to_the_identified_one():
     e.readings.time = 8.5
     m2, p2 = Estimator.object_model(e)
     assert m2 == 15.0 and p2[0] == pytest.approx(0.54)
+
+
+def _touched_place(sink_speed):
+    p = Place.__new__(Place)
+    p.targets = SimpleNamespace(sink_speed=sink_speed, unload_time=1.0)
+    p.weight = 147.0  # [N] 15 kg
+    p.touched = 2.0
+    p.sunk = 0.0
+    c = SimpleNamespace(
+        refs=SimpleNamespace(box_center=np.array([1.55, 0.5, 0.58])),
+        estimator=SimpleNamespace(load=32.0),  # the hands still carry 22 %
+        dt=0.005,
+    )
+    return p, c
+
+
+def test_after_the_touch_down_the_held_point_sinks_while_the_hands_carry_the_box():
+    p, c = _touched_place(0.01)
+    for i in range(100):  # 0.5 s
+        p.update(c, 2.0 + i * c.dt)
+    assert c.refs.box_center[2] == pytest.approx(0.58 - 0.005)
+    c.estimator.load = 0.05 * p.weight  # the stand has it now: no further
+    p.update(c, 2.6)
+    assert c.refs.box_center[2] == pytest.approx(0.575)
+    c.estimator.load = 32.0
+    for i in range(400):  # never more than SINK_MAX
+        p.update(c, 2.6 + i * c.dt)
+    assert c.refs.box_center[2] == pytest.approx(0.58 - Place.SINK_MAX)
+
+
+def test_without_a_sink_speed_the_held_point_stays():
+    p, c = _touched_place(0.0)
+    assert p.update(c, 2.5) is False and c.refs.box_center[2] == 0.58
+    assert p.update(c, 3.0) is True  # the unload time has passed

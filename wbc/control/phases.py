@@ -280,6 +280,8 @@ class Place(Behaviour):
     MIN_WEIGHT = 5.0
     PRESS_N = 10.0  # [N]
     SETTLE_S = 0.3  # [s] held still after touch-down
+    LEFT = 0.1  # share of the weight the hands may keep after the touch-down (sink_speed)
+    SINK_MAX = 0.01  # [m] the held point goes down at most this far after the touch-down
     TOUCH_FROM = 0.3  # progress of the descent before which no touch-down is looked for
 
     @classmethod
@@ -299,10 +301,18 @@ class Place(Behaviour):
         self.weight = c.estimator.object_model()[0] * G  # [N]
         self.touch_load = self.touch_down_load(self.weight)
         self.touched: float | None = None  # [s] since the phase began, at touch-down
+        self.sunk = 0.0  # [m] the held point went down since the touch-down
 
     def update(self, c: CarryController, t: float) -> bool:
         r = c.refs
         if self.touched is not None:
+            # Still carrying part of the box: lower the held point (the body, through the
+            # stretched arms) until the stand has it, by SINK_MAX at most.
+            v = self.targets.sink_speed
+            if v > 0.0 and c.estimator.load > self.LEFT * self.weight:
+                step = min(v * c.dt, self.SINK_MAX - self.sunk)
+                r.box_center[2] -= step
+                self.sunk += step
             return t - self.touched >= max(self.SETTLE_S, self.targets.unload_time)
         a = self.progress(t)
         r.box_center = self.box0 + a * (self.box1 - self.box0)

@@ -224,6 +224,9 @@ class PhaseTargets(StrictModel):
     #: this time in every model that uses it (feed-forward, compensation); 0: the measured
     #: load is followed
     unload_time: NonNegative = 0.0
+    #: [m/s] place: after the touch-down the held point keeps going down at this speed, by
+    #: 1 cm at most, while the hands carry more than 10 % of the box (0: it stays)
+    sink_speed: NonNegative = 0.0
     #: walk to a goal: the feet centre ends at the place position plus this offset [m] (x, y);
     #: ``step_length`` and ``step_lateral`` are then computed for ``steps`` steps
     goal_from_place: tuple[float, float] | None = None
