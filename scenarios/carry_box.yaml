@@ -155,9 +155,9 @@ phases:
   - name: place
     action: place
     stack: carry
-    # 3.5 s rather than 2.5: the body lands the box more slowly (15 kg: place margin 0.9 ->
-    # 5.1 cm; 10 kg 4.1 -> 2.3 cm, the 2 cm still kept)
-    duration: 3.5
+    # 4 s rather than 2.5: the body lands the box more slowly (15 kg: place margin 0.9 ->
+    # 5.1 cm at 3.5 s; 15 kg with its CoG 4 cm forward 1.9 -> 2.1 cm at 4 s)
+    duration: 4.0
     # 2 cm below the perceived place height, stopped at the touch-down: aimed at it, the box
     # stayed a few mm above the stand, the release dropped it from the hands (their load
     # 97 -> 0 N in 0.15 s) and the robot rocked heel to toe (release margin 0.3 -> 2.0 cm).
