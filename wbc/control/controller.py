@@ -561,13 +561,16 @@ class CarryController:
         return delta * (1.0 - smooth((now - t0) / blend_s))
 
     def _hand_load(self) -> np.ndarray:
-        """Vertical force of the box on each hand [N], shape (3,) (negative: pulling down):
-        the wrist sensors' mean, or on the unload ramp its value at the touch-down, ramped to 0.
+        """Vertical force of the box on each hand [N], shape (3,) (negative: pulling down),
+        as the feed-forward and the arms' impedance assume it: the wrist sensors' mean (with
+        ``controller.load_rise_rate``: none before the lift, then rising at most that fast),
+        or on the unload ramp its value at the touch-down, ramped to 0.
 
-        Past the touch-down the arms are struts between the stiff legs and a box that rests
-        on its stand: what the feed-forward assumes they carry, they press or lift; following
-        the measured load, the body settled on the box (60 N for 0.3 s) and sprang back up
-        at the release."""
+        While the box rests on a stand the stretched arms are struts between the stiff legs
+        and the box: what the feed-forward assumes they carry, they press or lift. Following
+        the measured load, the 15 kg box came onto the hands in 0.15 s at the lift's start,
+        and after the touch-down the body settled on the box (60 N for 0.3 s) and sprang back
+        up at the release."""
         now = self.readings.time if self.readings is not None else 0.0
         if self.unload is not None:
             return np.array([0.0, 0.0, -0.5 * self.unload.hand_load(now)])
