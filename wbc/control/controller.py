@@ -23,7 +23,7 @@ from wbc.control.filters import FallingLowPass, Unload
 from wbc.control.foot_damping import FootDamping, FootDampingGains
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.placo_ik import IKWeights, PlacoCarryIK
-from wbc.control.references import SIDES, References, move_point, rot_z, smooth
+from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
 from wbc.control.walking import WalkPlan
@@ -486,8 +486,7 @@ class CarryController:
             now = self.readings.time if self.readings is not None else 0.0
             if self._compensating_since is None:
                 self._compensating_since = now
-            ramp_s = cfg.compensation_ramp_s
-            w = 1.0 if ramp_s <= 0.0 else smooth((now - self._compensating_since) / ramp_s)
+            w = ramp(now, self._compensating_since, cfg.compensation_ramp_s)
             mid = self.estimator.sensor_midpoint
             p_o_ref = r.box_center + (p_o - mid) + self._box_offset(now)
             base = com.copy()
@@ -554,11 +553,10 @@ class CarryController:
         """What is left [m], shape (3,), of the jump of the box reference when the arms went
         back to grasp impedance (:meth:`release_arms`), fading out over
         ``controller.box_reference_blend_s``."""
-        blend_s = self.config.controller.box_reference_blend_s
-        if self._box_blend is None or blend_s <= 0.0:
+        if self._box_blend is None:
             return np.zeros(3)
         t0, delta = self._box_blend
-        return delta * (1.0 - smooth((now - t0) / blend_s))
+        return delta * (1.0 - ramp(now, t0, self.config.controller.box_reference_blend_s))
 
     def _hand_load(self) -> np.ndarray:
         """Vertical force of the box on each hand [N], shape (3,) (negative: pulling down),

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wbc.control.references import smooth
+from wbc.control.references import ramp
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import lowpass_alpha
 from wbc.models.identification import ObjectEstimate, ObjectIdentifier, WristSample
@@ -142,11 +142,10 @@ class Estimator:
             com = mid.copy()
             com[:2] = mid[:2] + est.com_grasp[:2]
             now = self.readings.time if self.readings is not None else 0.0
-            if self.model_blend_s > 0.0:
-                if self._identified_since is None:
-                    self._identified_since = now
-                w = smooth((now - self._identified_since) / self.model_blend_s)
-                if w < 1.0:
-                    return m_load + w * (float(est.mass) - m_load), mid + w * (com - mid)
+            if self._identified_since is None:
+                self._identified_since = now
+            w = ramp(now, self._identified_since, self.model_blend_s)
+            if w < 1.0:
+                return m_load + w * (float(est.mass) - m_load), mid + w * (com - mid)
             return float(est.mass), com
         return m_load, mid

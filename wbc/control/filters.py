@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from wbc.control.references import smooth
+from wbc.control.references import ramp
 from wbc.models._common import lowpass_alpha
 
 
@@ -61,9 +61,7 @@ class Unload:
 
     def hand_load(self, now: float) -> float:
         """The load the hands carry at ``now`` [N] (both hands)."""
-        if self.duration <= 0.0:
-            return 0.0
-        return self.load * (1.0 - smooth((now - self.start) / self.duration))
+        return self.load * (1.0 - ramp(now, self.start, self.duration))
 
     def fade_out(self, now: float, duration: float) -> None:
         """Fade the compensation out from ``now`` [s] over ``duration`` [s]."""
@@ -73,6 +71,4 @@ class Unload:
         """The mass the compensation keeps at ``now`` [kg]."""
         if self.fade_start is None:
             return self.mass
-        if self.fade_s <= 0.0:
-            return 0.0
-        return self.mass * (1.0 - smooth((now - self.fade_start) / self.fade_s))
+        return self.mass * (1.0 - ramp(now, self.fade_start, self.fade_s))

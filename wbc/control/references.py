@@ -55,6 +55,12 @@ def smooth(a: float) -> float:
     return a * a * a * (10.0 - 15.0 * a + 6.0 * a * a)
 
 
+def ramp(now: float, start: float, duration: float) -> float:
+    """:func:`smooth` 0 -> 1 from ``start`` [s] over ``duration`` [s]; 1 when ``duration``
+    <= 0 (at once)."""
+    return 1.0 if duration <= 0.0 else smooth((now - start) / duration)
+
+
 @dataclass
 class References:
     """Targets of one tick.
