@@ -94,14 +94,15 @@ class CarryController:
         if cfg.engine == "wbc":  # wbc.ik's task-priority solver (tasks/carry_control.yaml)
             self.ik = WbcCarryIK(robot, self.dt, weights, palm_axes, solver=cfg.solver)
         else:
-            self.ik = PlacoCarryIK(robot, self.dt, weights, palm_axes)
+            self.ik = PlacoCarryIK(robot, self.dt, weights, palm_axes, cfg.ik_joint_speed)
         self.estimator = Estimator(robot, self.dt, cfg.ft.cutoff_hz, cfg.identification)
         self.estimator.model_blend_s = cfg.identified_blend_s
         self.stabilizer = ZmpStabilizer(cfg.stabilizer, self.dt)
         self.waist = WaistShiftCompensator(robot.mass, self.dt, cutoff=2.0)
         self.perceived_box = perceived_box
         self.place_position = place_position if place_position is not None else np.zeros(3)
-        self.data = robot.new_data()
+        self.data = robot.new_data()  # the measured state (encoders + base pose), each tick
+        self._ff_data = robot.new_data()  # the feed-forward's, at the IK's reference q
         self.com_nominal = self.ik.com_position()
         self.hand_nominal = {s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES}
         feet = {s: self.ik.frame_pose(f"{s}_sole") for s in SIDES}
@@ -142,6 +143,7 @@ class CarryController:
         self.com_integral = np.zeros(2)
         self._compensating_since: float | None = None  # [s] when the compensation began
         self.dcm: DcmFeedback | None = None  # while walking, with stabilizer.dcm_gain > 0
+        self._dcm_fade: tuple[float, np.ndarray] | None = None  # walk end [s], last offset [m]
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
         self.f_squeeze = 0.0  # [N] commanded push per hand
@@ -299,13 +301,19 @@ class CarryController:
     def hold_arms(self) -> None:
         """Switch the arms from grasp impedance to position control, frozen at their measured
         configuration: released into the IK, they found another solution and turned the box
-        by 80 degrees in the grasp."""
+        by 80 degrees in the grasp.
+
+        Arms already under position control (``controller.arm_torque_joints: 0``, the G1) are
+        frozen at their joint targets, the IK's reference angles, instead: their measured
+        angles sag under the box by ``tau / kp``, and sent as targets they dropped the hands
+        by 1 cm at the walk start (and jumped back up when released in the place)."""
         if self.arms_held is not None or self.readings is None:
             return
         names = self.robot.joint_names
+        source = self.ik.q if self.impedance.n_torque_joints == 0 else self.readings.q
         self.impedance.n_torque_joints = 0
         self.arms_held = {
-            names[j]: float(self.readings.q[7 + j]) for s in SIDES for j in self.impedance.joints[s]
+            names[j]: float(source[7 + j]) for s in SIDES for j in self.impedance.joints[s]
         }
 
     def release_arms(self) -> None:
@@ -507,18 +515,47 @@ class CarryController:
         bound = cfg.stabilizer.com_integral_max
         self.com_integral = np.clip(self.com_integral, -bound, bound)
         com[:2] += self.com_integral
-        st = cfg.stabilizer
-        if st.dcm_gain > 0.0 and r.walking:
+        com[:2] += self._dcm_offset(com[:2])
+        if cfg.stabilizer.enabled and self.estimator.zmp is not None:
+            com[:2] += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
+        return com
+
+    def _dcm_offset(self, com_xy: np.ndarray) -> np.ndarray:
+        """The DCM feedback's CoM offset [m], shape (2,), while walking (``stabilizer.dcm_gain``
+        > 0; :mod:`wbc.control.dcm`, measured against the support); after a walk, its last
+        value fading out over ``stabilizer.dcm_fade_s``: dropped at once, it rocked the G1
+        back and forth on its soles for a second after the walk."""
+        st = self.config.controller.stabilizer
+        now = self.readings.time if self.readings is not None else 0.0
+        if st.dcm_gain > 0.0 and self.refs.walking:
             if self.dcm is None:
                 self.dcm = DcmFeedback(
                     st.dcm_gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
                 )
-            com[:2] += self.dcm.update(com[:2], self.data.com[0][:2])
-        elif self.dcm is not None:
-            self.dcm = None  # restarts (filters empty) at the next walk
-        if cfg.stabilizer.enabled and self.estimator.zmp is not None:
-            com[:2] += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
-        return com
+            offset = self.dcm.update(com_xy, self.data.com[0][:2], self._support_shift())
+            self._dcm_fade = (now, offset)
+            return offset
+        self.dcm = None  # restarts (filters empty) at the next walk
+        if self._dcm_fade is None:
+            return np.zeros(2)
+        t0, offset = self._dcm_fade
+        w = ramp(now, t0, st.dcm_fade_s)
+        if w >= 1.0:
+            self._dcm_fade = None
+        return (1.0 - w) * offset
+
+    def _support_shift(self) -> np.ndarray:
+        """Planned minus measured support point [m], shape (2,): the feet (references and
+        encoders + base pose) weighted by the ZMP reference's share of each."""
+        r = self.refs
+        planned = [r.feet[s][:2, 3] for s in SIDES]
+        share = support_share(r.zmp_ref, planned[0], planned[1])
+        measured = [
+            self.data.oMf[self.robot.frame_id(self.robot.frame(f"{s}_sole"))].translation[:2]
+            for s in SIDES
+        ]
+        w = np.array([share, 1.0 - share])
+        return w @ np.array(planned) - w @ np.array(measured)
 
     def _ik_hand_target(self, side: str) -> np.ndarray:
         """The IK's grasp-point target [m], shape (3,): the reference's, followed at most at
@@ -612,7 +649,7 @@ class CarryController:
         """Gravity torques of the upper body and of the measured hand load [N m], shape (n,);
         with ``controller.leg_feedforward`` the legs' too, by inverse statics on the soles
         (:mod:`wbc.control.statics`), the weight split by the ZMP reference."""
-        model, data = self.robot.model, self.data
+        model, data = self.robot.model, self._ff_data
         forces: dict[str, np.ndarray] = {}
         if self.refs.hands_active:
             f = self._hand_load()  # vertical, the squeeze cancels out
@@ -627,7 +664,11 @@ class CarryController:
                 fz = [max(float(rd.wrenches[f"{s}_ankle_ft"].force[2]), 0.0) for s in SIDES]
                 if sum(fz) > 1.0:
                     share = fz[0] / sum(fz)
-            return standing_torques(self.robot, data, q_ref, share, forces)
+            acc = None
+            if self.config.controller.leg_feedforward_dynamics and r.walking:
+                # the LIPM of the gait: c'' = omega^2 (c - p) [m/s^2]
+                acc = (G / self.walk_height()) * (r.balance_xy[:2] - r.zmp_ref[:2])
+            return standing_torques(self.robot, data, q_ref, share, forces, acc)
         tau = pin.rnea(model, data, q_ref, np.zeros(model.nv), np.zeros(model.nv))[6:].copy()
         if forces:
             pin.computeJointJacobians(model, data, q_ref)

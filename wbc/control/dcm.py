@@ -11,6 +11,14 @@ support. Catching the error early, the commanded CoM is moved against it,
 
 so the joint PD pulls the body back (or on) before the ZMP saturates. The velocities
 come from finite differences of the plan and of the measured CoM (the latter low-passed).
+
+The plan lives in the references' frame, the measured CoM in the world; the real feet
+land a centimetre or so off their plan at each step. Compared in the world, the CoM of a
+robot whose feet are 2 cm ahead of their plan is a 2 cm "DCM error" that saturates the
+offset and leans the body (G1: 4.7 cm between the IK's CoM and the real one at the walk's
+end). So the measured CoM's position is taken relative to the support, ``support_shift``
+= planned support point - measured support point (feet weighted by the ZMP reference's
+share); its velocity from the world CoM, which does not jump when the support changes.
 """
 
 from __future__ import annotations
@@ -57,16 +65,21 @@ class DcmFeedback:
         self.error[:] = 0.0
         self.offset[:] = 0.0
 
-    def update(self, c_plan: np.ndarray, c_meas: np.ndarray) -> np.ndarray:
-        """One tick with the planned and measured CoM [m], shape (2,); the offset [m], (2,)."""
+    def update(
+        self, c_plan: np.ndarray, c_meas: np.ndarray, support_shift: np.ndarray | None = None
+    ) -> np.ndarray:
+        """One tick with the planned and measured CoM [m], shape (2,), and the shift [m],
+        shape (2,), from the measured support to the planned one (None: none); the offset [m],
+        shape (2,)."""
         c_plan = np.asarray(c_plan, float)[:2].copy()
         c_meas = np.asarray(c_meas, float)[:2].copy()
+        shift = np.zeros(2) if support_shift is None else np.asarray(support_shift, float)[:2]
         cd_plan = np.zeros(2) if self._c_plan is None else (c_plan - self._c_plan) / self.dt
         if self._c_meas is not None:
             self.cd_meas += self.alpha * ((c_meas - self._c_meas) / self.dt - self.cd_meas)
         self._c_plan, self._c_meas = c_plan, c_meas
         w = self.omega
-        self.error = (c_meas + self.cd_meas / w) - (c_plan + cd_plan / w)
+        self.error = (c_meas + shift + self.cd_meas / w) - (c_plan + cd_plan / w)
         offset = -self.gain * self.error
         norm = float(np.linalg.norm(offset))
         if norm > self.max_offset:

@@ -96,6 +96,7 @@ class MetricsTracker:
             zmp_margin=est.zmp_margin if np.isfinite(est.zmp_margin) else np.nan,
             com=c.data.com[0].copy(),
             com_target=c.com_target,
+            com_ik=c.ik.com_position(),
             left_foot=refs.feet["left"][:3, 3].copy(),
             right_foot=refs.feet["right"][:3, 3].copy(),
             f_left_hand=est.hands["left"].force,

@@ -21,6 +21,7 @@ massless fixed links.
 
 from __future__ import annotations
 
+import fnmatch
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,6 +49,18 @@ class IKWeights:
     wrist_axis: float = 0.5
     posture: float = 1e-2
     regularization: float = 1e-4
+
+
+def joint_speeds(robot: Robot, patterns: dict[str, float]) -> dict[str, float]:
+    """Speed bound [rad/s] by joint name: the first fnmatch pattern of ``patterns`` that
+    matches it (joints that match none keep the URDF's)."""
+    out: dict[str, float] = {}
+    for joint in robot.joint_names:
+        for pattern, speed in patterns.items():
+            if fnmatch.fnmatchcase(joint, pattern):
+                out[joint] = float(speed)
+                break
+    return out
 
 
 def urdf_with_extra_frames(robot: Robot) -> Path:
@@ -88,6 +101,7 @@ class PlacoCarryIK:
         dt: float,
         weights: IKWeights | None = None,
         palm_axis: dict[str, tuple[float, float, float]] | None = None,
+        joint_speed: dict[str, float] | None = None,
     ) -> None:
         self.robot = robot
         axes = palm_axis or {side: (1.0, 0.0, 0.0) for side in SIDES}
@@ -115,6 +129,8 @@ class PlacoCarryIK:
         self.solver.enable_joint_limits(True)
         self.solver.enable_velocity_limits(True)
         self.solver.dt = dt
+        for name, speed in joint_speeds(robot, joint_speed or {}).items():
+            self.pr.set_velocity_limit(name, speed)
         self.reset(robot.q_nominal)
 
     # -- configuration ------------------------------------------------------

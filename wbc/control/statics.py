@@ -16,6 +16,15 @@ Joint-position controlled legs sag by ``tau / kp`` under load (3-4 cm at the swi
 for Talos in single support with kp 3000 at the hip roll): the stance leg's swing foot
 touches down early. Sending these torques as a feed-forward leaves the PD only the
 dynamic error.
+
+While walking, most of that dynamic error is the CoM's planned acceleration ``a``: the
+LIPM accelerates the body at ``omega^2 (c - p)`` towards or away from the ZMP ``p``, and a
+static feed-forward puts each stance sole's centre of pressure under the CoM instead of at
+``p``. With ``com_acceleration`` the torques hold the posture under the equivalent gravity
+``g - a``: the generalized force of ``-m a`` on every body (``m J_com^T a``, exact for a
+uniform translational acceleration; the rotational terms are neglected) is added to
+``g(q)``, so the sole wrenches sum to ``m (a - g)`` and their centre of pressure is the
+planned ZMP.
 """
 
 from __future__ import annotations
@@ -45,6 +54,7 @@ def standing_torques(
     q: np.ndarray,
     share_left: float,
     hand_forces: dict[str, np.ndarray] | None = None,
+    com_acceleration: np.ndarray | None = None,
 ) -> np.ndarray:
     """Joint torques [N m], shape (nv - 6,), holding configuration ``q`` (nq,) on the soles.
 
@@ -55,9 +65,16 @@ def standing_torques(
         share_left: the left sole's fraction of the support [0, 1].
         hand_forces: force [N], shape (3,), applied *to* each hand by the load (the box's
             weight pulls down: negative z), by side; None: no load.
+        com_acceleration: the CoM's planned acceleration [m/s^2], shape (3,) or (2,) (xy);
+            None: static.
     """
     model = robot.model
     g = pin.rnea(model, data, q, np.zeros(model.nv), np.zeros(model.nv)).copy()
+    if com_acceleration is not None:
+        a = np.zeros(3)
+        a[: len(com_acceleration)] = com_acceleration
+        J_com = pin.jacobianCenterOfMass(model, data, q)
+        g += robot.mass * (J_com.T @ a)
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED

@@ -62,6 +62,7 @@ class StabilizerConfig(StrictModel):
     dcm_gain: NonNegative = 0.0
     dcm_cutoff_hz: Positive = 8.0  # low-pass of the measured CoM velocity [Hz]
     dcm_max_offset: NonNegative = 0.04  # [m]
+    dcm_fade_s: NonNegative = 1.0  # [s] the offset fades out after a walk (0: dropped at once)
 
 
 class FTConfig(StrictModel):
@@ -176,7 +177,14 @@ class ControllerConfig(StrictModel):
     #: how the legs' feed-forward splits the weight: by the ZMP reference, or as the ankle
     #: sensors measure it
     leg_feedforward_share: Literal["planned", "measured"] = "planned"
+    #: while walking, the legs' feed-forward also carries the gait's planned CoM
+    #: acceleration (LIPM, ``omega^2 (c - p_ref)``; wbc.control.statics): the stance sole's
+    #: centre of pressure is put at the planned ZMP rather than under the CoM
+    leg_feedforward_dynamics: bool = False
     weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
+    #: [rad/s] speed bound of the IK's joints by fnmatch pattern, first match wins (placo
+    #: engine; joints matching none keep the URDF's bound)
+    ik_joint_speed: dict[str, Positive] = Field(default_factory=dict)
     #: during the lift, refuse a load above eq. 11's limit (``check_lift``'s safety factor):
     #: lower the box back and end the run as ``lift_refused`` rather than fall.
     refuse_overload: bool = True
@@ -243,6 +251,9 @@ class PhaseConfig(StrictModel):
     action: Action
     stack: str | None = None  # tasks/<stack>.yaml; informational for the placo engine
     weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
+    #: [rad/s] speed bound of the IK's joints by fnmatch pattern, first match wins (placo
+    #: engine; joints matching none keep the URDF's bound)
+    ik_joint_speed: dict[str, Positive] = Field(default_factory=dict)
     targets: PhaseTargets = Field(default_factory=PhaseTargets)
     duration: Positive | None = None  # [s] motion time (and the exit when ``exit`` is unset)
     exit: ExitCondition | None = None

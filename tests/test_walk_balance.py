@@ -1,0 +1,154 @@
+"""Balance while walking on narrow soles: the legs' feed-forward of the gait's planned CoM
+acceleration (``controller.leg_feedforward_dynamics``), the DCM feedback measured against
+the support (``stabilizer.dcm_gain``) and faded out after a walk, and the IK's joint speed
+bounds (``controller.ik_joint_speed``)."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from wbc.control.controller import CarryController
+from wbc.control.dcm import DcmFeedback
+from wbc.control.placo_ik import IKWeights, PlacoCarryIK, joint_speeds
+from wbc.control.statics import standing_torques
+from wbc.models._common import GRAVITY
+from wbc.robot.model import load_robot
+
+
+@pytest.fixture(scope="module")
+def g1():
+    return load_robot("g1")
+
+
+def _sole_wrenches(robot, q, tau, acc):
+    """The sole wrenches [N, N m] (world-aligned, at the sole origins) that close the
+    floating-base rows with ``tau``, shape (12,)."""
+    model, data = robot.model, robot.model.createData()
+    g = pin.rnea(model, data, q, np.zeros(model.nv), np.zeros(model.nv))
+    g = g + robot.mass * (pin.jacobianCenterOfMass(model, data, q).T @ acc)
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    J = [
+        pin.getFrameJacobian(model, data, robot.frame_id(robot.frame(f"{s}_sole")), frame)
+        for s in ("left", "right")
+    ]
+    A = np.hstack([j.T for j in J])
+    rhs = g - np.r_[np.zeros(6), tau]
+    w, *_ = np.linalg.lstsq(A, rhs, rcond=None)
+    assert np.abs(A @ w - rhs).max() < 1e-6
+    return w, data
+
+
+def test_the_dynamic_feed_forward_puts_the_stance_centre_of_pressure_at_the_planned_zmp(g1):
+    robot = g1
+    q = robot.q_nominal.copy()
+    data = robot.model.createData()
+    c = pin.centerOfMass(robot.model, data, q).copy()
+    pin.framesForwardKinematics(robot.model, data, q)
+    sole = data.oMf[robot.frame_id(robot.frame("left_sole"))].translation.copy()
+    p = sole[:2] + np.array([0.01, -0.005])  # the planned ZMP on the left sole
+    a = GRAVITY / (c[2] - sole[2]) * (c[:2] - p)  # LIPM: c'' = omega^2 (c - p)
+    acc = np.r_[a, 0.0]
+    tau = standing_torques(robot, robot.model.createData(), q, 1.0, None, a)
+    w, _ = _sole_wrenches(robot, q, tau, acc)
+    f, m = w[:3], w[3:6]
+    cop = sole[:2] + np.array([-m[1], m[0]]) / f[2]
+    assert cop == pytest.approx(p, abs=1e-3)
+    assert f[:2] == pytest.approx(robot.mass * a, rel=5e-3)  # the sole pushes the CoM along
+    assert np.abs(w[6:]).max() < 0.01 * f[2]  # the swing foot carries nothing
+    # static (no acceleration): the centre of pressure is under the CoM instead
+    tau0 = standing_torques(robot, robot.model.createData(), q, 1.0)
+    w0, _ = _sole_wrenches(robot, q, tau0, np.zeros(3))
+    cop0 = sole[:2] + np.array([-w0[4], w0[3]]) / w0[2]
+    assert cop0 == pytest.approx(c[:2], abs=1e-3)
+
+
+def test_the_dcm_error_is_measured_against_the_support():
+    """Feet and CoM 2 cm ahead of their plan together: no DCM error once the support
+    shift is counted; 2 cm of error (bounded offset) if it is not."""
+    plan = np.array([0.3, 0.0])
+    ahead = plan + np.array([0.02, 0.0])
+    shifted, world = (DcmFeedback(1.0, 0.6, 0.005, max_offset=0.04) for _ in range(2))
+    for _ in range(50):
+        o_shift = shifted.update(plan, ahead, support_shift=np.array([-0.02, 0.0]))
+        o_world = world.update(plan, ahead)
+    assert np.allclose(o_shift, 0.0, atol=1e-9)
+    assert o_world == pytest.approx([-0.02, 0.0], abs=1e-9)
+
+
+def _dcm_controller(time, fade, walking=False):
+    st = SimpleNamespace(dcm_gain=1.0, dcm_fade_s=1.0, dcm_cutoff_hz=8.0, dcm_max_offset=0.04)
+    return SimpleNamespace(
+        config=SimpleNamespace(controller=SimpleNamespace(stabilizer=st)),
+        refs=SimpleNamespace(walking=walking),
+        readings=SimpleNamespace(time=time),
+        dcm=None,
+        _dcm_fade=fade,
+    )
+
+
+def test_the_dcm_offset_fades_out_after_the_walk():
+    last = np.array([0.02, -0.01])
+    c = _dcm_controller(10.0, (10.0, last))
+    assert CarryController._dcm_offset(c, np.zeros(2)) == pytest.approx(last)
+    c.readings.time = 10.5
+    assert CarryController._dcm_offset(c, np.zeros(2)) == pytest.approx(0.5 * last)
+    c.readings.time = 11.0
+    assert CarryController._dcm_offset(c, np.zeros(2)) == pytest.approx(np.zeros(2))
+    assert c._dcm_fade is None  # done: nothing left to fade
+    assert CarryController._dcm_offset(c, np.zeros(2)) == pytest.approx(np.zeros(2))
+
+
+def test_held_position_controlled_arms_keep_their_joint_targets():
+    """``hold_arms`` freezes torque-controlled arms at their measured angles, position-
+    controlled ones at the IK's reference (their sagging measured angles would drop the
+    hands)."""
+    names = ["a", "b", "c"]
+
+    def fake(n_torque):
+        return SimpleNamespace(
+            arms_held=None,
+            readings=SimpleNamespace(q=np.r_[np.zeros(7), 0.1, 0.2, 0.3]),
+            ik=SimpleNamespace(q=np.r_[np.zeros(7), 1.0, 2.0, 3.0]),
+            robot=SimpleNamespace(joint_names=names),
+            impedance=SimpleNamespace(n_torque_joints=n_torque, joints={"left": [0], "right": [2]}),
+        )
+
+    c = fake(0)
+    CarryController.hold_arms(c)
+    assert c.arms_held == {"a": 1.0, "c": 3.0}
+    c = fake(7)
+    CarryController.hold_arms(c)
+    assert c.arms_held == {"a": 0.1, "c": 0.3}
+    assert c.impedance.n_torque_joints == 0
+
+
+def test_joint_speed_patterns_first_match_wins(g1):
+    speeds = joint_speeds(g1, {"waist_*": 0.5, "*_elbow_*": 1.0, "left_*": 2.0})
+    assert speeds["waist_pitch_joint"] == 0.5
+    assert speeds["left_elbow_joint"] == 1.0  # before "left_*"
+    assert speeds["left_knee_joint"] == 2.0
+    assert "right_knee_joint" not in speeds
+
+
+def test_the_ik_respects_the_joint_speed_bounds(g1):
+    dt, bound = 0.005, 0.5
+    ik = PlacoCarryIK(g1, dt, IKWeights(), joint_speed={"*": bound})
+    q0 = ik.q.copy()
+    for s in ("left", "right"):
+        ik.set_foot(s, ik.frame_pose(f"{s}_sole"))
+        ik.set_hand(s, ik.frame_pose(f"{s}_hand")[:3, 3] + np.array([0.2, 0.0, 0.3]), None)
+    ik.set_com(ik.com_position())
+    q1 = ik.solve()
+    assert np.abs(q1[7:] - q0[7:]).max() <= bound * dt * (1 + 1e-6) + 1e-9
+    free = PlacoCarryIK(g1, dt, IKWeights())
+    for s in ("left", "right"):
+        free.set_foot(s, free.frame_pose(f"{s}_sole"))
+        free.set_hand(s, free.frame_pose(f"{s}_hand")[:3, 3] + np.array([0.2, 0.0, 0.3]), None)
+    free.set_com(free.com_position())
+    assert np.abs(free.solve()[7:] - q0[7:]).max() > 5 * bound * dt  # without: much faster
