@@ -152,3 +152,24 @@ def test_the_ik_respects_the_joint_speed_bounds(g1):
         free.set_hand(s, free.frame_pose(f"{s}_hand")[:3, 3] + np.array([0.2, 0.0, 0.3]), None)
     free.set_com(free.com_position())
     assert np.abs(free.solve()[7:] - q0[7:]).max() > 5 * bound * dt  # without: much faster
+
+
+def test_the_swing_foot_lands_by_swing_end_and_stays_down():
+    from wbc.control.walking import plan_walk
+
+    feet = {"left": np.array([0.0, 0.1, 0.0]), "right": np.array([0.0, -0.1, 0.0])}
+    args = (feet, np.zeros(2), 0.6, 3, 0.1, 0.7, 0.25, 0.03, 0.005)
+    plain, early = plan_walk(*args), plan_walk(*args, swing_end=0.8)
+    assert np.allclose(plain.com, early.com) and np.allclose(plain.zmp, early.zmp)
+    support = np.array(early.support)
+    for side in ("left", "right"):
+        swinging = np.flatnonzero(support == ("right" if side == "left" else "left"))
+        runs = np.split(swinging, np.flatnonzero(np.diff(swinging) > 1) + 1)
+        for run in runs:
+            z, x = early.feet[side][run, 2], early.feet[side][run, 0]
+            n_swing = round(0.8 * len(run))
+            assert z[: n_swing - 1].max() > 0.02  # it lifts
+            assert np.allclose(z[n_swing - 1 :], 0.0, atol=1e-12)  # then holds on the ground
+            assert np.allclose(x[n_swing - 1 :], x[-1])  # where it landed
+            assert x[-1] == pytest.approx(plain.feet[side][run[-1], 0])  # the same landing
+            assert np.all(plain.feet[side][run[:-1], 2] > 0.0)  # the plain swing lands at the end

@@ -233,6 +233,7 @@ class Walk(Behaviour):
             feet, c.refs.balance_xy, c.walk_height(), steps, length,
             tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
             lateral=lateral, zmp_inset=tg.zmp_inset, zmp_setback=tg.zmp_setback,
+            swing_end=tg.swing_end,
         )  # fmt: skip
         self.duration = self.walk.duration
         self.box_rel = self.box0[:2] - self.balance0

@@ -91,6 +91,7 @@ def plan_walk(
     lateral: float = 0.0,
     zmp_inset: float = 0.0,
     zmp_setback: float = 0.0,
+    swing_end: float = 1.0,
 ) -> WalkPlan:
     """Plan ``steps`` steps ahead (x) and sideways (y), the last one bringing the feet together.
 
@@ -112,6 +113,8 @@ def plan_walk(
             measured ZMP runs onto the toes in single support).
         lateral: sideways displacement of each swing foot [m] (+y: to the left); the feet keep
             their lateral distance, so the body moves ``lateral`` every two steps.
+        swing_end: fraction (0, 1] of single support by which the swing foot has landed; it
+            stays on the ground for the rest of the single support.
     """
     feet = {s: np.array(p, dtype=float) for s, p in start_feet.items()}
     t_ds = step_duration * double_support_ratio
@@ -152,10 +155,12 @@ def plan_walk(
         )
         hold(n_ds, zmp[-1], p_stance, "double")
         start = feet[swing].copy()
+        n_swing = max(1, round(swing_end * n_ss))
         for i in range(n_ss):
-            a = _smooth(np.array((i + 1) / n_ss)).item()
+            u = min((i + 1) / n_swing, 1.0)
+            a = _smooth(np.array(u)).item()
             p = start + a * (target - start)
-            p[2] = start[2] + step_height * np.sin(np.pi * (i + 1) / n_ss)
+            p[2] = start[2] + step_height * np.sin(np.pi * u)
             zmp.append(p_stance.copy())
             traj[stance].append(feet[stance].copy())
             traj[swing].append(p)

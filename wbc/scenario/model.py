@@ -242,6 +242,9 @@ class PhaseTargets(StrictModel):
     goal_tolerance: NonNegative = 0.01  # [m] closer than this to the goal: no step at all
     zmp_inset: NonNegative = 0.0  # [m] single-support ZMP inside the stance sole, towards the other
     zmp_setback: float = 0.0  # [m] single-support ZMP behind the stance ankle (world -x)
+    #: fraction of single support by which the swing foot has landed (it holds on the ground
+    #: for the rest): the joint servos' lag landed it late, the ZMP reference had moved on
+    swing_end: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
 
 
 class PhaseConfig(StrictModel):
