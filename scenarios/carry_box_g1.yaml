@@ -1,15 +1,15 @@
 # Unitree G1 squats, squeezes a 2 kg box off a narrow post (friction only, no weld), lifts it
 # while identifying its mass from the wrist sensors, stands up with its pelvis upright, holds,
-# walks 0.57 m forward over the post to a second stand, places the box on it, lets go and
+# walks 1.1 m forward over the post to a second stand, places the box on it, lets go and
 # stands. See docs/results.md, "G1".
 #   wbc run carry_box_g1
-# Fragile: the walk succeeds with exactly these settings (the simulation is deterministic),
-# but its neighbours fall. step_duration 0.6-0.9 s, double support 0.2-0.4, step height
-# 0.02-0.025 m, 20-26 steps to a stand 1.3 m away, pelvis weight 3 or 10: all fell within a
-# few steps. In single support the G1's 7 cm wide sole tips on its edge, and the controller
-# has no balance feedback that works for it (the ZMP stabilizer makes the squat fall).
+# The G1's soles are 7 cm wide: a 2 cm ZMP margin leaves the measured ZMP a 3 cm band in
+# single support. What made the walk work (docs/results.md "G1", "Walking on 7 cm soles"):
+# the legs' feed-forward of the gait's planned CoM acceleration, the DCM feedback measured
+# against the support, joint speed bounds in the IK, a hand task that wins over the wrist
+# axis, a swing foot that lands at 90 % of single support.
 name: carry_box_g1
-description: G1 squats, grasps a 2 kg box by squeezing, lifts with identification, walks 0.57 m, places, releases
+description: G1 squats, grasps a 2 kg box by squeezing, lifts with identification, walks 1.1 m, places, releases
 robot: g1
 world:
   floor_friction: 1.0
@@ -17,9 +17,10 @@ world:
     # A 5 cm wide post: the robot walks on over it after the lift (the legs' collision hulls
     # start 6.4 cm either side of the middle), so no side step is needed before the walk.
     - {name: pick, size: [0.16, 0.05, 0.3], position: [0.3, 0.0, 0.15]}
-    # 0.36 m high: below the carried box's bottom (0.43 m); 0.9 m ahead, the feet stop 0.28 m
-    # short of it (goal_from_place).
-    - {name: place, size: [0.16, 0.18, 0.36], position: [0.9, 0.0, 0.18]}
+    # 0.40 m high: below the carried box's bottom (0.46 m); 1.45 m ahead, the feet stop 0.28 m
+    # short of it (goal_from_place): a 1.13 m walk. (0.36 m high, bending down to it tilted
+    # the pelvis past the fall detector's 0.8 rad with the stiffer hand task.)
+    - {name: place, size: [0.16, 0.18, 0.40], position: [1.45, 0.0, 0.20]}
   object:                      # the truth: hidden from the controller
     size: [0.18, 0.22, 0.18]   # [m] x (depth), y (width, between the palms), z
     mass: 2.0                  # [kg]
@@ -29,28 +30,33 @@ world:
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
-  place_position: [0.9, 0.0, 0.455]   # [m] box centre on the place stand (top at 0.36)
+  place_position: [1.45, 0.0, 0.495]   # [m] box centre on the place stand (top at 0.40)
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
   engine: placo
   compensation: augmented_com    # none | waist_shift | augmented_com
-  # The set-down it was tuned with (the load as measured, from the place's start): with
-  # carry_box's filtered set-down the G1 fell in the release or the step back (3 variants
-  # tried; its walk and place are fragile, docs/results.md "G1").
-  set_down_filter: false
+  # The filtered set-down (as carry_box): with the load as measured, the arms' bounce at the
+  # place's start passed for a touch-down (load 0 with the box 3 cm above the stand).
+  set_down_filter: true
   identification: true
   # Inverse statics on the soles as the legs' feed-forward (as carry_box).
   leg_feedforward: true
-  # The arm joints frozen in the IK while walking (as carry_box). For the G1's position-
-  # controlled arms this drops the hands ~1 cm at the walk start (the frozen targets are the
-  # sagged measured angles) and they jump back up when released in the place.
+  # The arm joints frozen in the IK while walking (as carry_box), at their joint targets
+  # (position-controlled arms: hold_arms keeps the IK's reference angles, not the sagged
+  # measured ones, which dropped the hands 1 cm at the walk start).
   walk_arm_position_control: true
+  # The legs' feed-forward also carries the gait's planned CoM acceleration: with statics
+  # only, the measured CoM lagged the IK's by 5-7 mm in each double support, the ZMP by 3 cm,
+  # and the 7 cm sole tipped on its outer edge in single support (every walk fell).
+  leg_feedforward_dynamics: true
   # Each walk and the place start from the measured feet: the feet slid 2.5 cm back when the
   # palms met the box, and the robot turns by up to 12 degrees while walking.
   reanchor: true
   # The ZMP stabilizer stays off: on (gain 0.1-1.0) the G1 falls in the squat or drops the box.
-  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02, com_integral_gain: 0.3}
+  # DCM feedback while walking (measured against the support): without it the walk's ZMP
+  # reaches the sole edges (min margin -1.5 cm); gain 0.6: 1.66 cm, 1.0: 1.95 cm, 1.3: 1.87 cm.
+  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02, com_integral_gain: 0.3, dcm_gain: 0.8}
   ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
   wrist_pitch: 0.3   # [rad] forearm above horizontal
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
@@ -58,12 +64,26 @@ controller:
   arm_torque_joints: 0
   # A stiffer posture task keeps the IK off the waist pitch limit (+-0.52 rad) in the squat,
   # where it otherwise twists the waist roll and hip yaw and rocks the robot. CoM weight 1000
-  # (as carry_box): at 100 the G1 fell in the stand-up.
-  weights: {posture: 0.1, com: 1000.0}
+  # (as carry_box): at 100 the G1 fell in the stand-up. Hands 100 and wrist axis 0.1: with
+  # 30 and 0.5 the wrist-axis task held the IK's hands 2-3 cm above their targets, and every
+  # target moved to the measured palms (squeeze, lift, place) let the IK rise by as much
+  # again, lifting the box off the post in the squeeze and rocking the robot toe to heel.
+  weights: {posture: 0.1, com: 1000.0, hands: 100.0, wrist_axis: 0.1}
+  # [rad/s] The IK's joints at most this fast: when the hand targets moved to the palms at
+  # the squeeze's start the IK unbent the waist by 0.5 rad in 25 ms (the URDF allows 20-32
+  # rad/s) and the robot rocked on its soles; unbounded the squat fails (mass error 68 %).
+  ik_joint_speed: {"waist_*": 0.5, "*_shoulder_*": 1.0, "*_elbow_*": 1.0, "*_wrist_*": 1.0, "*_hip_pitch_*": 1.0, "*_knee_*": 1.0, "*_ankle_pitch_*": 1.0}
+  # As carry_box: the compensation fades in over 1 s, the measured load rises at most 60 N/s
+  # and the identified box blends in over 1.5 s (the CoM target jumped 1.5 cm at the lift).
+  compensation_ramp_s: 1.0
+  load_rise_rate: 60.0
+  identified_blend_s: 1.5
   # Phase weight changes (the pelvis task below) blend in over 1.5 s: a sudden pelvis weight
   # at the walk start lifted both feet off the floor.
   weight_blend_s: 1.5
-  squeeze: {force: 30.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0}
+  # 40 N per hand: at 30 N the box crept 0.6 cm back in the hands in the stand-up and hold,
+  # and slid 0.5 cm more when the place started (slip 1.2 cm).
+  squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0}
   hand: {palm_axis: [0.0, -1.0, 0.0], right_palm_axis: [0.0, 1.0, 0.0], palm_depth: 0.058}   # the studs of robots/g1.yaml hand_pad
 phases:
   - {name: stand, action: stand, stack: carry, duration: 0.5}
@@ -88,7 +108,8 @@ phases:
     action: lift
     stack: carry
     duration: 1.5
-    targets: {lift_height: 0.05}
+    # From the held point's reference height (as carry_box), not from the palms'.
+    targets: {lift_height: 0.05, lift_from_reference: true}
     exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}
     max_duration: 4.0
   # The pelvis upright (weight 1) from here on: without it the G1 stood up bent over (pelvis
@@ -102,30 +123,33 @@ phases:
     targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
   # Still, with the box: the identification converges; it is frozen while walking.
   - {name: hold, action: stand, stack: carry, duration: 2.0, weights: {pelvis: 1.0}}
-  # Sixteen steps that end with the feet 0.28 m behind the place position (step length from
-  # the measured feet: 3.8 cm), 0.7 s each with 25 % double support: slow steps (1.2 s as
-  # carry_box) tip the G1 outwards over its stance foot within one step.
+  # Twenty steps that end with the feet 0.28 m behind the place position (step length from
+  # the measured feet: 6.2 cm), 0.7 s each with 25 % double support. The single-support ZMP
+  # 5 mm inside the sole's centre (zmp_inset: 0: 1.1 cm margin, 1 cm: 1.7 cm) and the swing
+  # foot down at 90 % of the single support (swing_end; at 1.0 the servos landed it ~50 ms
+  # late and the ZMP sat on the stance sole's outer edge at the start of double support).
   - name: walk
     action: walk
     stack: carry
     weights: {pelvis: 1.0}
-    targets: {steps: 16, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
+    targets: {steps: 20, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005, swing_end: 0.9}
     exit: {done: true}
-  # The measured steps fall ~30 % short of the plan: twice up to three steps to the goal.
+  # Up to three steps to the goal, twice, when the measured steps fall short of the plan.
   - name: adjust
     action: walk
     stack: carry
     weights: {pelvis: 1.0}
-    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
+    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005, swing_end: 0.9}
     exit: {done: true}
   - name: adjust_again
     action: walk
     stack: carry
     weights: {pelvis: 1.0}
-    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
+    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005, swing_end: 0.9}
     exit: {done: true}
-  # 2.0 s: at 2.5 s the released arms' bounce let the touch-down detection fire 1.5 cm above
-  # the stand and the box was dropped 5.6 cm off its target (3.5 s: 10 cm).
+  # 2.0 s (tuned before the set-down filter): at 2.5 s the released arms' bounce let the
+  # touch-down detection fire 1.5 cm above the stand and the box was dropped 5.6 cm off its
+  # target (3.5 s: 10 cm).
   - name: place
     action: place
     stack: carry
