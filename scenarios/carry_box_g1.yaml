@@ -19,7 +19,7 @@ world:
     - {name: pick, size: [0.16, 0.05, 0.3], position: [0.3, 0.0, 0.15]}
     # 0.40 m high: below the carried box's bottom (0.46 m); 1.45 m ahead, the feet stop 0.28 m
     # short of it (goal_from_place): a 1.13 m walk. (0.36 m high, bending down to it tilted
-    # the pelvis past the fall detector's 0.8 rad with the stiffer hand task.)
+    # the torso past the fall detector's 0.8 rad with the stiffer hand task.)
     - {name: place, size: [0.16, 0.18, 0.40], position: [1.45, 0.0, 0.20]}
   object:                      # the truth: hidden from the controller
     size: [0.18, 0.22, 0.18]   # [m] x (depth), y (width, between the palms), z

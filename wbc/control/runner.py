@@ -87,7 +87,7 @@ def run_carry(
     guard = SensorGuard(scenario.sensor_guard)
     error: str | None = None
     fall_phase: str | None = None
-    fall = FallDetector(float(robot.q_nominal[2]), FallConfig())
+    fall = FallDetector(float(robot.q_nominal[2]), FallConfig(), tilt_body="torso")
     torso_body = int(sim.model.site_bodyid[sim.mm.frame_sites["torso"]])
     tracker = MetricsTracker(scenario, robot, sim, place)
     log = LogWriter(meta={"robot": robot.name, "scenario": scenario.name, "dt": dt,

@@ -30,23 +30,26 @@ class FallDetector:
     Args:
         nominal_height: pelvis height of the nominal posture [m].
         config: thresholds.
+        tilt_body: the body whose rotation :meth:`update` is given, named in the reason.
     """
 
     nominal_height: float
     config: FallConfig
+    tilt_body: str = "pelvis"
     fell: bool = False
     reason: str | None = None
     time: float | None = None
 
     def update(self, time: float, position: np.ndarray, rotation: np.ndarray) -> bool:
-        """Check one pelvis pose (position [m] shape (3,), rotation shape (3, 3)); returns fell."""
+        """Check the pelvis position [m], shape (3,), and the rotation, shape (3, 3), of
+        ``tilt_body``; returns fell."""
         if self.fell:
             return True
         tilt = float(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0)))
         if position[2] < self.config.min_height_ratio * self.nominal_height:
             self.fell, self.reason = True, f"pelvis height {position[2]:.3f} m"
         elif tilt > self.config.max_tilt:
-            self.fell, self.reason = True, f"pelvis tilt {tilt:.2f} rad"
+            self.fell, self.reason = True, f"{self.tilt_body} tilt {tilt:.2f} rad"
         if self.fell:
             self.time = time
         return self.fell
