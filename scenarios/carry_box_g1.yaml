@@ -7,7 +7,7 @@
 # single support. What made the walk work (docs/results.md "G1", "Walking on 7 cm soles"):
 # the legs' feed-forward of the gait's planned CoM acceleration, the DCM feedback measured
 # against the support, joint speed bounds in the IK, a hand task that wins over the wrist
-# axis, a swing foot that lands at 90 % of single support.
+# axis, and, with the arms frozen for the walk, hand targets where the IK holds the hands.
 name: carry_box_g1
 description: G1 squats, grasps a 2 kg box by squeezing, lifts with identification, walks 1.1 m, places, releases
 robot: g1
@@ -125,27 +125,25 @@ phases:
   - {name: hold, action: stand, stack: carry, duration: 2.0, weights: {pelvis: 1.0}}
   # Twenty steps that end with the feet 0.28 m behind the place position (step length from
   # the measured feet: 6.2 cm), 0.7 s each with 25 % double support. The single-support ZMP
-  # 5 mm inside the sole's centre (zmp_inset: 0: 1.1 cm margin, 1 cm: 1.7 cm) and the swing
-  # foot down at 90 % of the single support (swing_end; at 1.0 the servos landed it ~50 ms
-  # late and the ZMP sat on the stance sole's outer edge at the start of double support).
+  # 5 mm inside the sole's centre (zmp_inset: 0: 0.5 cm margin, 1 cm: 1.7 cm).
   - name: walk
     action: walk
     stack: carry
     weights: {pelvis: 1.0}
-    targets: {steps: 20, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005, swing_end: 0.9}
+    targets: {steps: 20, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
     exit: {done: true}
   # Up to three steps to the goal, twice, when the measured steps fall short of the plan.
   - name: adjust
     action: walk
     stack: carry
     weights: {pelvis: 1.0}
-    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005, swing_end: 0.9}
+    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
     exit: {done: true}
   - name: adjust_again
     action: walk
     stack: carry
     weights: {pelvis: 1.0}
-    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005, swing_end: 0.9}
+    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
     exit: {done: true}
   # 2.0 s (tuned before the set-down filter): at 2.5 s the released arms' bounce let the
   # touch-down detection fire 1.5 cm above the stand and the box was dropped 5.6 cm off its

@@ -116,6 +116,7 @@ def test_held_position_controlled_arms_keep_their_joint_targets():
             readings=SimpleNamespace(q=np.r_[np.zeros(7), 0.1, 0.2, 0.3]),
             ik=SimpleNamespace(q=np.r_[np.zeros(7), 1.0, 2.0, 3.0]),
             robot=SimpleNamespace(joint_names=names),
+            refs=SimpleNamespace(hands_active=False),
             impedance=SimpleNamespace(n_torque_joints=n_torque, joints={"left": [0], "right": [2]}),
         )
 
@@ -173,3 +174,37 @@ def test_the_swing_foot_lands_by_swing_end_and_stays_down():
             assert np.allclose(x[n_swing - 1 :], x[-1])  # where it landed
             assert x[-1] == pytest.approx(plain.feet[side][run[-1], 0])  # the same landing
             assert np.all(plain.feet[side][run[:-1], 2] > 0.0)  # the plain swing lands at the end
+
+
+def test_step_width_sets_the_landings_symmetric_about_the_start():
+    from wbc.control.walking import plan_walk
+
+    feet = {"left": np.array([0.0, 0.13, 0.0]), "right": np.array([0.0, -0.11, 0.0])}
+    args = (feet, np.zeros(2), 0.6, 5, 0.1, 0.7, 0.25, 0.03, 0.005)
+    kept = plan_walk(*args)
+    assert [round(float(p[1]), 6) for _, p in kept.footsteps] == [-0.11, 0.13, -0.11, 0.13, -0.11]
+    narrow = plan_walk(*args, step_width=0.2)
+    ys = [round(float(p[1]), 6) for _, p in narrow.footsteps]
+    assert ys == [-0.09, 0.11, -0.09, 0.11, -0.09]  # 0.2 apart about the start midpoint 0.01
+
+
+def test_held_position_controlled_arms_get_their_targets_on_the_ik_hands():
+    from wbc.control.references import References
+
+    feet = {s: np.eye(4) for s in ("left", "right")}
+    refs = References(feet=feet, balance_xy=np.zeros(2), com_z=0.6, zmp_ref=np.zeros(2),
+                      box_center=np.array([0.3, 0.0, 0.40]))  # fmt: skip
+    refs.hands_active, refs.half_width = True, 0.15
+    hands = {"left": np.array([0.28, 0.17, 0.43]), "right": np.array([0.29, -0.16, 0.42])}
+
+    def pose(role):
+        T = np.eye(4)
+        T[:3, 3] = hands[role.split("_")[0]]
+        return T
+
+    c = SimpleNamespace(refs=refs, ik=SimpleNamespace(frame_pose=pose))
+    CarryController._targets_on_ik_hands(c)
+    assert refs.box_center == pytest.approx(0.5 * (hands["left"] + hands["right"]))
+    for s in ("left", "right"):  # along the palm normal exactly; across it, the midpoint's
+        n = refs.normal(s)
+        assert float(refs.hand_target(s) @ n) == pytest.approx(float(hands[s] @ n))

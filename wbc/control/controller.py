@@ -310,11 +310,25 @@ class CarryController:
         if self.arms_held is not None or self.readings is None:
             return
         names = self.robot.joint_names
-        source = self.ik.q if self.impedance.n_torque_joints == 0 else self.readings.q
+        position_controlled = self.impedance.n_torque_joints == 0
+        source = self.ik.q if position_controlled else self.readings.q
         self.impedance.n_torque_joints = 0
         self.arms_held = {
             names[j]: float(source[7 + j]) for s in SIDES for j in self.impedance.joints[s]
         }
+        if position_controlled and self.refs.hands_active:
+            self._targets_on_ik_hands()
+
+    def _targets_on_ik_hands(self) -> None:
+        """Move the held point and the gaps so that the hand targets are where the IK holds
+        the hands. With the arms frozen the IK can only chase a hand target with the body:
+        the G1's targets 2-3 cm below its hands bent its torso forward by 0.8 rad in the
+        walk with a 3 kg box."""
+        r = self.refs
+        hands = {s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES}
+        r.box_center = 0.5 * (hands["left"] + hands["right"])
+        for s in SIDES:
+            r.gap[s] = float((hands[s] - r.box_center) @ (-r.normal(s))) - r.half_width
 
     def release_arms(self) -> None:
         """Back from :meth:`hold_arms` to the grasp impedance, its targets where the palms are."""

@@ -229,19 +229,20 @@ class Walk(Behaviour):
         if self.goal_reached:
             self.duration = 0.0
             return
+        if c.config.controller.walk_arm_position_control:
+            c.hold_arms()  # stiff arms while walking (see ControllerConfig); it may move the
+            self.box0 = c.refs.box_center.copy()  # hand targets onto the IK's hands
         self.walk: WalkPlan = plan_walk(
             feet, c.refs.balance_xy, c.walk_height(), steps, length,
             tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
             lateral=lateral, zmp_inset=tg.zmp_inset, zmp_setback=tg.zmp_setback,
-            swing_end=tg.swing_end,
+            swing_end=tg.swing_end, step_width=tg.step_width,
         )  # fmt: skip
         self.duration = self.walk.duration
         self.box_rel = self.box0[:2] - self.balance0
         self.centre0 = c.refs.support_centre().copy()
         c.walk_plan = self.walk
         c.refs.walking = True
-        if c.config.controller.walk_arm_position_control:
-            c.hold_arms()  # stiff arms while walking (see ControllerConfig)
 
     def update(self, c: CarryController, t: float) -> bool:
         if self.goal_reached:

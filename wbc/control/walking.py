@@ -92,6 +92,7 @@ def plan_walk(
     zmp_inset: float = 0.0,
     zmp_setback: float = 0.0,
     swing_end: float = 1.0,
+    step_width: float | None = None,
 ) -> WalkPlan:
     """Plan ``steps`` steps ahead (x) and sideways (y), the last one bringing the feet together.
 
@@ -115,6 +116,8 @@ def plan_walk(
             their lateral distance, so the body moves ``lateral`` every two steps.
         swing_end: fraction (0, 1] of single support by which the swing foot has landed; it
             stays on the ground for the rest of the single support.
+        step_width: lateral distance of the landings [m] (None: the start feet's); the first
+            step puts the swing foot half of it from the start feet's midpoint.
     """
     feet = {s: np.array(p, dtype=float) for s, p in start_feet.items()}
     t_ds = step_duration * double_support_ratio
@@ -138,6 +141,9 @@ def plan_walk(
     if first is None:
         first = "left" if lateral > 0.0 else "right"
     width = float(feet["left"][1] - feet["right"][1])  # [m] kept between the soles
+    mid_y = 0.5 * float(feet["left"][1] + feet["right"][1])
+    if step_width is not None:
+        width = float(step_width)
     inset = float(zmp_inset)
     swing = first
     for k in range(steps):
@@ -147,6 +153,8 @@ def plan_walk(
         advance = 0.0 if last else (step_length / 2 if k == 0 else step_length)
         target[0] = feet[stance][0] + advance
         target[1] = feet[stance][1] + (width if swing == "left" else -width)
+        if k == 0 and step_width is not None:  # symmetric about the start midpoint
+            target[1] = mid_y + (0.5 * width if swing == "left" else -0.5 * width)
         leading = lateral != 0.0 and (swing == "left") == (lateral > 0.0)
         if leading and not last:  # the leading foot opens the stance, the other closes it
             target[1] += lateral

@@ -218,7 +218,9 @@ class PhaseTargets(StrictModel):
     carry_reach: float | None = None  # [m] box centre ahead of the CoM while carrying
     steps: Annotated[int, Field(ge=0)] = 0
     step_length: float = 0.15  # [m]
-    step_width: Positive = 0.2  # [m] lateral distance of the feet
+    #: [m] lateral distance of the sole centres while walking (None: the feet's at the start);
+    #: the first two steps bring the feet to it, symmetric about their start midpoint
+    step_width: Positive | None = None
     step_lateral: float = 0.0  # [m] sideways move of each leading swing foot (+y: left)
     step_duration: Positive = 0.8  # [s] one step (single + double support)
     double_support_ratio: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.3
