@@ -230,8 +230,8 @@ class Walk(Behaviour):
             self.duration = 0.0
             return
         if c.config.controller.walk_arm_position_control:
-            c.hold_arms()  # stiff arms while walking (see ControllerConfig); it may move the
-            self.box0 = c.refs.box_center.copy()  # hand targets onto the IK's hands
+            c.hold_arms()  # stiff arms while walking (see ControllerConfig)
+            self.box0 = c.refs.box_center.copy()  # hold_arms may put it on the IK's hands
         self.walk: WalkPlan = plan_walk(
             feet, c.refs.balance_xy, c.walk_height(), steps, length,
             tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
