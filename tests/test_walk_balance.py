@@ -208,3 +208,21 @@ def test_held_position_controlled_arms_get_their_targets_on_the_ik_hands():
     for s in ("left", "right"):  # along the palm normal exactly; across it, the midpoint's
         n = refs.normal(s)
         assert float(refs.hand_target(s) @ n) == pytest.approx(float(hands[s] @ n))
+
+
+def test_the_squeeze_lever_is_the_cog_offset_from_the_palms():
+    """The adaptive squeeze and the compensation take the identified CoG's offset from the
+    palms' midpoint (the grasp), not from the wrist sensors' (7.9 cm behind the G1's palms)."""
+    from wbc.control.controller import squeeze_needed
+    from wbc.scenario.model import SqueezeConfig
+
+    cfg = SqueezeConfig(safety=2.0, friction=0.8, pad_radius=0.03)
+    n = np.array([0.0, 1.0, 0.0])
+    centred = squeeze_needed(2.0, np.zeros(3), n, cfg)
+    assert centred == pytest.approx(2.0 * 2.0 * GRAVITY / 1.6)
+    ahead = squeeze_needed(2.0, np.array([0.03, 0.05, 0.0]), n, cfg)  # y along the normal
+    assert ahead == pytest.approx(centred * (1.0 + 0.03 / 0.03))
+    hands = {"left": np.array([0.30, 0.17, 0.57]), "right": np.array([0.30, -0.17, 0.57])}
+    c = SimpleNamespace(hand_measured=hands, palm_midpoint=np.array([0.30, 0.0, 0.57]))
+    off = CarryController._grasp_offset(c, np.array([0.315, 0.002, 0.65]))
+    assert off == pytest.approx([0.015, 0.002, 0.0])

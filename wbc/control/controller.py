@@ -36,7 +36,7 @@ from wbc.models.compensation import Compensation, WaistShiftCompensator, robot_c
 from wbc.models.load_limit import check_lift
 from wbc.robot.model import Robot
 from wbc.scenario.conditions import PhaseStatus, evaluate
-from wbc.scenario.model import Action, Scenario
+from wbc.scenario.model import Action, Scenario, SqueezeConfig
 from wbc.sim.sensors import SensorReadings
 
 #: Joints whose targets get a gravity feed-forward (legs are loaded through the feet).
@@ -46,6 +46,19 @@ _FF_PREFIXES = ("arm_", "torso_", "head_", "gripper_", "left_shoulder", "right_s
 
 #: phases that start by moving the references onto the measured feet (controller.reanchor)
 _REANCHOR_ACTIONS = (Action.WALK, Action.PLACE, Action.STEP_BACK)
+
+
+def squeeze_needed(
+    mass: float, offset: np.ndarray, normal: np.ndarray, cfg: SqueezeConfig
+) -> float:
+    """Squeeze per hand [N] that holds a box of ``mass`` [kg] by friction: ``safety * m g (1 +
+    |d| / pad_radius) / (2 friction)``, ``d`` the CoG's ``offset`` [m], shape (3,), from the
+    grasp across the palm ``normal`` (its torque about the normal is resisted by the pads'
+    spread)."""
+    d = np.asarray(offset, dtype=float)
+    n = np.asarray(normal, dtype=float)
+    lever = 1.0 + float(np.linalg.norm(d - (d @ n) * n)) / cfg.pad_radius
+    return float(cfg.safety * mass * G * lever / (2.0 * cfg.friction))
 
 
 @dataclass
@@ -293,6 +306,14 @@ class CarryController:
         self.lift_refused, self.lift_limit_n = True, float(check.limit)
         return True
 
+    def _grasp_offset(self, p_o: np.ndarray) -> np.ndarray:
+        """Horizontal offset [m], shape (3,) (z = 0), of the object's CoG ``p_o`` [m] from the
+        grasp, the palms' midpoint (encoders). (It was taken from the wrist sensors' midpoint,
+        where the identification refers its CoG: 7.9 cm behind the G1's palms, 1.9 cm behind
+        Talos's, so the compensation put the box that much further ahead than it was.)"""
+        mid = self.palm_midpoint
+        return np.r_[p_o[0] - mid[0], p_o[1] - mid[1], 0.0]
+
     @property
     def palm_midpoint(self) -> np.ndarray:
         """Midpoint of the two grasp points from the encoders [m], shape (3,)."""
@@ -461,11 +482,7 @@ class CarryController:
         target = cfg.force
         if cfg.safety > 0.0 and self.estimator.lifted:  # friction carries the identified box
             m_o, p_o = self.estimator.object_model()
-            mid = self.estimator.sensor_midpoint
-            d = np.r_[p_o[:2] - mid[:2], 0.0]
-            n = self.refs.normal("right")  # the torque about the palm normal: d across it
-            lever = 1.0 + float(np.linalg.norm(d - (d @ n) * n)) / cfg.pad_radius
-            need = cfg.safety * m_o * G * lever / (2.0 * cfg.friction)
+            need = squeeze_needed(m_o, self._grasp_offset(p_o), self.refs.normal("right"), cfg)
             target = max(target, min(need, cfg.max_force))
         step = cfg.rate * self.dt
         self.f_squeeze_des += float(np.clip(target - self.f_squeeze_des, -step, step))
@@ -509,8 +526,7 @@ class CarryController:
             if self._compensating_since is None:
                 self._compensating_since = now
             w = ramp(now, self._compensating_since, cfg.compensation_ramp_s)
-            mid = self.estimator.sensor_midpoint
-            p_o_ref = r.box_center + (p_o - mid) + self._box_offset(now)
+            p_o_ref = r.box_center + self._grasp_offset(p_o) + self._box_offset(now)
             base = com.copy()
             if cfg.compensation is Compensation.AUGMENTED_COM:
                 com = robot_com_target(r.balance_xy, com, self.robot.mass, m_o, p_o_ref)
