@@ -81,9 +81,12 @@ controller:
   # Phase weight changes (the pelvis task below) blend in over 1.5 s: a sudden pelvis weight
   # at the walk start lifted both feet off the floor.
   weight_blend_s: 1.5
-  # 40 N per hand: at 30 N the box crept 0.6 cm back in the hands in the stand-up and hold,
-  # and slid 0.5 cm more when the place started (slip 1.2 cm).
-  squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0}
+  # 40 N per hand at least: at 30 N the box crept 0.6 cm back in the hands in the stand-up
+  # and hold, and slid 0.5 cm more when the place started (slip 1.2 cm). More once the box
+  # is identified (safety 2, the controller's friction 0.8, the studs' 3 cm lever, at most
+  # 60 N): a CoG 3 cm forward of the grasp tipped the box 10 degrees in the hands as it
+  # was lowered and it was set down 6-9 cm off target.
+  squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
   hand: {palm_axis: [0.0, -1.0, 0.0], right_palm_axis: [0.0, 1.0, 0.0], palm_depth: 0.058}   # the studs of robots/g1.yaml hand_pad
 phases:
   - {name: stand, action: stand, stack: carry, duration: 0.5}

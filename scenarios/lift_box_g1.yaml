@@ -28,9 +28,20 @@ controller:
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
   arm_torque_joints: 0
   # a stiffer posture task keeps the IK off the waist pitch limit (+-0.52 rad) in the squat,
-  # where it otherwise twists the waist roll and hip yaw and rocks the robot
-  weights: {posture: 0.1}
-  squeeze: {force: 30.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0}
+  # where it otherwise twists the waist roll and hip yaw and rocks the robot. The rest of
+  # this block as scenarios/carry_box_g1.yaml, each reason commented there: hands 100 and
+  # wrist axis 0.1 (the IK's hands on their targets), the IK's joint speed bounds, the
+  # load's and the identified box's ramps, the legs' feed-forward, 40 N adaptive squeeze.
+  # Before (weights {posture: 0.1} alone, 30 N): the squeeze and lift rocked toe to heel
+  # (the ZMP at the sole edges for 80-95 % of them), slip 1.9-3 cm, and an empty box fell.
+  weights: {posture: 0.1, com: 1000.0, hands: 100.0, wrist_axis: 0.1}
+  ik_joint_speed: {"waist_*": 0.5, "*_shoulder_*": 1.0, "*_elbow_*": 1.0, "*_wrist_*": 1.0, "*_hip_pitch_*": 1.0, "*_knee_*": 1.0, "*_ankle_pitch_*": 1.0}
+  compensation_ramp_s: 1.0
+  load_rise_rate: 60.0
+  identified_blend_s: 1.5
+  leg_feedforward: true
+  weight_blend_s: 1.5
+  squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
   hand: {palm_axis: [0.0, -1.0, 0.0], right_palm_axis: [0.0, 1.0, 0.0], palm_depth: 0.058}   # the studs of robots/g1.yaml hand_pad
 phases:
   - {name: stand, action: stand, stack: carry, duration: 0.5}
@@ -55,13 +66,15 @@ phases:
     action: lift
     stack: carry
     duration: 1.5
-    targets: {lift_height: 0.05}
+    targets: {lift_height: 0.05, lift_from_reference: true}
     exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}
     max_duration: 4.0
+  # The pelvis upright from the stand-up on (as carry_box_g1).
   - name: stand_up
     action: stand_up
     stack: carry
     duration: 3.0
+    weights: {pelvis: 1.0}
     targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
-  - {name: hold, action: stand, stack: carry, duration: 2.0}
+  - {name: hold, action: stand, stack: carry, duration: 2.0, weights: {pelvis: 1.0}}
 settle_time: 0.5

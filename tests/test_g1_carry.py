@@ -3,7 +3,7 @@
 It squeezes the 2 kg box off a narrow post, lifts it identifying its mass, stands up, walks
 1.1 m on over the post to the place stand, sets the box down and lets go. Ground truth
 (fell, the box's pose) is read for the assertions only. The bars are the issue's for the
-default task, except the ZMP margin: measured 2.12 cm on the G1's 7 cm soles
+default task, except the ZMP margin: measured 2.04 cm on the G1's 7 cm soles
 (docs/results.md, "G1"), checked here at 1.5 cm (about 15 s of wall time).
 """
 

@@ -13,9 +13,9 @@ import pytest
 from wbc.control.runner import run_carry
 from wbc.scenario import load_scenario
 
-#: [m] box motion relative to the hands from stand-up on; 1.9-3.0 cm measured over
-#: 1.5-3 kg, friction 1.0-1.2 (docs/results.md, ## G1): the 2 cm goal is not met yet.
-SLIP_BOUND = 0.035
+#: [m] box motion relative to the hands from stand-up on; 0.03-0.3 cm measured over 0-3 kg,
+#: friction 1.0-1.2 (docs/results.md, ## G1); the issue's bar is 1 cm.
+SLIP_BOUND = 0.01
 
 
 @pytest.mark.slow
