@@ -226,3 +226,16 @@ def test_the_squeeze_lever_is_the_cog_offset_from_the_palms():
     c = SimpleNamespace(hand_measured=hands, palm_midpoint=np.array([0.30, 0.0, 0.57]))
     off = CarryController._grasp_offset(c, np.array([0.315, 0.002, 0.65]))
     assert off == pytest.approx([0.015, 0.002, 0.0])
+
+
+def test_ik_joint_speed_is_a_controller_key_not_a_phase_key():
+    import yaml
+
+    from wbc.paths import resolve
+    from wbc.scenario.model import Scenario
+
+    data = yaml.safe_load(resolve("scenarios", "carry_box_g1").read_text())
+    assert Scenario.model_validate(data).controller.ik_joint_speed["waist_*"] == 0.5
+    data["phases"][0]["ik_joint_speed"] = {"*": 1.0}
+    with pytest.raises(ValueError, match="ik_joint_speed"):
+        Scenario.model_validate(data)

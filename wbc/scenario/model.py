@@ -256,9 +256,6 @@ class PhaseConfig(StrictModel):
     action: Action
     stack: str | None = None  # tasks/<stack>.yaml; informational for the placo engine
     weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
-    #: [rad/s] speed bound of the IK's joints by fnmatch pattern, first match wins (placo
-    #: engine; joints matching none keep the URDF's bound)
-    ik_joint_speed: dict[str, Positive] = Field(default_factory=dict)
     targets: PhaseTargets = Field(default_factory=PhaseTargets)
     duration: Positive | None = None  # [s] motion time (and the exit when ``exit`` is unset)
     exit: ExitCondition | None = None
