@@ -221,7 +221,7 @@ class CarryController:
         """
         if self.readings is None:
             return
-        meas = [self.data.oMf[self.robot.frame_id(self.robot.frame(f"{s}_sole"))] for s in SIDES]
+        meas = [self._measured_sole(s) for s in SIDES]
         ref = [self.refs.feet[s] for s in SIDES]
         dyaw = float(np.mean([
             np.arctan2(m.rotation[1, 0], m.rotation[0, 0]) - np.arctan2(r[1, 0], r[0, 0])
@@ -345,11 +345,7 @@ class CarryController:
         the hands. With the arms frozen the IK can only chase a hand target with the body:
         the G1's targets 2-3 cm below its hands bent its torso forward by 0.8 rad in the
         walk with a 3 kg box."""
-        r = self.refs
-        hands = {s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES}
-        r.box_center = 0.5 * (hands["left"] + hands["right"])
-        for s in SIDES:
-            r.gap[s] = float((hands[s] - r.box_center) @ (-r.normal(s))) - r.half_width
+        self.refs.hold_at({s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES})
 
     def release_arms(self) -> None:
         """Back from :meth:`hold_arms` to the grasp impedance, its targets where the palms are."""
@@ -363,10 +359,7 @@ class CarryController:
         # target by 5 mm in one tick and the measured ZMP by 8 cm towards the toes.
         now = self.readings.time if self.readings is not None else 0.0
         self._box_blend = (now, r.box_center - self.palm_midpoint)
-        r.box_center = self.palm_midpoint
-        for s in SIDES:
-            out = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
-            r.gap[s] = out - r.half_width
+        r.hold_at(self.hand_measured)
 
     def walk_height(self) -> float:
         """Height of the augmented CoM above the ground [m], for the LIPM of the gait."""
@@ -574,16 +567,17 @@ class CarryController:
             self._dcm_fade = None
         return (1.0 - w) * offset
 
+    def _measured_sole(self, side: str) -> pin.SE3:
+        """Pose of one sole from the encoders and the base pose (this tick's kinematics)."""
+        return self.data.oMf[self.robot.frame_id(self.robot.frame(f"{side}_sole"))]
+
     def _support_shift(self) -> np.ndarray:
         """Planned minus measured support point [m], shape (2,): the feet (references and
         encoders + base pose) weighted by the ZMP reference's share of each."""
         r = self.refs
         planned = [r.feet[s][:2, 3] for s in SIDES]
         share = support_share(r.zmp_ref, planned[0], planned[1])
-        measured = [
-            self.data.oMf[self.robot.frame_id(self.robot.frame(f"{s}_sole"))].translation[:2]
-            for s in SIDES
-        ]
+        measured = [self._measured_sole(s).translation[:2] for s in SIDES]
         w = np.array([share, 1.0 - share])
         return w @ np.array(planned) - w @ np.array(measured)
 

@@ -110,6 +110,14 @@ class References:
         outward = -self.normal(side)
         return self.box_center + (self.half_width + self.gap[side]) * outward
 
+    def hold_at(self, hands: dict[str, np.ndarray]) -> None:
+        """Put the held point and the gaps so that the hand targets are at ``hands`` [m],
+        shape (3,) by side, along the palm normals: the held point at their midpoint."""
+        self.box_center = 0.5 * (hands["left"] + hands["right"])
+        for side in SIDES:
+            out = float((hands[side] - self.box_center) @ (-self.normal(side)))
+            self.gap[side] = out - self.half_width
+
     def support_centre(self) -> np.ndarray:
         return 0.5 * (self.feet["left"][:2, 3] + self.feet["right"][:2, 3])
 
