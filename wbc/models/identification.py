@@ -218,8 +218,11 @@ class ObjectIdentifier:
         p_H = points(sample.p_hands, "p_hands")
         f_H = points(sample.f_hands, "f_hands", len(p_H))
         tau_H = points(sample.tau_hands, "tau_hands", len(p_H))
+        # A new array: points() returns a float (k, 3) input as is, and the caller's
+        # arrays must not lose the hands' weight (twice for the same arrays fed twice).
+        wrench = np.hstack([f_H, tau_H])
         if self.hand_models is None:
-            return np.hstack([f_H, tau_H])
+            return wrench
         if len(self.hand_models) != len(p_H) or sample.R_world_hands is None:
             raise ModelError(
                 f"{len(self.hand_models)} hand models need R_world_hands for {len(p_H)} hands"
@@ -227,9 +230,9 @@ class ObjectIdentifier:
         R_h = np.asarray(sample.R_world_hands, dtype=float).reshape(len(p_H), 3, 3)
         for j, hand in enumerate(self.hand_models):
             weight = hand.mass * self.g_vec
-            f_H[j] = f_H[j] - weight
-            tau_H[j] = tau_H[j] - np.cross(R_h[j] @ np.asarray(hand.com, dtype=float), weight)
-        return np.hstack([f_H, tau_H])
+            wrench[j, :3] -= weight
+            wrench[j, 3:] -= np.cross(R_h[j] @ np.asarray(hand.com, dtype=float), weight)
+        return wrench
 
     # -- streaming ----------------------------------------------------------
     def update(self, sample: WristSample) -> ObjectEstimate:
