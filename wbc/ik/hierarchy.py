@@ -37,12 +37,8 @@ from wbc.ik.active_set import ActiveSetMixin
 from wbc.ik.hard import HardConstraints, find_conflicts
 from wbc.ik.least_distance import LeastDistance
 from wbc.ik.linalg import lstsq_nullspace, lstsq_step
+from wbc.ik.qp_record import QPRecord
 from wbc.ik.solvers import QPSolver
-
-try:  # the QP recorder's record type, when the qpbench package is present
-    from wbc.qpbench.problem import QPRecord
-except ImportError:  # pragma: no cover - recorded as plain dicts then
-    QPRecord = None  # type: ignore[assignment,misc]
 
 
 @dataclass
@@ -404,36 +400,18 @@ class Cascade(ActiveSetMixin):
         Gr, hr = (G, h) if G.shape[0] else (None, None)
         tags = {k: v for k, v in self.tags.items() if k in ("robot", "scenario", "phase")}
         meta: dict[str, str | int | float | bool] = {"method": method, "solver": self.solver.name}
-        if QPRecord is not None:
-            rec: Any = QPRecord(
-                P=P.copy(),
-                q=q.copy(),
-                G=None if Gr is None else Gr.copy(),
-                h=None if hr is None else hr.copy(),
-                x0=None if x0 is None else x0.copy(),
-                tick=tick,
-                level=level,
-                n_levels=n_levels,
-                meta=meta,
-                **tags,
-            )
-        else:
-            rec = {
-                "P": P,
-                "q": q,
-                "G": Gr,
-                "h": hr,
-                "A": None,
-                "b": None,
-                "lb": None,
-                "ub": None,
-                "x0": x0,
-                "tick": tick,
-                "level": level,
-                "n_levels": n_levels,
-                "meta": meta,
-                **tags,
-            }
+        rec = QPRecord(
+            P=P.copy(),
+            q=q.copy(),
+            G=None if Gr is None else Gr.copy(),
+            h=None if hr is None else hr.copy(),
+            x0=None if x0 is None else x0.copy(),
+            tick=tick,
+            level=level,
+            n_levels=n_levels,
+            meta=meta,
+            **tags,
+        )
         self.recorder(rec)
 
 
