@@ -22,7 +22,7 @@ from wbc.errors import ConfigError, WbcError
 from wbc.qpbench.generate import generate_builtin
 from wbc.qpbench.ik_replay import replay_builtin
 from wbc.qpbench.problem import QPRecord
-from wbc.qpbench.record import load_records
+from wbc.qpbench.record import QPRecorder, load_records
 
 #: Where ``--build`` writes recorded test sets (override with WBC_QPBENCH_DIR).
 TESTSET_DIR = Path(os.environ.get("WBC_QPBENCH_DIR", "runs/qpbench")) / "testsets"
@@ -203,31 +203,40 @@ def get_testset(name_or_path: str) -> TestSet:
 
 
 def build_recorded(scenario: str, every: int = 1) -> Path:
-    """Record the QPs of ``wbc run SCENARIO`` into :func:`recorded_path` (via the CLI's API).
+    """Record the QPs of a task scenario into :func:`recorded_path`.
+
+    It makes the calls of ``wbc run SCENARIO --set controller.engine=wbc --record-qp FILE
+    [--record-every N] --quiet`` (:mod:`wbc.cli.run`) without going through the CLI,
+    which sits above the benchmark (:mod:`wbc.layers`). A run that fails (e.g. the robot
+    falls) still records its QPs: they are a test set too.
 
     Raises:
-        WbcError: the ``run`` command is missing, rejects ``--record-qp``, or fails.
+        ConfigError: the scenario is invalid or poses no QP (no ``phases:``), or ``every``
+            is below 1.
+        WbcError: the run recorded nothing.
     """
-    from wbc.cli.main import build_parser, main
-
-    out = recorded_path(scenario)
-    out.parent.mkdir(parents=True, exist_ok=True)
     import tempfile
 
-    run_dir = tempfile.mkdtemp(prefix=f"wbc-record-{scenario}-")
-    argv = ["run", scenario, "--set", "controller.engine=wbc", "--record-qp", str(out)]
-    argv += ["--out", run_dir, "--quiet"]
-    if every > 1:
-        argv += ["--record-every", str(every)]
+    from wbc.control.runner import run_carry
+    from wbc.scenario.load import is_task_scenario, load_scenario
+
+    if every < 1:
+        raise ConfigError(f"--record-every must be at least 1, not {every}")
+    if not is_task_scenario(scenario):
+        raise ConfigError(
+            f"scenario '{scenario}' poses no QP (a plain scenario holds the nominal posture); "
+            "record a task scenario (one with phases:)",
+            choices=list(RECORDED_SCENARIOS),
+        )
+    task = load_scenario(scenario, ["controller.engine=wbc"])
+    out = recorded_path(scenario)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    run_dir = Path(tempfile.mkdtemp(prefix=f"wbc-record-{scenario}-"))
+    recorder = QPRecorder(out, every=every)
     try:
-        build_parser().parse_args(argv)
-    except SystemExit:
-        raise WbcError(
-            f"'wbc {' '.join(argv)}' is not supported by this version of wbc "
-            "(the run command or its --record-qp option is missing)"
-        ) from None
-    code = main(argv)
-    # Exit code 1 is a scenario that failed (e.g. the robot fell): its QPs are still a test set.
-    if code not in (0, 1) or not out.exists():
-        raise WbcError(f"'wbc {' '.join(argv)}' failed (exit code {code}) or recorded nothing")
+        run_carry(task, run_dir, quiet=True, recorder=recorder)
+    finally:
+        recorder.close()
+    if not out.exists():
+        raise WbcError(f"recording the QPs of '{scenario}' into {out} recorded nothing")
     return out
