@@ -24,9 +24,8 @@ from wbc.ik import TaskPrioritySolver
 from wbc.robot.model import load_robot
 from wbc.scenario.model import Scenario, scenario_robot_config
 from wbc.sim.fall import FallConfig, FallDetector
-from wbc.sim.log import LogWriter, write_metrics
+from wbc.sim.log import LogWriter, log_columns, write_metrics
 from wbc.sim.simulation import Simulation
-from wbc.viz.observer import log_columns
 
 
 @dataclass
@@ -123,7 +122,7 @@ def run_carry(
         if fell and fall_phase is None:
             fall_phase = ctrl.phase_name or ("settle" if ctrl.finished else None)
         row = tracker.update(ctrl, readings, cmd.solve_time_s)
-        row.update(log_columns(readings, sim))  # q, world-frame wrenches, box quat (wbc.viz)
+        row.update(log_columns(readings, sim))  # q, world-frame wrenches, box quat (replays)
         log.record(**row)
         if observers is not None:
             observers.tick(readings, ctrl)

@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from wbc.errors import SimulationError
 
@@ -103,3 +104,22 @@ def write_metrics(path: str | Path, metrics: dict[str, Any]) -> Path:
     path = Path(path)
     path.write_text(json.dumps(_jsonable(metrics), indent=2, sort_keys=True) + "\n")
     return path
+
+
+def log_columns(readings: Any, sim: Any) -> dict[str, Any]:
+    """Log columns a replay needs, for runners whose rows lack them (format: :mod:`wbc.viz.runlog`).
+
+    ``q`` (Pinocchio order), the four F/T wrenches in the world frame as
+    ``f_<sensor>``, ``tau_<sensor>``, ``p_<sensor>`` (``left_wrist`` ... ``right_ankle``,
+    as :mod:`wbc.sim.runner` logs them) and the box orientation ``true_object_quat``
+    (xyzw, simulator truth: for display and evaluation only).
+    """
+    row: dict[str, Any] = {"q": np.asarray(readings.q, dtype=float).copy()}
+    for role, w in getattr(readings, "wrenches", {}).items():
+        name = role.removesuffix("_ft")
+        row[f"f_{name}"], row[f"tau_{name}"], row[f"p_{name}"] = w.force, w.torque, w.point
+    pose = sim.ground_truth.object_pose() if sim is not None else None
+    if pose is not None:
+        quat = pin.Quaternion(np.asarray(pose[1], dtype=float)).normalized()
+        row["true_object_quat"] = np.array([quat.x, quat.y, quat.z, quat.w])
+    return row

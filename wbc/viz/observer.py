@@ -220,22 +220,3 @@ def _as_pose(target: Any) -> np.ndarray:
     T = np.eye(4)
     T[:3, 3] = a[:3]
     return T
-
-
-def log_columns(readings: Any, sim: Any) -> dict[str, Any]:
-    """Log columns a replay needs, for runners whose rows lack them (format: :mod:`wbc.viz.runlog`).
-
-    ``q`` (Pinocchio order), the four F/T wrenches in the world frame as
-    ``f_<sensor>``, ``tau_<sensor>``, ``p_<sensor>`` (``left_wrist`` ... ``right_ankle``,
-    as :mod:`wbc.sim.runner` logs them) and the box orientation ``true_object_quat``
-    (xyzw, simulator truth: for display and evaluation only).
-    """
-    row: dict[str, Any] = {"q": np.asarray(readings.q, dtype=float).copy()}
-    for role, w in getattr(readings, "wrenches", {}).items():
-        name = role.removesuffix("_ft")
-        row[f"f_{name}"], row[f"tau_{name}"], row[f"p_{name}"] = w.force, w.torque, w.point
-    pose = sim.ground_truth.object_pose() if sim is not None else None
-    if pose is not None:
-        quat = pin.Quaternion(np.asarray(pose[1], dtype=float)).normalized()
-        row["true_object_quat"] = np.array([quat.x, quat.y, quat.z, quat.w])
-    return row
