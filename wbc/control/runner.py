@@ -19,11 +19,11 @@ import yaml
 from wbc.control.controller import CarryController
 from wbc.control.metrics import MetricsTracker
 from wbc.errors import ConfigError, WbcError
-from wbc.faults import FaultHooks, SensorGuard
 from wbc.ik import TaskPrioritySolver
 from wbc.robot.model import load_robot
 from wbc.scenario.model import Scenario, scenario_robot_config
 from wbc.sim.fall import FallConfig, FallDetector
+from wbc.sim.faults import FaultHooks, SensorGuard
 from wbc.sim.log import LogWriter, log_columns, write_metrics
 from wbc.sim.simulation import Simulation
 
@@ -80,7 +80,7 @@ def run_carry(
     box, place = _perception(scenario)
     ctrl = CarryController(robot, scenario, box, place)
     qp_tags = _attach_recorder(ctrl, recorder, scenario) if recorder is not None else None
-    # Faults (wbc.faults): the controller sees faulty-then-guarded readings; the tracker
+    # Faults (wbc.sim.faults): the controller sees faulty-then-guarded readings; the tracker
     # and the log keep the simulator's sensor values.
     hooks = FaultHooks.build(scenario.faults, sim.mm, file=scenario.source)
     guard = SensorGuard(scenario.sensor_guard)

@@ -7,4 +7,6 @@
 - :mod:`wbc.sim.support`: measured ZMP, support polygon, ZMP margin.
 - :mod:`wbc.sim.fall`, :mod:`wbc.sim.log`, :mod:`wbc.sim.scenario`, :mod:`wbc.sim.runner`:
   fall detection, log and metrics files, the simple scenario, the run loop.
+- :mod:`wbc.sim.faults`: pushes, F/T sensor faults, the joint velocity cap and the sensor
+  guard that a run loop applies around the simulator (the ``faults:`` section).
 """

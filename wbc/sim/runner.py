@@ -25,9 +25,9 @@ import numpy as np
 import pinocchio as pin
 
 from wbc.errors import ConfigError, WbcError
-from wbc.faults import FaultHooks, SensorGuard
 from wbc.robot.model import Robot, load_robot
 from wbc.sim.fall import FallDetector
+from wbc.sim.faults import FaultHooks, SensorGuard
 from wbc.sim.log import LogWriter, write_metrics
 from wbc.sim.scenario import Scenario, dump_scenario
 from wbc.sim.sensors import SensorReadings
@@ -203,7 +203,7 @@ def run_scenario(
         }
     )
     progress = Progress(scenario.duration, stream, quiet)
-    # Faults (wbc.faults): the controller sees faulty-then-guarded readings; the
+    # Faults (wbc.sim.faults): the controller sees faulty-then-guarded readings; the
     # metrics and the log keep the simulator's sensor values.
     hooks = FaultHooks.build(scenario.faults, sim.mm, file=scenario.source)
     guard = SensorGuard(scenario.sensor_guard)

@@ -20,11 +20,11 @@ from pydantic import Field
 
 from wbc.config.loader import StrictModel, load_yaml, validate
 from wbc.errors import ConfigError
-from wbc.faults.config import FaultsConfig
-from wbc.faults.guard import SensorGuardConfig
 from wbc.paths import resolve
 from wbc.robot.world import WorldConfig
 from wbc.sim.fall import FallConfig
+from wbc.sim.faults.config import FaultsConfig
+from wbc.sim.faults.guard import SensorGuardConfig
 from wbc.sim.sensors import SensorNoise
 
 
@@ -43,7 +43,7 @@ class Scenario(StrictModel):
         sensors: sensor noise, bias and dropout (default off).
         fall: fall-detection thresholds.
         log_every: log one tick in this many control ticks.
-        faults: pushes, F/T faults, joint velocity cap (see :mod:`wbc.faults.config`).
+        faults: pushes, F/T faults, joint velocity cap (see :mod:`wbc.sim.faults.config`).
         sensor_guard: the controller-side rejection of non-finite or absurd readings.
     """
 

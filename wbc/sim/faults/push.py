@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 
 from wbc.errors import ConfigError
-from wbc.faults.config import BODY_ALIASES, PushConfig
+from wbc.sim.faults.config import BODY_ALIASES, PushConfig
 
 
 @dataclass(frozen=True)

@@ -21,11 +21,11 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from wbc.faults.config import FaultsConfig
-from wbc.faults.injector import FaultInjector
-from wbc.faults.push import PushSchedule
-from wbc.faults.saturation import JointVelocitySaturation
 from wbc.robot.mujoco_model import OBJECT_BODY, MujocoModel
+from wbc.sim.faults.config import FaultsConfig
+from wbc.sim.faults.injector import FaultInjector
+from wbc.sim.faults.push import PushSchedule
+from wbc.sim.faults.saturation import JointVelocitySaturation
 from wbc.sim.sensors import SensorReadings
 
 

@@ -12,7 +12,7 @@ from collections import Counter
 
 import numpy as np
 
-from wbc.faults.config import FTFaultConfig
+from wbc.sim.faults.config import FTFaultConfig
 from wbc.sim.sensors import SensorReadings, Wrench
 
 
