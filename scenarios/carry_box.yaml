@@ -38,12 +38,6 @@ perception:
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
-  engine: placo
-  # The CoM above the hands: at the default 100 the IK left its CoM 4-5 cm behind the target
-  # with the box held ahead, and the real CoM fell 20 cm behind while walking.
-  # The pelvis upright (weight 1): left free, it pitched 0.78 rad back with the torso joint
-  # on its stop, and walking drove the hip yaw joints into their limits (docs/results.md).
-  weights: {com: 1000.0, pelvis: 1.0}
   # While the arms are held at their encoders (grasp impedance, stiff while walking) only the
   # body can move the IK's hands: their targets are followed at 0.1 m/s, not in one tick
   # (a reset target jolted the body, the ankles' load fell to 300 N). Walk: 11 % of the time
@@ -91,21 +85,18 @@ controller:
   arm_impedance: {d_linear: 150.0}
   hand: {palm_axis: [-1.0, 0.0, 0.0], right_palm_axis: [1.0, 0.0, 0.0], palm_depth: 0.065}   # the pad on the gripper side (robots/talos.yaml)
 phases:
-  - {name: stand, action: stand, stack: carry, duration: 0.5}
+  - {name: stand, action: stand, duration: 0.5}
   - name: squat
     action: squat
-    stack: squat
     duration: 3.0
     targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.0, 0.0, 0.0]}
   - name: approach
     action: approach
-    stack: carry
     targets: {contact_force: 15.0}
     exit: {done: true}
     max_duration: 3.0
   - name: squeeze
     action: squeeze
-    stack: carry
     duration: 1.0
     # The squeeze ramps up from the contact force at squeeze.rate (60 N/s): the lift starts
     # once it is near its target.
@@ -113,7 +104,6 @@ phases:
     max_duration: 4.0
   - name: lift
     action: lift
-    stack: carry
     duration: 1.5
     # from the reference's height, not the palms' (docs/results.md, item 22)
     targets: {lift_height: 0.06, lift_from_reference: true}
@@ -121,12 +111,11 @@ phases:
     max_duration: 4.0
   - name: stand_up
     action: stand_up
-    stack: carry
     duration: 3.0
     targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.34}
   # Still, with the box: the identification converges (the lift's transient biased it by 6 %);
   # it is frozen while walking (controller.identify_while_walking).
-  - {name: hold, action: stand, stack: carry, duration: 2.0}
+  - {name: hold, action: stand, duration: 2.0}
   # Sideways first: walking straight ahead from the grasp, the knees hit the pick stand
   # (the bent knees are 0.19-0.22 m ahead of the ankles and 0.37 m high).
   # Slow steps (1.5 s, 40 % double support): at 0.9 s the lateral weight transfer with the box
@@ -134,7 +123,6 @@ phases:
   # came within 1.6 cm of the outer sole edge as each single support ended, at 1.5 s 3.2 cm.
   - name: side_step
     action: walk
-    stack: carry
     # The single-support ZMP 1 cm inside the stance sole: the measured ZMP overshot outwards
     # as each single support ended (min margin 0.4 -> 1.6 cm; 2 cm: 1.2 cm).
     targets: {steps: 10, step_length: 0.0, step_lateral: 0.1, step_duration: 1.5, double_support_ratio: 0.4, step_height: 0.04, zmp_inset: 0.01}
@@ -144,17 +132,14 @@ phases:
   # walk missed.
   - name: walk
     action: walk
-    stack: carry
     targets: {steps: 12, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
     exit: {done: true}
   - name: adjust
     action: walk
-    stack: carry
     targets: {steps: 3, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
     exit: {done: true}
   - name: place
     action: place
-    stack: carry
     # 4 s rather than 2.5: the body lands the box more slowly (15 kg: place margin 0.9 ->
     # 5.1 cm at 3.5 s; 15 kg with its CoG 4 cm forward 1.9 -> 2.1 cm at 4 s)
     duration: 4.0
@@ -174,13 +159,11 @@ phases:
   # within 2 cm of a sole edge while the robot re-balanced without the box; now 28 % and 1 %.
   - name: release
     action: release
-    stack: carry
     duration: 2.0
     targets: {release_distance: 0.08}
   # Back to standing in place (hands home, CoM up); steps backwards still fall (results.md).
   - name: step_back
     action: step_back
-    stack: carry
     duration: 4.0
     targets: {steps: 0}
 settle_time: 1.0

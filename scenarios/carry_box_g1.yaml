@@ -34,7 +34,6 @@ perception:
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
-  engine: placo
   compensation: augmented_com    # none | waist_shift | augmented_com
   # The filtered set-down (as carry_box): with the load as measured, the arms' bounce at the
   # place's start passed for a touch-down (load 0 with the box 3 cm above the stand).
@@ -62,24 +61,13 @@ controller:
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
   arm_torque_joints: 0
-  # A stiffer posture task keeps the IK off the waist pitch limit (+-0.52 rad) in the squat,
-  # where it otherwise twists the waist roll and hip yaw and rocks the robot. CoM weight 1000
-  # (as carry_box): at 100 the G1 fell in the stand-up. Hands 100 and wrist axis 0.1: with
-  # 30 and 0.5 the wrist-axis task held the IK's hands 2-3 cm above their targets, and every
-  # target moved to the measured palms (squeeze, lift, place) let the IK rise by as much
-  # again, lifting the box off the post in the squeeze and rocking the robot toe to heel.
-  weights: {posture: 0.1, com: 1000.0, hands: 100.0, wrist_axis: 0.1}
-  # [rad/s] The IK's joints at most this fast: when the hand targets moved to the palms at
-  # the squeeze's start the IK unbent the waist by 0.5 rad in 25 ms (the URDF allows 20-32
-  # rad/s) and the robot rocked on its soles; unbounded the squat fails (mass error 68 %).
-  ik_joint_speed: {"waist_*": 0.5, "*_shoulder_*": 1.0, "*_elbow_*": 1.0, "*_wrist_*": 1.0, "*_hip_pitch_*": 1.0, "*_knee_*": 1.0, "*_ankle_pitch_*": 1.0}
   # As carry_box: the compensation fades in over 1 s, the measured load rises at most 60 N/s
   # and the identified box blends in over 1.5 s (the CoM target jumped 1.5 cm at the lift).
   compensation_ramp_s: 1.0
   load_rise_rate: 60.0
   identified_blend_s: 1.5
-  # Phase weight changes (the pelvis task below) blend in over 1.5 s: a sudden pelvis weight
-  # at the walk start lifted both feet off the floor.
+  # Stack changes (the pelvis of carry_g1_upright) blend in over 1.5 s: a sudden pelvis
+  # weight at the walk start lifted both feet off the floor.
   weight_blend_s: 1.5
   # 40 N per hand at least: at 30 N the box crept 0.6 cm back in the hands in the stand-up
   # and hold, and slid 0.5 cm more when the place started (slip 1.2 cm). More once the box
@@ -89,27 +77,27 @@ controller:
   squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
   hand: {palm_axis: [0.0, -1.0, 0.0], right_palm_axis: [0.0, 1.0, 0.0], palm_depth: 0.058}   # the studs of robots/g1.yaml hand_pad
 phases:
-  - {name: stand, action: stand, stack: carry, duration: 0.5}
+  - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat
     action: squat
-    stack: squat
+    stack: carry_g1
     duration: 3.0
     targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05, grasp_offset: [0.0, 0.0, 0.0]}
   - name: approach
     action: approach
-    stack: carry
+    stack: carry_g1
     targets: {contact_force: 6.0}
     exit: {done: true}
     max_duration: 3.0
   - name: squeeze
     action: squeeze
-    stack: carry
+    stack: carry_g1
     duration: 1.0
     exit: {all: [{timeout: 1.0}, {force_above: 15.0}]}
     max_duration: 4.0
   - name: lift
     action: lift
-    stack: carry
+    stack: carry_g1
     duration: 1.5
     # From the held point's reference height (as carry_box), not from the palms'.
     targets: {lift_height: 0.05, lift_from_reference: true}
@@ -120,32 +108,28 @@ phases:
   # first step; with it the pelvis stays within 5 degrees of upright until the walk.
   - name: stand_up
     action: stand_up
-    stack: carry
+    stack: carry_g1_upright
     duration: 3.0
-    weights: {pelvis: 1.0}
     targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
   # Still, with the box: the identification converges; it is frozen while walking.
-  - {name: hold, action: stand, stack: carry, duration: 2.0, weights: {pelvis: 1.0}}
+  - {name: hold, action: stand, stack: carry_g1_upright, duration: 2.0}
   # Twenty steps that end with the feet 0.28 m behind the place position (step length from
   # the measured feet: 6.2 cm), 0.7 s each with 25 % double support. The single-support ZMP
   # 5 mm inside the sole's centre (zmp_inset: 0: 0.5 cm margin, 1 cm: 1.7 cm).
   - name: walk
     action: walk
-    stack: carry
-    weights: {pelvis: 1.0}
+    stack: carry_g1_upright
     targets: {steps: 20, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
     exit: {done: true}
   # Up to three steps to the goal, twice, when the measured steps fall short of the plan.
   - name: adjust
     action: walk
-    stack: carry
-    weights: {pelvis: 1.0}
+    stack: carry_g1_upright
     targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
     exit: {done: true}
   - name: adjust_again
     action: walk
-    stack: carry
-    weights: {pelvis: 1.0}
+    stack: carry_g1_upright
     targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
     exit: {done: true}
   # 2.0 s (tuned before the set-down filter): at 2.5 s the released arms' bounce let the
@@ -153,21 +137,18 @@ phases:
   # target (3.5 s: 10 cm).
   - name: place
     action: place
-    stack: carry
-    weights: {pelvis: 1.0}
+    stack: carry_g1_upright
     duration: 2.0
     targets: {com_drop: 0.07}
   - name: release
     action: release
-    stack: carry
-    weights: {pelvis: 1.0}
+    stack: carry_g1_upright
     duration: 1.0
     targets: {release_distance: 0.06}
   # Back to standing in place (hands home, CoM up), no steps.
   - name: step_back
     action: step_back
-    stack: carry
-    weights: {pelvis: 1.0}
+    stack: carry_g1_upright
     duration: 3.0
     targets: {steps: 0}
 settle_time: 1.0

@@ -27,7 +27,9 @@ perception:
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
-  engine: placo
+  # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk): this
+  # scenario's lift and its load check (eq. 11) were measured with it free.
+  stack_override: {pelvis: {weight: 0.0}}
   compensation: augmented_com    # none | waist_shift | augmented_com
   identification: true
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
@@ -36,35 +38,30 @@ controller:
   squeeze: {force: 180.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0}
   hand: {palm_axis: [-1.0, 0.0, 0.0], right_palm_axis: [1.0, 0.0, 0.0], palm_depth: 0.065}   # the pad on the gripper side (robots/talos.yaml)
 phases:
-  - {name: stand, action: stand, stack: carry, duration: 0.5}
+  - {name: stand, action: stand, duration: 0.5}
   - name: squat
     action: squat
-    stack: squat
     duration: 3.0
     targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.0, 0.0, 0.04]}
   - name: approach
     action: approach
-    stack: carry
     targets: {contact_force: 15.0}
     exit: {done: true}
     max_duration: 3.0
   - name: squeeze
     action: squeeze
-    stack: carry
     duration: 1.0
     exit: {all: [{timeout: 1.0}, {force_above: 45.0}]}
     max_duration: 4.0
   - name: lift
     action: lift
-    stack: carry
     duration: 1.5
     targets: {lift_height: 0.06}
     exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}   # an empty box never lifts off
     max_duration: 4.0
   - name: stand_up
     action: stand_up
-    stack: carry
     duration: 3.0
     targets: {com_drop: 0.07, carry_height: 0.9, carry_reach: 0.47}
-  - {name: hold, action: stand, stack: carry, duration: 2.0}
+  - {name: hold, action: stand, duration: 2.0}
 settle_time: 0.5

@@ -18,24 +18,18 @@ world:
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
-  engine: placo
   compensation: augmented_com    # none | waist_shift | augmented_com
   identification: true
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
   ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
   wrist_pitch: 0.3   # [rad] forearm above horizontal
+  # The IK's weights and joint speeds are the G1 stacks' (tasks/carry_g1.yaml, the reasons
+  # there); the rest of this block as scenarios/carry_box_g1.yaml, each reason commented
+  # there. Before (a stiffer posture alone, 30 N): the squeeze and lift rocked toe to heel
+  # (the ZMP at the sole edges for 80-95 % of them), slip 1.9-3 cm, and an empty box fell.
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
   arm_torque_joints: 0
-  # a stiffer posture task keeps the IK off the waist pitch limit (+-0.52 rad) in the squat,
-  # where it otherwise twists the waist roll and hip yaw and rocks the robot. The rest of
-  # this block as scenarios/carry_box_g1.yaml, each reason commented there: hands 100 and
-  # wrist axis 0.1 (the IK's hands on their targets), the IK's joint speed bounds, the
-  # load's and the identified box's ramps, the legs' feed-forward, 40 N adaptive squeeze.
-  # Before (weights {posture: 0.1} alone, 30 N): the squeeze and lift rocked toe to heel
-  # (the ZMP at the sole edges for 80-95 % of them), slip 1.9-3 cm, and an empty box fell.
-  weights: {posture: 0.1, com: 1000.0, hands: 100.0, wrist_axis: 0.1}
-  ik_joint_speed: {"waist_*": 0.5, "*_shoulder_*": 1.0, "*_elbow_*": 1.0, "*_wrist_*": 1.0, "*_hip_pitch_*": 1.0, "*_knee_*": 1.0, "*_ankle_pitch_*": 1.0}
   compensation_ramp_s: 1.0
   load_rise_rate: 60.0
   identified_blend_s: 1.5
@@ -44,27 +38,27 @@ controller:
   squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
   hand: {palm_axis: [0.0, -1.0, 0.0], right_palm_axis: [0.0, 1.0, 0.0], palm_depth: 0.058}   # the studs of robots/g1.yaml hand_pad
 phases:
-  - {name: stand, action: stand, stack: carry, duration: 0.5}
+  - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat
     action: squat
-    stack: squat
+    stack: carry_g1
     duration: 3.0
     targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05, grasp_offset: [0.0, 0.0, 0.0]}
   - name: approach
     action: approach
-    stack: carry
+    stack: carry_g1
     targets: {contact_force: 6.0}
     exit: {done: true}
     max_duration: 3.0
   - name: squeeze
     action: squeeze
-    stack: carry
+    stack: carry_g1
     duration: 1.0
     exit: {all: [{timeout: 1.0}, {force_above: 15.0}]}
     max_duration: 4.0
   - name: lift
     action: lift
-    stack: carry
+    stack: carry_g1
     duration: 1.5
     targets: {lift_height: 0.05, lift_from_reference: true}
     exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}
@@ -72,9 +66,8 @@ phases:
   # The pelvis upright from the stand-up on (as carry_box_g1).
   - name: stand_up
     action: stand_up
-    stack: carry
+    stack: carry_g1_upright
     duration: 3.0
-    weights: {pelvis: 1.0}
     targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
-  - {name: hold, action: stand, stack: carry, duration: 2.0, weights: {pelvis: 1.0}}
+  - {name: hold, action: stand, stack: carry_g1_upright, duration: 2.0}
 settle_time: 0.5

@@ -8,13 +8,15 @@ world:
 controller:
   rate_hz: 200.0
   physics_dt: 0.001
-  engine: placo
+  # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk): this
+  # scenario's lift and its load check (eq. 11) were measured with it free.
+  stack_override: {pelvis: {weight: 0.0}}
   compensation: augmented_com
   identification: false
   stabilizer: {enabled: false}
 phases:
-  - {name: stand, action: stand, stack: stand, duration: 0.5}
-  - {name: squat, action: squat, stack: squat, duration: 3.0, targets: {com_drop: 0.18, com_shift: -0.02}}
-  - {name: hold, action: stand, stack: squat, duration: 1.0}
-  - {name: stand_up, action: stand_up, stack: stand, duration: 3.0, targets: {com_drop: 0.0}}
+  - {name: stand, action: stand, duration: 0.5}
+  - {name: squat, action: squat, duration: 3.0, targets: {com_drop: 0.18, com_shift: -0.02}}
+  - {name: hold, action: stand, duration: 1.0}
+  - {name: stand_up, action: stand_up, duration: 3.0, targets: {com_drop: 0.0}}
 settle_time: 1.0

@@ -5,13 +5,13 @@ name: walk
 description: lower the CoM by 7 cm and walk nine 15 cm steps forward
 robot: talos
 world: {floor_friction: 1.0}
-controller: {rate_hz: 200.0, physics_dt: 0.001, engine: placo, compensation: augmented_com, identification: false, stabilizer: {enabled: false, foot_damping: false}}
+# The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk with a box).
+controller: {rate_hz: 200.0, physics_dt: 0.001, compensation: augmented_com, identification: false, stabilizer: {enabled: false, foot_damping: false}, stack_override: {pelvis: {weight: 0.0}}}
 phases:
-  - {name: stand, action: stand, stack: stand, duration: 0.5}
-  - {name: lower, action: squat, stack: walk, duration: 1.5, targets: {com_drop: 0.07}}
+  - {name: stand, action: stand, duration: 0.5}
+  - {name: lower, action: squat, duration: 1.5, targets: {com_drop: 0.07}}
   - name: walk
     action: walk
-    stack: walk
     targets: {steps: 9, step_length: 0.15, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
     exit: {done: true}
 settle_time: 1.0

@@ -7,28 +7,25 @@ import json
 
 import pytest
 
-from wbc.control.placo_ik import PlacoCarryIK
+from wbc.control.carry_ik import CarryIK
 from wbc.control.runner import run_carry
 from wbc.errors import InfeasibleQP
 from wbc.scenario.load import load_scenario
 
 
 def _failing_solve(fail_from: float, fail_until: float):
-    original = PlacoCarryIK.solve
-    ticks = {"n": 0}
+    original = CarryIK.solve
 
-    def solve(self):
-        ticks["n"] += 1
-        t = ticks["n"] * 0.005  # [s] the scenario's control period (200 Hz)
-        if fail_from <= t < fail_until:
+    def solve(self, now=None):
+        if now is not None and fail_from <= now < fail_until:
             raise InfeasibleQP("injected: contact[left_sole z] vs joint_limits[leg_left_4 upper]")
-        return original(self)
+        return original(self, now)
 
     return solve
 
 
 def test_a_few_failed_solves_are_held_and_logged(tmp_path, monkeypatch):
-    monkeypatch.setattr(PlacoCarryIK, "solve", _failing_solve(1.0, 1.1))  # 20 ticks
+    monkeypatch.setattr(CarryIK, "solve", _failing_solve(0.9975, 1.0975))  # 20 ticks
     scenario = load_scenario("squat", ["phases.squat.duration=1.5", "phases.stand_up.duration=1.5"])
     result = run_carry(scenario, tmp_path, quiet=True)
     m = json.loads((tmp_path / "metrics.json").read_text())
@@ -40,7 +37,7 @@ def test_a_few_failed_solves_are_held_and_logged(tmp_path, monkeypatch):
 
 
 def test_failures_that_do_not_stop_end_the_run_with_metrics(tmp_path, monkeypatch):
-    monkeypatch.setattr(PlacoCarryIK, "solve", _failing_solve(1.0, 99.0))
+    monkeypatch.setattr(CarryIK, "solve", _failing_solve(0.9975, 99.0))
     scenario = load_scenario("squat")
     result = run_carry(scenario, tmp_path, quiet=True)
     m = json.loads((tmp_path / "metrics.json").read_text())

@@ -112,8 +112,9 @@ BAD_OVERRIDES = [
     ("carry_box", "phases.nope.duration=1", ["phases", "walk"]),
     ("carry_box", "world.object.com_offset=[0.1]", ["world.object.com_offset"]),
     ("carry_box", "controller.solver=fastest", ["controller.solver", "proxqp"]),
-    ("carry_box", "controller.weights.elbow=1", ["controller.weights.elbow", "posture"]),
-    ("carry_box", "phases.walk.weights.com=-1", [f"{WALK}.weights.com", "greater than"]),
+    ("carry_box", "controller.weights.com=1", ["controller.weights", "stack_override"]),
+    ("carry_box", "phases.walk.stack_override.elbow.weight=1", ["stack_override", "posture"]),
+    ("carry_box", "phases.walk.stack_override.com.weight=-1", ["stack_override", "greater than"]),
     ("carry_box", "phases.squat.stack=nostack", [f"{SQUAT}.stack", "carry", "squat"]),
 ]
 

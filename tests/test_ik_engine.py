@@ -25,7 +25,7 @@ def robot(name: str) -> Robot:
 @pytest.mark.parametrize("robot_name", ["talos", "g1"])
 def test_repeated_ticks_drive_reachable_errors_below_1e_6(robot_name: str) -> None:
     r = robot(robot_name)
-    stack = load_stack("carry", r)
+    stack = load_stack("reach", r)
     solver = TaskPrioritySolver(r, stack)
     q = solver.step(r.q_nominal, DT)  # first tick sets the targets from q_nominal
     com, hand = stack.task("com"), stack.task("left_hand")
@@ -44,7 +44,7 @@ def test_repeated_ticks_drive_reachable_errors_below_1e_6(robot_name: str) -> No
 
 def carry_motion(backend: str, shortcut: bool, ticks: int = 40) -> np.ndarray:
     r = robot("talos")
-    stack = load_stack("carry", r)
+    stack = load_stack("reach", r)
     solver = TaskPrioritySolver(r, stack, solver=backend, shortcut=shortcut)
     q = solver.step(r.q_nominal, DT)
     com, hands = stack.task("com"), [stack.task("left_hand"), stack.task("right_hand")]
@@ -106,7 +106,7 @@ def test_backends_give_the_same_motion(backend: str) -> None:
 
 def test_report_lists_levels_weights_and_units() -> None:
     r = robot("talos")
-    solver = TaskPrioritySolver(r, load_stack("carry", r))
+    solver = TaskPrioritySolver(r, load_stack("reach", r))
     solver.solve(r.q_nominal, DT)
     report = solver.report()
     by_name = {t.name: t for t in report.tasks}
@@ -121,7 +121,7 @@ def test_report_lists_levels_weights_and_units() -> None:
 def test_recorder_sees_one_qp_per_level_per_tick() -> None:
     r = robot("talos")
     records: list[Any] = []
-    solver = TaskPrioritySolver(r, load_stack("carry", r), recorder=records.append)
+    solver = TaskPrioritySolver(r, load_stack("reach", r), recorder=records.append)
     q = r.q_nominal
     for _ in range(3):
         q = solver.step(q, DT)
@@ -174,7 +174,7 @@ def test_joint_past_its_limit_is_not_pushed_further_and_stays_solvable() -> None
 
 def test_targets_and_payload_accept_plain_lists() -> None:
     r = robot("talos")
-    stack = load_stack("carry", r)
+    stack = load_stack("reach", r)
     solver = TaskPrioritySolver(r, stack)
     solver.solve(r.q_nominal, DT)
     com = stack.task("com")

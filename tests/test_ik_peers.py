@@ -27,7 +27,7 @@ def robot(name: str) -> Robot:
 def test_peer_engine_tracks_the_stack_targets(robot_name: str, engine_cls: type) -> None:
     logging.getLogger().setLevel(logging.ERROR)  # pink warns on every limit touch
     r = robot(robot_name)
-    stack = load_stack("carry", r)
+    stack = load_stack("reach", r)
     TaskPrioritySolver(r, stack).solve(r.q_nominal, DT)  # sets the targets
     com, hand = stack.task("com"), stack.task("left_hand")
     com.target = com.target + np.array([0.01, 0.005, 0.0])

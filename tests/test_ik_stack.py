@@ -47,7 +47,7 @@ def test_shipped_stacks_load_and_solve(robot_name: str, name: str) -> None:
 
 
 def test_carry_has_the_issue_tasks_in_three_levels() -> None:
-    stack = load_stack("carry", robot())
+    stack = load_stack("reach", robot())
     assert len(stack.levels) >= 3
     names = {t.name for t in stack.tasks} | {c.name for c in stack.constraints}
     assert {"contact", "com", "waist", "torso", "left_hand", "right_hand", "posture"} <= names

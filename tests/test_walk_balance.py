@@ -11,10 +11,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from wbc.control.carry_ik import CarryIK, StackChoice
 from wbc.control.controller import CarryController
 from wbc.control.dcm import DcmFeedback
-from wbc.control.placo_ik import IKWeights, PlacoCarryIK, joint_speeds
 from wbc.control.statics import standing_torques
+from wbc.ik.constraints import VelocityLimits
 from wbc.models._common import GRAVITY
 from wbc.robot.model import load_robot
 
@@ -130,29 +131,32 @@ def test_held_position_controlled_arms_keep_their_joint_targets():
 
 
 def test_joint_speed_patterns_first_match_wins(g1):
-    speeds = joint_speeds(g1, {"waist_*": 0.5, "*_elbow_*": 1.0, "left_*": 2.0})
+    c = VelocityLimits("v", g1, limits={"waist_*": 0.5, "*_elbow_*": 1.0, "left_*": 2.0})
+    speeds = dict(zip(c.labels, c.vmax, strict=True))
     assert speeds["waist_pitch_joint"] == 0.5
     assert speeds["left_elbow_joint"] == 1.0  # before "left_*"
     assert speeds["left_knee_joint"] == 2.0
-    assert "right_knee_joint" not in speeds
+    knee = g1.joint_index("right_knee_joint")
+    assert speeds["right_knee_joint"] == g1.model.velocityLimit[6 + knee]  # the URDF's
 
 
-def test_the_ik_respects_the_joint_speed_bounds(g1):
+@pytest.mark.parametrize("engine", ["wbc", "placo"])
+def test_the_ik_respects_the_joint_speed_bounds(g1, engine):
+    """The stack's velocity_limits (here a stack override, as carry_box_g1 writes it) bound
+    the IK's joint speeds, on both engines."""
     dt, bound = 0.005, 0.5
-    ik = PlacoCarryIK(g1, dt, IKWeights(), joint_speed={"*": bound})
-    q0 = ik.q.copy()
-    for s in ("left", "right"):
-        ik.set_foot(s, ik.frame_pose(f"{s}_sole"))
-        ik.set_hand(s, ik.frame_pose(f"{s}_hand")[:3, 3] + np.array([0.2, 0.0, 0.3]), None)
-    ik.set_com(ik.com_position())
-    q1 = ik.solve()
-    assert np.abs(q1[7:] - q0[7:]).max() <= bound * dt * (1 + 1e-6) + 1e-9
-    free = PlacoCarryIK(g1, dt, IKWeights())
-    for s in ("left", "right"):
-        free.set_foot(s, free.frame_pose(f"{s}_sole"))
-        free.set_hand(s, free.frame_pose(f"{s}_hand")[:3, 3] + np.array([0.2, 0.0, 0.3]), None)
-    free.set_com(free.com_position())
-    assert np.abs(free.solve()[7:] - q0[7:]).max() > 5 * bound * dt  # without: much faster
+    limited = StackChoice.of("carry", {"velocity_limits": {"limits": {"*": bound}}})
+
+    def first_step(choice: StackChoice) -> np.ndarray:
+        ik = CarryIK(g1, dt, choice, engine=engine)
+        q0 = ik.q.copy()
+        for s in ("left", "right"):
+            ik.set_hand(s, ik.frame_pose(f"{s}_hand")[:3, 3] + np.array([0.2, 0.0, 0.3]), None)
+        ik.set_com(ik.com_position())
+        return np.abs(ik.solve()[7:] - q0[7:])
+
+    assert first_step(limited).max() <= bound * dt * (1 + 1e-5) + 1e-9
+    assert first_step(StackChoice.of("carry")).max() > 5 * bound * dt  # without: much faster
 
 
 def test_the_swing_foot_lands_by_swing_end_and_stays_down():
@@ -228,14 +232,20 @@ def test_the_squeeze_lever_is_the_cog_offset_from_the_palms():
     assert off == pytest.approx([0.015, 0.002, 0.0])
 
 
-def test_ik_joint_speed_is_a_controller_key_not_a_phase_key():
+def test_joint_speeds_are_the_stacks_not_scenario_keys():
+    """The G1's joint speed bounds live in its stack file (tasks/carry_g1.yaml); the old
+    scenario key is rejected rather than validated and ignored."""
     import yaml
 
+    from wbc.ik import load_stack
     from wbc.paths import resolve
+    from wbc.robot import load_robot
     from wbc.scenario.model import Scenario
 
+    g1 = load_robot("g1")
+    limits = load_stack("carry_g1", g1).constraint("velocity_limits")
+    assert dict(zip(limits.labels, limits.vmax, strict=True))["waist_pitch_joint"] == 0.5
     data = yaml.safe_load(resolve("scenarios", "carry_box_g1").read_text())
-    assert Scenario.model_validate(data).controller.ik_joint_speed["waist_*"] == 0.5
-    data["phases"][0]["ik_joint_speed"] = {"*": 1.0}
+    data["controller"]["ik_joint_speed"] = {"*": 1.0}
     with pytest.raises(ValueError, match="ik_joint_speed"):
         Scenario.model_validate(data)

@@ -9,6 +9,10 @@ per installed QP backend with a QP on every level (``mode: qp``), plus its
 default mode (``mode: shortcut``: exact least-squares / active-set shortcut,
 QP backend only where inequalities need it). Tracking errors are reported so
 the engines are seen to do the same job.
+
+wbc's rows: ``hierarchical`` (the default, every level in one DAQP call, :mod:`wbc.ik.hqp`),
+then the exact ``cascade`` per QP backend (``mode: cascade``: least-squares / active-set
+shortcut, QP backend only where inequalities need it; ``mode: qp``: a QP on every level).
 """
 
 from __future__ import annotations
@@ -146,12 +150,21 @@ def _run(
 
 
 def bench_wbc(
-    robot: Robot, solver: str, shortcut: bool, ticks: int, com_sway: float | None = None
+    robot: Robot,
+    solver: str,
+    shortcut: bool,
+    ticks: int,
+    com_sway: float | None = None,
+    method: str = "cascade",
 ) -> EngineResult:
-    stack = load_stack("carry", robot)
+    stack = load_stack("reach", robot)
     targets = Targets(stack, robot, com_sway)
-    engine = TaskPrioritySolver(robot, stack, solver=solver, shortcut=shortcut)
-    result = EngineResult("wbc", solver, "shortcut" if shortcut else "qp")
+    engine = TaskPrioritySolver(robot, stack, solver=solver, shortcut=shortcut, method=method)
+    if method == "hierarchical":
+        result = EngineResult("wbc", "daqp-hqp", "hierarchical")
+        result.extra["levels"] = len(stack.levels)
+    else:
+        result = EngineResult("wbc", solver, "cascade" if shortcut else "qp")
 
     def qp_levels() -> int:
         return sum(lv.method == solver for lv in engine.report().levels)
@@ -160,7 +173,7 @@ def bench_wbc(
 
 
 def bench_placo(robot: Robot, ticks: int, com_sway: float | None = None) -> EngineResult:
-    stack = load_stack("carry", robot)
+    stack = load_stack("reach", robot)
     targets = Targets(stack, robot, com_sway)
     engine = PlacoEngine(robot, stack)
     return _run(
@@ -171,7 +184,7 @@ def bench_placo(robot: Robot, ticks: int, com_sway: float | None = None) -> Engi
 def bench_pink(
     robot: Robot, ticks: int, solver: str = "proxqp", com_sway: float | None = None
 ) -> EngineResult:
-    stack = load_stack("carry", robot)
+    stack = load_stack("reach", robot)
     targets = Targets(stack, robot, com_sway)
     engine = PinkEngine(robot, stack, solver=solver)
     return _run(
@@ -203,6 +216,7 @@ def run(args: argparse.Namespace) -> int:
     sway = args.com_sway if args.com_sway is not None else COM_SWAY.get(robot.name, 0.02)
     results = [
         bench_placo(robot, args.ticks, sway),
+        bench_wbc(robot, "proxqp", True, args.ticks, sway, method="hierarchical"),
         bench_wbc(robot, "proxqp", True, args.ticks, sway),
     ]
     if "daqp" in available_solvers():
@@ -242,14 +256,14 @@ def _table(results: list[EngineResult], robot: str, ticks: int, sway: float) -> 
         f"carry stack on {robot}, {ticks} ticks, dt = {DT} s, CoM sway {sway * 100:g} cm; "
         "times per tick [us] "
         "(wall clock; cpu = thread CPU time)\n"
-        f"{'engine':<7} {'solver':<9} {'mode':<9} {'median':>7} {'p90':>7} {'p99':>7} "
+        f"{'engine':<7} {'solver':<9} {'mode':<12} {'median':>7} {'p90':>7} {'p99':>7} "
         f"{'/placo':>7} {'cpu':>6} {'/placo':>6} {'QP lv':>6} {'CoM mm':>7} {'hand mm':>8}  notes"
     )
     rows = [head]
     for r in results:
         note = f"{r.failures} failed: {r.error}" if r.failures else ""
         rows.append(
-            f"{r.name:<7} {r.solver:<9} {r.mode:<9} {_fmt(r.median_us):>7} {_fmt(r.p90_us):>7} "
+            f"{r.name:<7} {r.solver:<9} {r.mode:<12} {_fmt(r.median_us):>7} {_fmt(r.p90_us):>7} "
             f"{_fmt(r.p99_us):>7} {_fmt(r.ratio_to_placo, '.2f'):>7} {_fmt(r.median_cpu_us):>6} "
             f"{_fmt(r.cpu_ratio_to_placo, '.2f'):>6} {_fmt(r.qp_levels, '.2f'):>6} "
             f"{_fmt(r.com_rms_mm, '.2f'):>7} {_fmt(r.hands_rms_mm, '.2f'):>8}  {note}"

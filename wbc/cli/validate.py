@@ -32,6 +32,7 @@ def add_parser(subparsers: Any) -> None:
 
 def validate(args: argparse.Namespace) -> int:
     """Validate; errors (a :class:`~wbc.errors.ConfigError`) propagate to exit code 2."""
+    from wbc.control.carry_ik import check_scenario_stacks
     from wbc.errors import ConfigError
     from wbc.robot.model import load_robot
     from wbc.scenario.load import is_task_scenario, load_scenario
@@ -40,6 +41,7 @@ def validate(args: argparse.Namespace) -> int:
     if is_task_scenario(args.scenario):
         scenario = load_scenario(args.scenario, args.overrides)
         robot = load_robot(scenario_robot_config(scenario))
+        check_scenario_stacks(scenario, robot)  # every phase's stack, with its roles
         n = len(scenario.phases)
         print(f"{scenario.source}: valid ({robot.name}, {n} phases: "
               + ", ".join(p.name for p in scenario.phases) + ")")  # fmt: skip

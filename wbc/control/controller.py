@@ -17,18 +17,16 @@ import numpy as np
 import pinocchio as pin
 
 from wbc.control.arm_impedance import ArmImpedance
+from wbc.control.carry_ik import CarryIK, StackChoice, check_scenario_stacks
 from wbc.control.dcm import DcmFeedback
 from wbc.control.estimation import Estimator
 from wbc.control.filters import FallingLowPass, Unload
 from wbc.control.foot_damping import FootDamping, FootDampingGains
 from wbc.control.phases import Behaviour, make_behaviour
-from wbc.control.placo_ik import IKWeights, PlacoCarryIK
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
 from wbc.control.walking import WalkPlan
-from wbc.control.wbc_ik import WbcCarryIK
-from wbc.errors import ConfigError
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import ModelError
@@ -89,25 +87,24 @@ class CarryController:
         place_position: np.ndarray | None,
     ) -> None:
         cfg = scenario.controller
-        if cfg.engine not in ("placo", "wbc"):
-            raise ConfigError(
-                f"engine '{cfg.engine}' is not wired into the carry controller yet",
-                file=scenario.source, key="controller.engine", choices=["placo", "wbc"],
-            )  # fmt: skip
         self.robot = robot
         self.config = scenario
         self.dt = 1.0 / cfg.rate_hz
-        weights = IKWeights(**{**IKWeights().__dict__, **cfg.weights})
-        self.base_weights = weights
         palm_axes = {
             "left": cfg.hand.palm_axis,
             "right": cfg.hand.right_palm_axis or cfg.hand.palm_axis,
         }
-        self.ik: PlacoCarryIK | WbcCarryIK
-        if cfg.engine == "wbc":  # wbc.ik's task-priority solver (tasks/carry_control.yaml)
-            self.ik = WbcCarryIK(robot, self.dt, weights, palm_axes, solver=cfg.solver)
-        else:
-            self.ik = PlacoCarryIK(robot, self.dt, weights, palm_axes, cfg.ik_joint_speed)
+        #: each phase's stack (file and overrides), checked for the roles its action needs
+        self.stacks = check_scenario_stacks(scenario, robot)
+        self.ik = CarryIK(
+            robot,
+            self.dt,
+            self.stacks[0] if self.stacks else StackChoice.of("carry"),
+            engine=cfg.engine,
+            palm_axis=palm_axes,
+            solver=cfg.solver,
+            blend_s=cfg.weight_blend_s,
+        )
         self.estimator = Estimator(robot, self.dt, cfg.ft.cutoff_hz, cfg.identification)
         self.estimator.model_blend_s = cfg.identified_blend_s
         self.stabilizer = ZmpStabilizer(cfg.stabilizer, self.dt)
@@ -170,7 +167,7 @@ class CarryController:
         #: an infeasible or failed IK solve: relax the lowest levels (wbc engine), else hold the
         #: last reference (up to 50 ticks, then the run ends as a failure), every event logged
         self.qp_policy: QPFailurePolicy[np.ndarray] = QPFailurePolicy(
-            QPFailureConfig(max_relaxed_levels=2 if cfg.engine == "wbc" else 0)
+            QPFailureConfig(max_relaxed_levels=self.ik.relaxable_levels)
         )
         self.reanchor_shifts: list[np.ndarray] = []  # [m, m, rad] of each reanchor(), (3,)
         self._q_ref_prev: np.ndarray | None = None
@@ -196,13 +193,9 @@ class CarryController:
         self.status = PhaseStatus()
         if self.index < len(self.phases):
             phase = self.phases[self.index]
-            w = {**self.base_weights.__dict__, **phase.weights}
-            # Blend to the phase's weights over controller.weight_blend_s: a sudden jump of a
-            # posture weight (e.g. the pelvis upright) jerks the reference.
-            self._weights_from = self.ik.weights
-            self._weights_to = IKWeights(**w)
-            self._weights_start = now
-            self._blend_weights(now)
+            # the phase's stack; the weights blend to it over controller.weight_blend_s (a
+            # sudden jump of a posture weight, e.g. the pelvis upright, jerks the reference)
+            self.ik.use_stack(self.stacks[self.index], now)
             if self.config.controller.reanchor and phase.action in _REANCHOR_ACTIONS:
                 self.reanchor()
             self.behaviour = make_behaviour(phase)
@@ -236,14 +229,6 @@ class CarryController:
             self.ik_hand = {s: move_point(p, d, dyaw, pivot) for s, p in self.ik_hand.items()}
         self.wrist_axis = rot_z(dyaw) @ self.wrist_axis
         self.reanchor_shifts.append(np.r_[d, dyaw])
-
-    def _blend_weights(self, now: float) -> None:
-        blend = self.config.controller.weight_blend_s
-        a = 1.0 if blend <= 0.0 else min(max((now - self._weights_start) / blend, 0.0), 1.0)
-        a0, a1 = self._weights_from.__dict__, self._weights_to.__dict__
-        self.ik.weights = IKWeights(**{k: (1 - a) * a0[k] + a * a1[k] for k in a0})
-        if isinstance(self.ik, PlacoCarryIK):
-            self.ik.apply_weights()
 
     def _phase_step(self, now: float) -> None:
         if self.finished or self.behaviour is None:
@@ -379,8 +364,6 @@ class CarryController:
         }
         self.estimator.update(readings, self.data.com[0].copy())
         self._phase_step(readings.time)
-        if readings.time - self._weights_start <= self.config.controller.weight_blend_s + self.dt:
-            self._blend_weights(readings.time)
         self._squeeze_step()
         r = self.refs
         cfg = self.config.controller
@@ -663,11 +646,12 @@ class CarryController:
         return self.set_down_mass.update(measured)
 
     def _solve_ik(self, n_dropped: int) -> np.ndarray:
-        """One IK solve without the ``n_dropped`` lowest priority levels (wbc engine only:
-        placo solves one weighted QP, nothing to relax)."""
-        if n_dropped == 0 or not isinstance(self.ik, WbcCarryIK):
-            return self.ik.solve()
-        return without_lowest_levels(self.ik.stack, n_dropped, self.ik.solve)
+        """One IK solve without the ``n_dropped`` lowest priority levels (at most
+        ``ik.relaxable_levels``: placo solves one weighted QP, nothing to relax)."""
+        now = self.readings.time if self.readings is not None else 0.0
+        if n_dropped == 0:
+            return self.ik.solve(now)
+        return without_lowest_levels(self.ik.stack, n_dropped, lambda: self.ik.solve(now))
 
     def _feedforward(self, q_ref: np.ndarray) -> np.ndarray:
         """Gravity torques of the upper body and of the measured hand load [N m], shape (n,);

@@ -19,7 +19,6 @@ import yaml
 from wbc.control.controller import CarryController
 from wbc.control.metrics import MetricsTracker
 from wbc.errors import ConfigError, WbcError
-from wbc.ik import TaskPrioritySolver
 from wbc.robot.model import load_robot
 from wbc.scenario.model import Scenario, scenario_robot_config
 from wbc.sim.fall import FallConfig, FallDetector
@@ -164,14 +163,13 @@ def run_carry(
 def _attach_recorder(ctrl: CarryController, recorder: Any, scenario: Scenario) -> dict[str, Any]:
     """Plug a QP recorder into the controller's wbc.ik solver; its tags dict (phase is set
     by the loop each tick)."""
-    solver = getattr(ctrl.ik, "solver", None)
-    if not isinstance(solver, TaskPrioritySolver):
+    if ctrl.ik.engine_name != "wbc":
         raise ConfigError(
             f"recording QPs needs wbc's own IK, not engine '{scenario.controller.engine}'",
             file=scenario.source,
             key="controller.engine",
             choices=["wbc"],
         )
-    solver.recorder = recorder.add
-    solver.tags["scenario"] = scenario.name
-    return solver.tags
+    ctrl.ik.recorder = recorder.add
+    ctrl.ik.tags["scenario"] = scenario.name
+    return ctrl.ik.tags

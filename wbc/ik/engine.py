@@ -1,6 +1,6 @@
 """The task-priority IK solver: one call per control tick.
 
-solver = TaskPrioritySolver(robot, load_stack("carry", robot))
+solver = TaskPrioritySolver(robot, load_stack("reach", robot))
 v = solver.solve(q, dt)                  # joint velocity, shape (nv,)
 q_next = pin.integrate(robot.model, q, v * dt)
 print(solver.report())
@@ -15,12 +15,17 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from wbc.errors import ConfigError
 from wbc.ik.configuration import Configuration
 from wbc.ik.hard import HardConstraints
 from wbc.ik.hierarchy import Cascade, Level, LevelResult, Recorder
+from wbc.ik.hqp import HierarchicalQP
 from wbc.ik.solvers import QPSolver
 from wbc.ik.stack import Stack
 from wbc.robot import Robot
+
+#: how a :class:`TaskPrioritySolver` solves its levels
+METHODS = ("hierarchical", "cascade")
 
 
 @dataclass
@@ -72,7 +77,10 @@ class TaskPrioritySolver:
     Args:
         robot: the robot.
         stack: levels of tasks and hard constraints.
-        solver: QP backend name (default: the stack's, usually ``"proxqp"``).
+        solver: QP backend name of the cascade (default: the stack's, usually ``"proxqp"``).
+        method: ``"hierarchical"`` (all levels in one DAQP call, :class:`HierarchicalQP`)
+            or ``"cascade"`` (exact, level by level, :class:`Cascade`); default the stack's.
+            A recorder always uses the cascade (it records one QP per level).
         shortcut: skip the QP of levels whose least-squares optimum is feasible (exact).
         recorder: optional callback receiving each level's QP every tick.
         settings: backend settings passed to qpsolvers.
@@ -84,6 +92,7 @@ class TaskPrioritySolver:
         stack: Stack,
         solver: str | None = None,
         *,
+        method: str | None = None,
         shortcut: bool = True,
         recorder: Recorder | None = None,
         **settings: Any,
@@ -93,6 +102,15 @@ class TaskPrioritySolver:
         self.qp = QPSolver(solver or stack.solver, **settings)
         self.cascade = Cascade(self.qp, shortcut=shortcut, recorder=recorder)
         self.cascade.tags = {"robot": robot.name}
+        self.method = method or stack.method
+        if self.method not in METHODS:
+            raise ConfigError(
+                f"unknown IK method '{self.method}'",
+                file=stack.source,
+                key="method",
+                choices=METHODS,
+            )
+        self.hqp = HierarchicalQP(self.qp) if self.method == "hierarchical" else None
         self.configuration = Configuration(robot)
         self.tick = 0
         self._initialized = False
@@ -138,7 +156,8 @@ class TaskPrioritySolver:
             self._initialized = True
         hard = HardConstraints.assemble(self.stack.constraints, cfg, dt)
         levels = [self._stack_level(k, level, cfg, dt) for k, level in enumerate(self.stack.levels)]
-        v, self._last_levels = self.cascade.solve(levels, hard, tick=self.tick)
+        solver = self.hqp if self.hqp is not None and self.recorder is None else self.cascade
+        v, self._last_levels = solver.solve(levels, hard, tick=self.tick)
         self.tick += 1
         self._last_time = time.perf_counter() - t0
         return v

@@ -55,7 +55,6 @@ class Level:
     tasks: list[tuple[str, int, int]] = field(default_factory=list)
 
 
-@dataclass
 class LevelResult:
     """What one level did this tick.
 
@@ -66,26 +65,51 @@ class LevelResult:
         residual: weighted residual ``||A v - b||`` at its own optimum.
         method: ``"ls"`` (the shortcut sufficed) or the QP backend name.
         active_rows: indices of its active rows in ``hard.inequality_rows()``; ``active``
-            gives their names.
+            gives their names. A solver may pass a function instead: it is called once,
+            when the rows are first read (reports only need them now and then).
         solve_time: wall time of the level [s].
     """
 
-    level: int
-    n_free: int
-    rank: int
-    residual: float
-    method: str
-    active_rows: np.ndarray
-    solve_time: float
-    hard: HardConstraints | None = field(default=None, repr=False)
+    def __init__(
+        self,
+        level: int,
+        n_free: int,
+        rank: int,
+        residual: float,
+        method: str,
+        active_rows: np.ndarray | Callable[[], np.ndarray],
+        solve_time: float,
+        hard: HardConstraints | None = None,
+    ) -> None:
+        self.level = level
+        self.n_free = n_free
+        self.rank = rank
+        self.residual = residual
+        self.method = method
+        self._rows = active_rows
+        self.solve_time = solve_time
+        self.hard = hard
+
+    @property
+    def active_rows(self) -> np.ndarray:
+        if callable(self._rows):
+            self._rows = self._rows()
+        return self._rows
 
     @property
     def active(self) -> list[str]:
         """Names of the active rows (built on demand: names cost more than the solve)."""
-        if self.hard is None or self.active_rows.size == 0:
+        rows = self.active_rows
+        if self.hard is None or rows.size == 0:
             return []
         names = self.hard.inequality_names()
-        return [names[i] for i in self.active_rows]
+        return [names[i] for i in rows]
+
+    def __repr__(self) -> str:
+        return (
+            f"LevelResult(level={self.level}, n_free={self.n_free}, rank={self.rank}, "
+            f"residual={self.residual:.3e}, method={self.method!r})"
+        )
 
 
 Recorder = Callable[[Any], None]
@@ -103,7 +127,7 @@ class Cascade(ActiveSetMixin):
         rank_tol: relative rank threshold of the null-space updates.
         feas_tol: tolerance on constraint rows when checking a solution [same units as rows].
         recorder: called once per level per tick with the level's QP
-            (a :class:`~wbc.qpbench.problem.QPRecord`, or a dict if that module is absent).
+            (a :class:`~wbc.ik.qp_record.QPRecord`).
     """
 
     def __init__(

@@ -37,7 +37,9 @@ class Stack:
         constraints: hard constraints every level satisfies.
         payload: held-object model shared by augmented CoM tasks and constraints.
         name: stack name (the YAML file stem).
-        solver: default QP backend name for this stack.
+        solver: default QP backend name for this stack (the cascade's levels).
+        method: ``"hierarchical"`` (every level in one DAQP call, :mod:`wbc.ik.hqp`) or
+            ``"cascade"`` (the exact level-by-level cascade, :mod:`wbc.ik.hierarchy`).
         source: the YAML file, if loaded from one.
     """
 
@@ -49,6 +51,7 @@ class Stack:
         payload: Payload | None = None,
         name: str = "stack",
         solver: str = "proxqp",
+        method: str = "hierarchical",
         source: str | Path | None = None,
     ) -> None:
         self.levels = [list(level) for level in levels]
@@ -56,6 +59,7 @@ class Stack:
         self.payload = payload if payload is not None else Payload()
         self.name = name
         self.solver = solver
+        self.method = method
         self.source = None if source is None else str(source)
         seen: set[str] = set()
         items: list[Task | Constraint] = [*self.tasks, *self.constraints]
@@ -105,6 +109,10 @@ class Stack:
         return f"Stack({self.name!r}, levels={sizes}, constraints={len(self.constraints)})"
 
 
+#: the file name errors of ``load_stack(..., overrides=...)`` carry for an override's entry
+OVERRIDES = "<overrides>"
+
+
 def load_stack(
     name_or_path: str | Path,
     robot: Robot,
@@ -126,7 +134,7 @@ def load_stack(
     path = resolve("tasks", name_or_path)
     merged = read_stack(path)
     if overrides:
-        apply_changes(merged, overrides, [], [], "<overrides>")
+        apply_changes(merged, overrides, [], [], OVERRIDES)
     solver = merged.solver
     if solver not in available_solvers():
         raise ConfigError(
@@ -144,6 +152,7 @@ def load_stack(
         payload=context.payload,
         name=merged.name,
         solver=solver,
+        method=merged.method,
         source=merged.file,
     )
 

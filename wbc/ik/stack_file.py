@@ -3,7 +3,8 @@
 A stack file::
 
     extends: stand                # optional parent stack (name or path)
-    solver: proxqp                # QP backend
+    method: hierarchical          # hierarchical (one DAQP call) | cascade (exact, per level)
+    solver: proxqp                # QP backend of the cascade's levels
     payload: {frame: left_hand, point: [0.3, -0.1, 0.0]}   # held-object model
     constraints:                  # hard constraints, each with a unique name
       - {name: contact, type: contact, frames: [left_sole, right_sole]}
@@ -22,7 +23,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import Field
 
@@ -42,6 +43,7 @@ class StackFile(StrictModel):
 
     name: str | None = None
     extends: str | None = None
+    method: Literal["hierarchical", "cascade"] | None = None
     solver: str | None = None
     payload: PayloadParams | None = None
     constraints: list[dict[str, Any]] | None = None
@@ -70,6 +72,7 @@ class MergedStack:
     payload: PayloadParams
     constraints: list[Entry]
     levels: list[list[Entry]]
+    method: str = "hierarchical"
 
 
 def _entry_name(data: dict[str, Any], file: str, key: str) -> str:
@@ -103,6 +106,7 @@ def read_stack(path: Path, _chain: tuple[str, ...] = ()) -> MergedStack:
         raw.payload or base.payload,
         list(base.constraints),
         [list(level) for level in base.levels],
+        raw.method or base.method,
     )
     if raw.constraints is not None:
         stack.constraints = [

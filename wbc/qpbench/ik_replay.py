@@ -2,7 +2,7 @@
 
 Until ``wbc run SCENARIO --record-qp`` records full simulated runs, these sets
 take the QPs straight from :class:`wbc.ik.TaskPrioritySolver`: the ``stand``,
-``squat`` and ``carry`` stacks of ``tasks/`` on Talos and G1, integrated
+``squat`` and ``reach`` stacks of ``tasks/`` on Talos and G1, integrated
 kinematically (no MuJoCo) from a seeded perturbation of the nominal posture,
 while scripted targets ramp (CoM shift, CoM lowered by 8 cm, box lifted by
 10 cm). The recorder hook of the cascade hands over each level's QP, tagged with
@@ -22,7 +22,7 @@ import pinocchio as pin
 from wbc.qpbench.problem import QPRecord
 from wbc.robot import Robot, load_robot
 
-STACKS = ("stand", "squat", "carry")
+STACKS = ("stand", "squat", "reach")
 DT = 0.01  # [s]
 RAMP_TICKS = 20  # ticks over which the scripted targets reach their offsets
 #: offsets of the scripted targets [m], reached after RAMP_TICKS
@@ -56,7 +56,7 @@ def replay_stack(robot: Robot, stack_name: str, seed: int = 0, n_ticks: int = 30
                 if com_start is None:
                     com_start = np.array(com.target)
                 com.target = com_start + ramp * COM_OFFSET[stack_name]
-            if stack_name == "carry":
+            if stack_name == "reach":
                 for hand in ("left_hand", "right_hand"):
                     task: Any = stack.task(hand)
                     T0 = hand_start.setdefault(hand, pin.SE3(task.target))

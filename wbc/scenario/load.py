@@ -103,25 +103,10 @@ def load_scenario(name_or_path: str | Path, overrides: list[str] | None = None) 
     return scenario
 
 
-def _check_weights(scenario: Scenario) -> None:
-    """IK weight overrides name soft tasks the carry IK has (else IKWeights raises TypeError)."""
-    import dataclasses
-
-    from wbc.control.placo_ik import IKWeights
-
-    names = [f.name for f in dataclasses.fields(IKWeights)]
-    where = [("controller.weights", scenario.controller.weights)] + [
-        (f"phases[{i}].weights", p.weights) for i, p in enumerate(scenario.phases)
-    ]
-    for key, weights in where:
-        for name in weights:
-            if name not in names:
-                raise ConfigError(f"unknown IK weight '{name}'", file=scenario.source,
-                                  key=f"{key}.{name}", choices=names)  # fmt: skip
-
-
 def check_references(scenario: Scenario) -> None:
-    """Names a scenario refers to (robot file, task stacks, QP solver, IK weights) exist."""
+    """Names a scenario refers to (robot file, task stacks, QP solver) exist; the stacks'
+    content (their roles, the overrides) is checked when the controller loads them
+    (:func:`wbc.control.carry_ik.check_scenario_stacks`)."""
     from wbc.ik.solvers import available_solvers
 
     solvers = available_solvers()
@@ -132,7 +117,6 @@ def check_references(scenario: Scenario) -> None:
             key="controller.solver",
             choices=solvers,
         )
-    _check_weights(scenario)
     robots = available("robots")
     if scenario.robot not in robots and not Path(scenario.robot).is_file():
         raise ConfigError(f"unknown robot '{scenario.robot}'", file=scenario.source, key="robot",
@@ -142,7 +126,7 @@ def check_references(scenario: Scenario) -> None:
     except ConfigError:
         stacks = []
     for i, phase in enumerate(scenario.phases):
-        if phase.stack is not None and stacks and phase.stack not in stacks:
+        if stacks and phase.stack not in stacks and not Path(phase.stack).is_file():
             raise ConfigError(f"unknown task stack '{phase.stack}'", file=scenario.source,
                               key=f"phases[{i}].stack", choices=stacks)  # fmt: skip
         if phase.duration is None and phase.exit is None:

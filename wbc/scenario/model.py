@@ -11,7 +11,7 @@ camera would give the grasp planner), never the box's mass or CoG.
 from __future__ import annotations
 
 from enum import Enum
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field
 
@@ -130,8 +130,12 @@ class ControllerConfig(StrictModel):
 
     rate_hz: Positive = 200.0  # control rate; physics runs at 1 / physics_dt
     physics_dt: Positive = 0.001  # [s]
-    engine: Literal["placo", "wbc"] = "placo"
-    solver: str = "proxqp"  # for engine wbc
+    #: who solves the phases' stacks: wbc's task-priority IK, or placo (a peer to compare)
+    engine: Literal["wbc", "placo"] = "wbc"
+    solver: str = "proxqp"  # QP backend of wbc's exact cascade (stacks with method: cascade)
+    #: merged into every phase's stack: ``{task or constraint: {key: value}}`` (as a stack
+    #: file's ``override:``; docs/tasks.md)
+    stack_override: dict[str, dict[str, Any]] = Field(default_factory=dict)
     compensation: Compensation = Compensation.AUGMENTED_COM
     compensation_ramp_s: NonNegative = 0.0  # [s] the compensation fades in over this at the lift
     #: while the box is set down, the compensated mass follows the wrist load through a
@@ -169,7 +173,7 @@ class ControllerConfig(StrictModel):
     arm_torque_joints: Annotated[int, Field(ge=0, le=7)] = 7  # per arm, from the shoulder,
     # under grasp impedance (torque) control while holding; 0: position control + push
     wrist_pitch: float = 0.3  # [rad] of the forearm above horizontal while holding
-    weight_blend_s: NonNegative = 0.0  # [s] IK weights blend to a phase's overrides (0: at once)
+    weight_blend_s: NonNegative = 0.0  # [s] IK weights blend to a new phase's stack (0: at once)
     velocity_feedforward: bool = False  # joint velocity targets from the IK reference
     gravity_feedforward: bool = True  # arm/torso joint targets offset by tau_g / kp
     #: the legs' static torques too (inverse statics on the soles, wbc.control.statics)
@@ -181,10 +185,6 @@ class ControllerConfig(StrictModel):
     #: acceleration (LIPM, ``omega^2 (c - p_ref)``; wbc.control.statics): the stance sole's
     #: centre of pressure is put at the planned ZMP rather than under the CoM
     leg_feedforward_dynamics: bool = False
-    weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
-    #: [rad/s] speed bound of the IK's joints by fnmatch pattern, first match wins (placo
-    #: engine; joints matching none keep the URDF's bound)
-    ik_joint_speed: dict[str, Positive] = Field(default_factory=dict)
     #: during the lift, refuse a load above eq. 11's limit (``check_lift``'s safety factor):
     #: lower the box back and end the run as ``lift_refused`` rather than fall.
     refuse_overload: bool = True
@@ -254,8 +254,9 @@ class PhaseConfig(StrictModel):
 
     name: str
     action: Action
-    stack: str | None = None  # tasks/<stack>.yaml; informational for the placo engine
-    weights: dict[str, NonNegative] = Field(default_factory=dict)  # IK weight overrides
+    stack: str = "carry"  # the task stack solved in this phase: tasks/<stack>.yaml or a path
+    #: merged into the stack (after ``controller.stack_override``): ``{task: {key: value}}``
+    stack_override: dict[str, dict[str, Any]] = Field(default_factory=dict)
     targets: PhaseTargets = Field(default_factory=PhaseTargets)
     duration: Positive | None = None  # [s] motion time (and the exit when ``exit`` is unset)
     exit: ExitCondition | None = None

@@ -1,8 +1,9 @@
-"""Joint velocity limits: ``|v_j| <= scale * v_max_j``."""
+"""Joint velocity limits: ``|v_j| <= scale * v_max_j``, or a bound by joint-name pattern."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+import fnmatch
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 from pydantic import Field
@@ -27,12 +28,15 @@ class VelocityLimits(Constraint):
         joints: actuated joint indices (into ``v[6:]``), default all with a positive limit.
         scale: fraction of the URDF limit allowed, > 0.
         default: limit [rad/s] for joints whose URDF limit is 0 or missing (None: skip them).
+        limits: [rad/s] by fnmatch pattern of joint names, first match wins; replaces the
+            scaled URDF limit of the joints it matches (e.g. ``{"waist_*": 0.5}``).
     """
 
     class Params(ConstraintParams):
         joints: list[str] | None = None
         scale: float = Field(1.0, gt=0.0)
         default: float | None = Field(None, gt=0.0)  # [rad/s]
+        limits: dict[str, Annotated[float, Field(gt=0.0)]] = Field(default_factory=dict)
 
     def __init__(
         self,
@@ -42,15 +46,22 @@ class VelocityLimits(Constraint):
         joints: list[int] | None = None,
         scale: float = 1.0,
         default: float | None = None,
+        limits: dict[str, float] | None = None,
     ) -> None:
         super().__init__(name)
         vmax = np.asarray(robot.model.velocityLimit[6:], dtype=float).copy()
         if default is not None:
             vmax[~(vmax > 0.0) | ~np.isfinite(vmax)] = default
+        vmax *= scale
+        for j, joint in enumerate(robot.joint_names):
+            for pattern, speed in (limits or {}).items():
+                if fnmatch.fnmatchcase(joint, pattern):
+                    vmax[j] = speed
+                    break
         idx = np.arange(vmax.size) if joints is None else np.asarray(joints, dtype=int)
         keep = (vmax[idx] > 0.0) & np.isfinite(vmax[idx])
         self.joints = idx[keep]
-        self.vmax = scale * vmax[self.joints]
+        self.vmax = vmax[self.joints]
         self.labels = [robot.joint_names[j] for j in self.joints]
         self._indices = 6 + self.joints
         self._bounds = Bounds(self._indices, -self.vmax, self.vmax, self.labels)
@@ -63,4 +74,11 @@ class VelocityLimits(Constraint):
         joints = (
             None if params.joints is None else resolve_joints(robot, params.joints, key="joints")
         )
-        return cls(params.name, robot, joints=joints, scale=params.scale, default=params.default)
+        return cls(
+            params.name,
+            robot,
+            joints=joints,
+            scale=params.scale,
+            default=params.default,
+            limits=params.limits,
+        )

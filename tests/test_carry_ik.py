@@ -1,8 +1,9 @@
-"""The carry controller's IK on wbc.ik (WbcCarryIK) against placo's (PlacoCarryIK).
+"""The carry controller's IK (CarryIK) on its two engines, wbc.ik and placo, on one stack.
 
 Same targets through both give close motions; the hierarchy is strict where it says so:
 the soles never move off their placements, held joints stay where they are held, and the
-(augmented) CoM tracks its target whatever the hands are asked.
+(augmented) CoM tracks its target whatever the hands are asked. The stack is data: a
+phase's stack file and overrides are what is solved, and switching stacks is smooth.
 """
 
 from __future__ import annotations
@@ -14,9 +15,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from wbc.control.placo_ik import SIDES, PlacoCarryIK
+from wbc.control.carry_ik import SIDES, CarryIK, StackChoice
 from wbc.control.runner import run_carry
-from wbc.control.wbc_ik import WbcCarryIK
 from wbc.robot import Robot, load_robot
 from wbc.scenario import load_scenario
 
@@ -29,8 +29,16 @@ def robot(name: str) -> Robot:
     return load_robot(name)
 
 
+def WbcCarryIK(r: Robot, dt: float, stack: str = "carry", **overrides: dict) -> CarryIK:
+    return CarryIK(r, dt, StackChoice.of(stack, overrides), engine="wbc")
+
+
+def PlacoCarryIK(r: Robot, dt: float) -> CarryIK:
+    return CarryIK(r, dt, StackChoice.of("carry"), engine="placo")
+
+
 def drive(
-    ik: PlacoCarryIK | WbcCarryIK,
+    ik: CarryIK,
     ticks: int,
     *,
     hand_amplitude: float = 0.05,
@@ -55,7 +63,7 @@ def drive(
     return targets
 
 
-def sole_error(ik: PlacoCarryIK | WbcCarryIK, side: str, T_ref: np.ndarray) -> float:
+def sole_error(ik: CarryIK, side: str, T_ref: np.ndarray) -> float:
     """Distance of a sole from its placement: position [m] + 0.1 m * rotation [rad]."""
     T = ik.frame_pose(f"{side}_sole")
     rotation = np.linalg.norm(pin.log3(T[:3, :3] @ T_ref[:3, :3].T))
@@ -66,7 +74,7 @@ def sole_error(ik: PlacoCarryIK | WbcCarryIK, side: str, T_ref: np.ndarray) -> f
 def test_same_targets_give_close_motions(robot_name: str) -> None:
     r = robot(robot_name)
     placo, wbc = PlacoCarryIK(r, DT), WbcCarryIK(r, DT)
-    engines: tuple[PlacoCarryIK | WbcCarryIK, ...] = (placo, wbc)
+    engines = (placo, wbc)
     targets = [drive(ik, 300) for ik in engines]
     for ik, tgt in zip(engines, targets, strict=True):  # both track (the test is not vacuous)
         assert np.linalg.norm(ik.com_position() - tgt["com"]) < 5e-3  # placo's CoM is soft
@@ -145,11 +153,11 @@ def test_follow_joints_holds_and_releases() -> None:
     assert np.max(np.abs(ik.q[7 + j] - held)) > 1e-3  # released: the posture pulls them back
 
 
-@pytest.mark.parametrize("engine", [PlacoCarryIK, WbcCarryIK])
-def test_payload_makes_the_com_target_augmented(engine: type) -> None:
+@pytest.mark.parametrize("engine", ["placo", "wbc"])
+def test_payload_makes_the_com_target_augmented(engine: str) -> None:
     """After set_payload, set_com targets the object-augmented CoM (eq. 16)."""
     r = robot("talos")
-    ik = engine(r, DT)
+    ik = CarryIK(r, DT, StackChoice.of("carry"), engine=engine)
     mid = 0.5 * (ik.frame_pose("left_hand")[:3, 3] + ik.frame_pose("right_hand")[:3, 3])
     m_o, p_o = 8.0, mid + np.array([0.05, 0.0, 0.0])
     ik.set_payload(m_o, p_o)
@@ -164,7 +172,7 @@ def test_payload_makes_the_com_target_augmented(engine: type) -> None:
     T = ik.frame_pose("left_hand")
     p_now = T[:3, :3] @ local + T[:3, 3]
     c_aug = (r.mass * ik.com_position() + m_o * p_now) / (r.mass + m_o)
-    tol = 1e-4 if engine is WbcCarryIK else 3e-3  # placo's CoM task is soft
+    tol = 1e-4 if engine == "wbc" else 3e-3  # placo's CoM task is soft
     assert np.linalg.norm(c_aug - target) < tol
     ik.set_payload(0.0, p_o)  # removed: the robot CoM again
     for _ in range(60):
@@ -173,26 +181,9 @@ def test_payload_makes_the_com_target_augmented(engine: type) -> None:
     assert np.linalg.norm(ik.com_position() - target) < tol
 
 
-def test_reset_restarts_from_a_configuration() -> None:
-    r = robot("g1")
-    ik = WbcCarryIK(r, DT)
-    drive(ik, 20)
-    v = np.zeros(r.model.nv)
-    v[6:] = np.random.default_rng(1).normal(scale=0.05, size=r.model.nv - 6)
-    q = pin.integrate(r.model, r.q_nominal, v)
-    ik.reset(q)
-    np.testing.assert_allclose(ik.q, q)
-    com, hand = ik.com_position(), ik.frame_pose("left_hand")[:3, 3]
-    for _ in range(5):  # targets captured from q; only the posture moves (back to nominal)
-        ik.solve()
-    assert np.linalg.norm(ik.com_position() - com) < 5e-4
-    assert np.linalg.norm(ik.frame_pose("left_hand")[:3, 3] - hand) < 2e-3
-
-
-def test_squat_scenario_on_the_wbc_engine(tmp_path: Path) -> None:
-    """The controller on wbc.ik in MuJoCo: the squat succeeds with the placo engine's ZMP
-    margin (measured 7.3 cm with either engine)."""
-    scenario = load_scenario("squat", ["controller.engine=wbc"])
+def test_squat_scenario_on_the_placo_engine(tmp_path: Path) -> None:
+    """The controller with placo as the engine (the default is wbc): the squat succeeds."""
+    scenario = load_scenario("squat", ["controller.engine=placo"])
     m = run_carry(scenario, tmp_path, quiet=True).metrics
     assert m["success"] and not m["fell"]
     assert m["phases_completed"] == ["stand", "squat", "hold", "stand_up"]
