@@ -20,14 +20,38 @@
 # for 3 rad/s at the elbows. The posture inside level 1 damps those directions.
 # Gains 1 remove the error in one tick.
 method: hierarchical
-payload: {frame: left_hand, point: [0.0, 0.0, 0.0], mass: 0.0}
+# The held object as the controller estimates it (identified mass, CoG where the hands hold
+# it), in the world: fixed while the body moves under it.
+payload: {mass: 0.0}
+# How each held-object compensation (controller.compensation) is posed on this stack:
+#   augmented_com  the balance task tracks the object-augmented CoM (eq. 16): the robot CoM
+#                  goes where the robot and the box together are balanced;
+#   waist_shift    the balance task carries the waist shift of eqs. 12-13 (from the wrist
+#                  forces) as its offset: the body moves with its waist;
+#   none           the robot CoM alone.
+compensation:
+  none:
+    com: {augmented: false, waist_shift: false}
+    support_polygon: {augmented: false}
+  augmented_com:
+    com: {augmented: true, waist_shift: false}
+    support_polygon: {augmented: true}
+  waist_shift:
+    com: {augmented: false, waist_shift: true}
+    support_polygon: {augmented: false}
 constraints:
   - {name: contact, type: contact, frames: [left_sole, right_sole], gain: 1.0}
   - {name: joint_limits, type: joint_limits, gain: 0.5, margin: 0.0}
   - {name: velocity_limits, type: velocity_limits, default: 5.0}
   - {name: held_joints, type: held_joints}
+  # The balanced CoM (the augmented one when the compensation is augmented_com) 2 cm inside
+  # the hull of the soles on the ground (the controller gives the gait's contact schedule).
+  # In single support it is off: the walking CoM passes between the feet (measured in
+  # carry_box: 1.0-8.1 cm from the stance sole's centre line, the sole's half-width 6.2 cm);
+  # the ZMP, not the CoM, has to stay over the stance sole, and the gait plans that.
+  - {name: support_polygon, type: support_polygon, augmented: true, margin: 0.02, gain: 0.5, single_support: "off"}
 levels:
-  - - {name: com, type: com, gain: 1.0, augmented: true}
+  - - {name: com, type: com, gain: 1.0}
   - - {name: left_hand, type: position, frame: left_hand, gain: 1.0, weight: 30.0}
     - {name: right_hand, type: position, frame: right_hand, gain: 1.0, weight: 30.0}
     - {name: left_palm, type: axis_align, frame: left_hand, axis: [1, 0, 0], gain: 1.0, weight: 1.0}

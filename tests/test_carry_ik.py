@@ -16,7 +16,8 @@ import pinocchio as pin
 import pytest
 
 from wbc.control.carry_ik import SIDES, CarryIK, StackChoice
-from wbc.control.runner import run_carry
+from wbc.control.runner import run_scenario
+from wbc.errors import ConfigError
 from wbc.robot import Robot, load_robot
 from wbc.scenario import load_scenario
 
@@ -154,37 +155,43 @@ def test_follow_joints_holds_and_releases() -> None:
 
 
 @pytest.mark.parametrize("engine", ["placo", "wbc"])
-def test_payload_makes_the_com_target_augmented(engine: str) -> None:
-    """After set_payload, set_com targets the object-augmented CoM (eq. 16)."""
+@pytest.mark.parametrize("mode", ["augmented_com", "waist_shift", "none"])
+def test_the_stack_poses_the_compensation(engine: str, mode: str) -> None:
+    """The same controller inputs (an 8 kg object 5 cm ahead of the hands, a 2 cm waist
+    shift) move the robot CoM as the stack's compensation mode says: eq. 16 (augmented), by
+    the shift (waist_shift), not at all (none); the controller does not branch on it."""
     r = robot("talos")
-    ik = CarryIK(r, DT, StackChoice.of("carry"), engine=engine)
+    ik = CarryIK(r, DT, StackChoice.of("carry", compensation=mode), engine=engine)
     mid = 0.5 * (ik.frame_pose("left_hand")[:3, 3] + ik.frame_pose("right_hand")[:3, 3])
-    m_o, p_o = 8.0, mid + np.array([0.05, 0.0, 0.0])
-    ik.set_payload(m_o, p_o)
-    T_left = ik.frame_pose("left_hand")
-    local = T_left[:3, :3].T @ (p_o - T_left[:3, 3])
-    target = ik.com_position() + np.array([0.03, 0.0, 0.0])
-    for _ in range(60):
-        ik.set_com(target)
+    m_o, p_o, shift = 8.0, mid + np.array([0.05, 0.0, 0.0]), np.array([0.02, 0.0, 0.0])
+    balance = ik.com_position() + np.array([0.01, 0.0, 0.0])
+    for _ in range(80):
+        ik.set_compensation(m_o, p_o, shift)
+        ik.set_com(balance)
         for side in SIDES:
             ik.set_hand(side, ik.frame_pose(f"{side}_hand")[:3, 3], None)
         ik.solve()
-    T = ik.frame_pose("left_hand")
-    p_now = T[:3, :3] @ local + T[:3, 3]
-    c_aug = (r.mass * ik.com_position() + m_o * p_now) / (r.mass + m_o)
+    c = ik.com_position()
+    expected = {
+        "augmented_com": ((r.mass + m_o) * balance - m_o * p_o) / r.mass,
+        "waist_shift": balance + shift,
+        "none": balance,
+    }[mode]
     tol = 1e-4 if engine == "wbc" else 3e-3  # placo's CoM task is soft
-    assert np.linalg.norm(c_aug - target) < tol
-    ik.set_payload(0.0, p_o)  # removed: the robot CoM again
-    for _ in range(60):
-        ik.set_com(target)
-        ik.solve()
-    assert np.linalg.norm(ik.com_position() - target) < tol
+    assert np.linalg.norm(c[:2] - expected[:2]) < tol
+    assert abs(c[2] - balance[2]) < tol  # the robot CoM's height either way
+    np.testing.assert_allclose(ik.robot_com_target()[:2], expected[:2], atol=1e-9)
+
+
+def test_a_stack_without_the_mode_is_refused() -> None:
+    with pytest.raises(ConfigError, match="compensation"):
+        CarryIK(robot("talos"), DT, StackChoice.of("reach", compensation="waist_shift"))
 
 
 def test_squat_scenario_on_the_placo_engine(tmp_path: Path) -> None:
     """The controller with placo as the engine (the default is wbc): the squat succeeds."""
     scenario = load_scenario("squat", ["controller.engine=placo"])
-    m = run_carry(scenario, tmp_path, quiet=True).metrics
+    m = run_scenario(scenario, tmp_path, quiet=True).metrics
     assert m["success"] and not m["fell"]
     assert m["phases_completed"] == ["stand", "squat", "hold", "stand_up"]
     assert m["min_zmp_margin_m"] > 0.05

@@ -52,7 +52,7 @@ import pinocchio as pin
 from wbc.control.references import move_base
 from wbc.errors import ConfigError, InfeasibleQP, QPError
 from wbc.ik import Stack, TaskPrioritySolver, load_stack
-from wbc.ik.constraints import Contact, HeldJoints
+from wbc.ik.constraints import Contact, HeldJoints, SupportPolygon
 from wbc.ik.placo_engine import PlacoEngine
 from wbc.ik.stack import OVERRIDES
 from wbc.ik.task import Task
@@ -104,10 +104,17 @@ class StackChoice:
 
     name: str
     overrides: str = "{}"
+    #: the mode of the stack's ``compensation:`` section applied (None: none)
+    compensation: str | None = None
 
     @classmethod
-    def of(cls, name: str, overrides: Mapping[str, Mapping[str, Any]] | None = None) -> StackChoice:
-        return cls(name, json.dumps(overrides or {}, sort_keys=True))
+    def of(
+        cls,
+        name: str,
+        overrides: Mapping[str, Mapping[str, Any]] | None = None,
+        compensation: str | None = None,
+    ) -> StackChoice:
+        return cls(name, json.dumps(overrides or {}, sort_keys=True), compensation)
 
     def override_dict(self) -> dict[str, dict[str, Any]]:
         out: dict[str, dict[str, Any]] = json.loads(self.overrides)
@@ -121,7 +128,12 @@ def load_carry_stack(robot: Robot, choice: StackChoice) -> Stack:
         ConfigError: the file or an override is invalid, or the stack has no ``contact``
             constraint on both soles (named with the file and the valid choices).
     """
-    stack = load_stack(choice.name, robot, overrides=choice.override_dict() or None)
+    stack = load_stack(
+        choice.name,
+        robot,
+        overrides=choice.override_dict() or None,
+        compensation=choice.compensation,
+    )
     contact = next((c for c in stack.constraints if c.name == "contact"), None)
     if not isinstance(contact, Contact):
         raise ConfigError(
@@ -197,6 +209,7 @@ class CarryIK:
         self._on: dict[str, bool] = dict.fromkeys(SWITCHED, False)
         self._held: dict[int, float] = {}
         self._payload: tuple[float, np.ndarray] = (0.0, np.zeros(3))
+        self._shift = np.zeros(3)
         self._blend: tuple[float, dict[str, float]] | None = None
         self._time = 0.0
         self.recorder: Any = None
@@ -246,7 +259,7 @@ class CarryIK:
         old_contact: Any = old_stack.constraint("contact")
         contact: Any = self.stack.constraint("contact")
         contact.placements = {fid: pin.SE3(T) for fid, T in old_contact.placements.items()}
-        self.set_payload_local(*self._payload)
+        self.set_compensation(*self._payload, self._shift)
         self._apply_held()
         self._time = now
         if self.blend_s > 0.0:
@@ -308,28 +321,67 @@ class CarryIK:
         contact: Any = self.stack.constraint("contact")
         contact.placements[self.frame_ids[f"{side}_sole"]] = pin.SE3(np.asarray(T_world_sole))
 
-    def set_com(self, com: np.ndarray, axes: str = "xyz") -> None:
-        """Balance target [m], shape (3,), on the given axes: the robot's CoM, or the
-        object-augmented CoM when the stack's ``com`` is augmented and a payload is set."""
+    def set_com(self, com: np.ndarray, axes: str = "xyz", offset: np.ndarray | None = None) -> None:
+        """Balance target: the robot CoM at ``com`` [m], shape (3,), on the given axes, plus
+        a feedback ``offset`` [m], shape (2,) or (3,), of the robot CoM.
+
+        How the stack poses the compensation decides what ``com`` means (the controller does
+        not branch on it): with an augmented ``com`` task and a payload
+        (:meth:`set_compensation`) the augmented CoM (eq. 16) is put horizontally at ``com``
+        (the robot CoM at ``com``'s height); with a ``waist_shift`` task the target is offset
+        by the waist shift; else the robot CoM is put at ``com``.
+        """
         task: Any = self.tasks["com"]
-        task.target = np.asarray(com, dtype=float)
+        target = np.array(com, dtype=float)
+        feedback = np.zeros(3)
+        if offset is not None:
+            feedback[: len(offset)] = offset
+        m, p = self._compensation_mass_point(task)
+        M = self.robot.mass
+        if m > 0.0:  # augmented: robot CoM at ((M + m) t - m p) / M horizontally, at t_z
+            target[:2] += feedback[:2] * M / (M + m)
+            target[2] = (M * (target[2] + feedback[2]) + m * p[2]) / (M + m)
+        else:
+            target += feedback
+        task.target = target
+        task.offset = self._shift if getattr(task, "waist_shift", False) else np.zeros(3)
         task.mask = [axis in axes for axis in "xyz"]
 
-    def set_payload(self, mass: float, point: np.ndarray) -> None:
-        """Identified object: mass [kg] and CoG [m], shape (3,), in the world at the current
-        reference, carried by the left hand from now on. ``mass <= 0`` removes it."""
-        if mass <= 0.0:
-            self.set_payload_local(0.0, np.zeros(3))
-            return
-        T = self._kinematics().oMf[self.frame_ids["left_hand"]]
-        local = T.rotation.T @ (np.asarray(point, dtype=float) - T.translation)
-        self.set_payload_local(mass, local)
+    def robot_com_target(self) -> np.ndarray:
+        """The robot CoM [m], shape (3,), that the balance task asks for now."""
+        task: Any = self.tasks["com"]
+        target = task.target + task.offset
+        m, p = self._compensation_mass_point(task)
+        if m <= 0.0:
+            return np.array(target, dtype=float)
+        M = self.robot.mass
+        return np.asarray(((M + m) * target - m * p) / M, dtype=float)
 
-    def set_payload_local(self, mass: float, point: np.ndarray) -> None:
-        """The payload in the left-hand frame: mass [kg], CoG [m], shape (3,)."""
+    def _compensation_mass_point(self, task: Any) -> tuple[float, np.ndarray]:
+        """The payload the balance task augments its CoM with (0 if it does not)."""
+        if not getattr(task, "augmented", False):
+            return 0.0, np.zeros(3)
+        return self._payload
+
+    def set_compensation(self, mass: float, point: np.ndarray, shift: np.ndarray) -> None:
+        """The held object as the controller estimates it, and the waist shift: mass [kg]
+        and CoG [m], shape (3,), in the world (where the hands hold it: fixed while the
+        body moves under it), and the waist shift of eqs. 12-13 [m], shape (3,). The stack
+        decides which of them the balance task uses (its ``compensation:`` section)."""
         self._payload = (float(max(mass, 0.0)), np.array(point, dtype=float))
+        self._shift = np.array(shift, dtype=float)
         self.stack.payload.mass = self._payload[0]
         self.stack.payload.point = self._payload[1].copy()
+        self.stack.payload.frame_id = None
+
+    def set_support(self, sides: tuple[str, ...]) -> None:
+        """The soles in contact now (the gait's contact schedule): the ``support_polygon``
+        constraint, if the stack has one, keeps the (augmented) CoM over their hull."""
+        polygon: Any = next(
+            (c for c in self.stack.constraints if isinstance(c, SupportPolygon)), None
+        )
+        if polygon is not None:
+            polygon.in_contact = [self.frame_ids[f"{s}_sole"] for s in sides]
 
     def set_waist(self, xy: np.ndarray | None) -> None:
         """Pelvis target in x, y [m]; None switches the task off."""
@@ -457,7 +509,7 @@ def phase_stack(scenario: Any, index: int) -> StackChoice:
     }
     for task, keys in phase.stack_override.items():
         merged.setdefault(task, {}).update(keys)
-    return StackChoice.of(phase.stack, merged)
+    return StackChoice.of(phase.stack, merged, scenario.controller.compensation.value)
 
 
 def check_scenario_stacks(scenario: Any, robot: Robot) -> list[StackChoice]:

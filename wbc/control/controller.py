@@ -11,7 +11,6 @@ contact forces.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
@@ -30,11 +29,12 @@ from wbc.control.walking import WalkPlan
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import ModelError
-from wbc.models.compensation import Compensation, WaistShiftCompensator, robot_com_target
+from wbc.models.compensation import Compensation, WaistShiftCompensator
 from wbc.models.load_limit import check_lift
 from wbc.robot.model import Robot
 from wbc.scenario.conditions import PhaseStatus, evaluate
 from wbc.scenario.model import Action, Scenario, SqueezeConfig
+from wbc.sim.command import JointCommand
 from wbc.sim.sensors import SensorReadings
 
 #: Joints whose targets get a gravity feed-forward (legs are loaded through the feet).
@@ -57,16 +57,6 @@ def squeeze_needed(
     n = np.asarray(normal, dtype=float)
     lever = 1.0 + float(np.linalg.norm(d - (d @ n) * n)) / cfg.pad_radius
     return float(cfg.safety * mass * G * lever / (2.0 * cfg.friction))
-
-
-@dataclass
-class TickOutput:
-    """Joint command of one tick."""
-
-    q_target: np.ndarray  # [rad], shape (n,)
-    tau_ff: np.ndarray  # [N m], shape (n,)
-    solve_time_s: float
-    v_target: np.ndarray | None = None  # [rad/s], shape (n,): the reference's velocity
 
 
 class CarryController:
@@ -353,7 +343,7 @@ class CarryController:
         return float((M * self.refs.com_z + m_o * p_o[2]) / (M + m_o))
 
     # -- one tick -----------------------------------------------------------
-    def tick(self, readings: SensorReadings) -> TickOutput:
+    def tick(self, readings: SensorReadings) -> JointCommand:
         """One control period: returns the joint targets to send."""
         self.readings = readings
         pin.centerOfMass(self.robot.model, self.data, readings.q)
@@ -369,9 +359,10 @@ class CarryController:
         cfg = self.config.controller
         zmp_ref = r.zmp_override if r.zmp_override is not None else r.balance_xy
         r.zmp_ref = np.asarray(zmp_ref, dtype=float)
-        com = self._com_target()
-        self.com_target = com
-        self.ik.set_com(com)
+        com, feedback = self._com_target()
+        self.ik.set_com(com, offset=feedback)
+        self.com_target = self.ik.robot_com_target()
+        self.ik.set_support(r.soles_down())
         for s in SIDES:
             self.ik.set_foot(s, r.feet[s])
             self.ik.set_hand(s, self._ik_hand_target(s), r.palm_axis[s], r.wrist_axis[s])
@@ -407,7 +398,7 @@ class CarryController:
             if v_target is not None and self.impedance.n_torque_joints:
                 for s in SIDES:
                     v_target[self.impedance.joints[s][: self.impedance.n_torque_joints]] = 0.0
-        return TickOutput(
+        return JointCommand(
             q_target=q_target, tau_ff=tau_ff, solve_time_s=solve_time, v_target=v_target
         )
 
@@ -476,10 +467,13 @@ class CarryController:
                 gap -= r.half_width + cfg.preload
                 r.gap[s] = float(np.clip(gap, -cfg.max_offset, cfg.max_offset))
 
-    def _com_target(self) -> np.ndarray:
-        """The IK's CoM target [m], shape (3,): the phase's balance point and height, the
-        compensation of the held object (augmented CoM or waist shift), the slow integral of
-        the measured CoM error, and the optional DCM and ZMP feedback."""
+    def _com_target(self) -> tuple[np.ndarray, np.ndarray]:
+        """The balance task's inputs: the phase's balance point and height [m], shape (3,),
+        and a feedback offset of the robot CoM [m], shape (2,) (the slow integral of the
+        measured CoM error, the optional DCM and ZMP feedback). Gives the IK the held
+        object and the waist shift (eqs. 12-13) first; the stack decides which of them the
+        balance task uses (``controller.compensation`` picks a mode of the stack's
+        ``compensation:`` section, :mod:`wbc.control.carry_ik`)."""
         r = self.refs
         cfg = self.config.controller
         # Set down (placed, then released): the compensation follows the measured load to 0
@@ -495,6 +489,7 @@ class CarryController:
         # friction against a box still resting on its support, not the box's weight.
         lifted = self.estimator.identifying or filtered_set_down
         holding_pose = r.hands_active or self.unload is not None
+        mass, point, shift = 0.0, np.zeros(3), np.zeros(3)
         if holding_pose and carrying and lifted and m_o > 0.0:
             # Faded in over compensation_ramp_s: switched on at once, the CoM target jumped
             # 3 cm back at the lift's start and the ZMP hit the toes.
@@ -502,29 +497,29 @@ class CarryController:
             if self._compensating_since is None:
                 self._compensating_since = now
             w = ramp(now, self._compensating_since, cfg.compensation_ramp_s)
-            p_o_ref = r.box_center + self._grasp_offset(p_o) + self._box_offset(now)
-            base = com.copy()
-            if cfg.compensation is Compensation.AUGMENTED_COM:
-                com = robot_com_target(r.balance_xy, com, self.robot.mass, m_o, p_o_ref)
-            elif cfg.compensation is Compensation.WAIST_SHIFT:
-                p_h = np.array([self.estimator.hands[s].point for s in SIDES])
-                f_h = np.array([self.estimator.hands[s].force for s in SIDES])
-                self.waist_offset = self.waist.update(r.zmp_ref, p_h, f_h)
-                com[:2] += self.waist_offset[:2]
-            com = base + w * (com - base)
+            p_h = np.array([self.estimator.hands[s].point for s in SIDES])
+            f_h = np.array([self.estimator.hands[s].force for s in SIDES])
+            self.waist_offset = self.waist.update(r.zmp_ref, p_h, f_h)
+            # the compensation fades in through the object's mass (eq. 16 is linear in it)
+            mass = w * m_o
+            point = r.box_center + self._grasp_offset(p_o) + self._box_offset(now)
+            shift = w * self.waist_offset
+        self.ik.set_compensation(mass, point, shift)
+        self.ik.set_com(com)  # without feedback: the robot CoM the compensation asks for
+        robot_com = self.ik.robot_com_target()
         # Slow integral on the measured CoM (encoders + base pose): removes the static error
         # the joint PD sag leaves between the reference model and the robot.
         if not r.walking:  # while walking the lag is dynamic, not a static offset: hold it
             self.com_integral += (
-                cfg.stabilizer.com_integral_gain * self.dt * (com[:2] - self.data.com[0][:2])
+                cfg.stabilizer.com_integral_gain * self.dt * (robot_com[:2] - self.data.com[0][:2])
             )
         bound = cfg.stabilizer.com_integral_max
         self.com_integral = np.clip(self.com_integral, -bound, bound)
-        com[:2] += self.com_integral
-        com[:2] += self._dcm_offset(com[:2])
+        feedback = self.com_integral.copy()
+        feedback += self._dcm_offset(robot_com[:2] + feedback)
         if cfg.stabilizer.enabled and self.estimator.zmp is not None:
-            com[:2] += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
-        return com
+            feedback += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
+        return com, feedback
 
     def _dcm_offset(self, com_xy: np.ndarray) -> np.ndarray:
         """The DCM feedback's CoM offset [m], shape (2,), while walking (``stabilizer.dcm_gain``

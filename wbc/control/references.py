@@ -121,6 +121,16 @@ class References:
     def support_centre(self) -> np.ndarray:
         return 0.5 * (self.feet["left"][:2, 3] + self.feet["right"][:2, 3])
 
+    #: [m] a planned sole more than this above the other is in the air (the contact schedule)
+    LIFTED = 1e-3
+
+    def soles_down(self) -> tuple[str, ...]:
+        """The sides whose planned sole is on the ground (both, or the stance sole while the
+        other swings): the gait's contact schedule."""
+        z = {s: float(self.feet[s][2, 3]) for s in SIDES}
+        low = min(z.values())
+        return tuple(s for s in SIDES if z[s] - low <= self.LIFTED)
+
     def move(self, d: np.ndarray, dyaw: float = 0.0, pivot: np.ndarray | None = None) -> None:
         """Turn every world-frame reference by ``dyaw`` [rad] about the vertical through
         ``pivot`` [m], shape (2,) (default the support centre), then translate it by ``d``

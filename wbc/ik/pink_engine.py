@@ -135,11 +135,12 @@ class PinkEngine:
 
     def _com_target(self, t: CoMTask, cfg: Configuration) -> np.ndarray:
         assert t.target is not None
+        target = t.target + t.offset
         if not t.augmented or t.payload.mass <= 0.0:
-            return t.target
+            return target
         c_aug, _ = augmented_com(cfg, t.payload)
         # shift the robot-CoM target by the current offset between both CoMs
-        return t.target - (c_aug - cfg.com())
+        return target - (c_aug - cfg.com())
 
     def solve(self, q: np.ndarray, dt: float) -> np.ndarray:
         """Joint velocity [shape (nv,)] pink computes for this tick from ``q`` [shape (nq,)]."""

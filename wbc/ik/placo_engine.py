@@ -244,8 +244,9 @@ class PlacoEngine:
     def _com_target(self, t: CoMTask) -> np.ndarray:
         assert t.target is not None
         p: Payload = t.payload
+        target = t.target + t.offset
         if not t.augmented or p.mass <= 0.0:
-            return t.target
+            return target
         M = self.robot.mass
         if p.frame_id is None:
             p_o = np.asarray(p.point, dtype=float)
@@ -253,7 +254,7 @@ class PlacoEngine:
             name, T_f_p = self._frame(p.frame_id)
             T = pin.SE3(self.placo.get_T_world_frame(name)) * T_f_p.inverse()
             p_o = T.act(np.asarray(p.point, dtype=float))
-        return ((M + p.mass) * t.target - p.mass * p_o) / M
+        return ((M + p.mass) * target - p.mass * p_o) / M
 
     def solve(self, q: np.ndarray, dt: float) -> np.ndarray:
         """Joint velocity [shape (nv,)] placo computes for this tick from ``q`` [shape (nq,)]."""
@@ -287,6 +288,8 @@ class PlacoEngine:
         for cons, c in self._polygons:
             # placo wants the polygon clockwise; wbc builds it counter-clockwise
             hull = c.polygon(_Placed(self))  # type: ignore[arg-type]
+            if len(c.soles) == 1 < len(c.frames) and c.single_support == "off":
+                hull = np.array([[-1e3, -1e3], [1e3, -1e3], [1e3, 1e3], [-1e3, 1e3]])
             cons.polygon = [np.array(p) for p in hull[::-1]]
         return np.array(self.solver.solve(False)) / dt
 

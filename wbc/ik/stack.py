@@ -118,6 +118,7 @@ def load_stack(
     robot: Robot,
     *,
     overrides: dict[str, dict[str, Any]] | None = None,
+    compensation: str | None = None,
 ) -> Stack:
     """Load a stack file (``"carry"`` or a path), resolve ``extends:``, build its tasks.
 
@@ -125,7 +126,9 @@ def load_stack(
         name_or_path: stack name in ``tasks/`` or path of a YAML file.
         robot: the robot whose frames and joints the stack names.
         overrides: ``{entry_name: {key: value}}`` merged like the file's ``override:``
-            (``level`` moves a task).
+            (``level`` moves a task), after the compensation mode's.
+        compensation: a mode of the file's ``compensation:`` section, whose overrides are
+            applied (None: none).
 
     Raises:
         ConfigError: (or FrameNotFound, JointNotFound, UnknownTypeError) naming the file,
@@ -133,6 +136,15 @@ def load_stack(
     """
     path = resolve("tasks", name_or_path)
     merged = read_stack(path)
+    if compensation is not None:
+        if compensation not in merged.compensation:
+            raise ConfigError(
+                f"stack '{merged.name}' does not pose compensation '{compensation}'",
+                file=merged.file,
+                key="compensation",
+                choices=sorted(merged.compensation),
+            )
+        apply_changes(merged, merged.compensation[compensation], [], [], merged.file)
     if overrides:
         apply_changes(merged, overrides, [], [], OVERRIDES)
     solver = merged.solver

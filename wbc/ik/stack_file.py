@@ -15,13 +15,16 @@ A stack file::
     add:                          # new tasks, with their level
       - {level: 1, name: left_hand, type: pose, frame: left_hand}
     remove: [waist]               # drop entries of the parent, by name
+    compensation:                 # how each held-object compensation mode is posed:
+      none: {}                    #   overrides applied when a controller selects the mode
+      augmented_com: {com: {augmented: true}}
 
 Errors name the file that holds the faulty entry, its dotted key and the valid choices.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -51,6 +54,8 @@ class StackFile(StrictModel):
     override: dict[str, dict[str, Any]] = Field(default_factory=dict)
     add: list[dict[str, Any]] = Field(default_factory=list)
     remove: list[str] = Field(default_factory=list)
+    #: compensation mode -> ``override:``-style changes (a child's mode replaces the parent's)
+    compensation: dict[str, dict[str, dict[str, Any]]] = Field(default_factory=dict)
 
 
 @dataclass
@@ -73,6 +78,7 @@ class MergedStack:
     constraints: list[Entry]
     levels: list[list[Entry]]
     method: str = "hierarchical"
+    compensation: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict)
 
 
 def _entry_name(data: dict[str, Any], file: str, key: str) -> str:
@@ -107,6 +113,7 @@ def read_stack(path: Path, _chain: tuple[str, ...] = ()) -> MergedStack:
         list(base.constraints),
         [list(level) for level in base.levels],
         raw.method or base.method,
+        {**base.compensation, **raw.compensation},
     )
     if raw.constraints is not None:
         stack.constraints = [

@@ -12,7 +12,7 @@ and a CoM outside comes back at up to ``recovery`` [m/s].
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 from pydantic import Field
@@ -70,6 +70,13 @@ class SupportPolygon(Constraint):
         recovery: speed [m/s] at which a CoM outside an edge is brought back, at most.
         payload: held-object model, used when ``augmented``.
         augmented: constrain the augmented CoM of eq. 16.
+        single_support: with one sole in contact (:attr:`in_contact`), ``"stance"`` keeps
+            the CoM over that sole, ``"off"`` drops the constraint (a walking CoM passes
+            between the feet: the ZMP, not the CoM, must stay over the stance sole).
+
+    Attributes:
+        in_contact: the sole frames in contact now (None: all of ``frames``); a controller
+            sets it from its contact schedule.
     """
 
     class Params(ConstraintParams):
@@ -78,6 +85,7 @@ class SupportPolygon(Constraint):
         gain: float = Field(0.5, gt=0.0, le=1.0)
         recovery: float = Field(0.02, ge=0.0)  # [m/s] return speed when outside
         augmented: bool = False
+        single_support: Literal["stance", "off"] = "stance"
 
     def __init__(
         self,
@@ -90,9 +98,12 @@ class SupportPolygon(Constraint):
         recovery: float = 0.02,
         payload: Payload | None = None,
         augmented: bool = False,
+        single_support: str = "stance",
     ) -> None:
         super().__init__(name)
         self.frames = list(frames)
+        self.in_contact: list[int] | None = None
+        self.single_support = single_support
         self.corners = np.asarray(corners, dtype=float)
         self.margin = margin
         self.gain = gain
@@ -107,7 +118,7 @@ class SupportPolygon(Constraint):
         pts = [
             (configuration.T_world_frame(f).rotation @ self.corners.T).T
             + configuration.T_world_frame(f).translation
-            for f in self.frames
+            for f in self.soles
         ]
         return convex_hull(np.vstack(pts)[:, :2])
 
@@ -118,13 +129,22 @@ class SupportPolygon(Constraint):
         the hull costs more than the rest of the constraint.
         """
         key = np.concatenate(
-            [configuration.T_world_frame(f).homogeneous[:3].ravel() for f in self.frames]
+            [configuration.T_world_frame(f).homogeneous[:3].ravel() for f in self.soles]
         )
-        if self._cache is None or np.abs(self._cache[0] - key).max() > 1e-4:
-            self._cache = (key, *hull_halfspaces(self.polygon(configuration)))
-        return self._cache[1], self._cache[2]
+        cache = self._cache
+        if cache is None or cache[0].shape != key.shape or np.abs(cache[0] - key).max() > 1e-4:
+            self._cache = cache = (key, *hull_halfspaces(self.polygon(configuration)))
+        return cache[1], cache[2]
 
-    def compute(self, configuration: Configuration, dt: float) -> Inequalities:
+    @property
+    def soles(self) -> list[int]:
+        """The sole frames whose hull is the polygon now."""
+        return self.frames if self.in_contact is None else self.in_contact
+
+    def compute(self, configuration: Configuration, dt: float) -> Inequalities | None:
+        soles = self.soles
+        if not soles or (len(soles) == 1 < len(self.frames) and self.single_support == "off"):
+            return None
         normals, offsets = self.halfspaces(configuration)
         c, J = augmented_com(configuration, self.payload if self.augmented else None)
         G = dt * (normals @ J[:2])
@@ -155,4 +175,5 @@ class SupportPolygon(Constraint):
             recovery=params.recovery,
             payload=context.payload,
             augmented=params.augmented,
+            single_support=params.single_support,
         )

@@ -29,16 +29,25 @@ class CoMTask(Task):
         target: CoM target [m], shape (3,), or None to hold the CoM of the first tick.
         payload: held-object model; used only when ``augmented`` is true.
         augmented: track the augmented CoM (eq. 16) instead of the robot's CoM.
+        waist_shift: this task carries the paper's waist shift (eqs. 12-13): a controller
+            writes it into :attr:`offset` (the body moves with its waist, so shifting the
+            waist by ``d`` shifts the CoM by ``d``).
+
+    Attributes:
+        target: CoM target [m], shape (3,) (assignable).
+        offset: added to the target [m], shape (3,) (assignable; zero by default).
     """
 
     error_units = ("m", "m", "m")
     row_labels = ("x", "y", "z")
 
     target = ArrayAttribute((3,))  # [m], assignable at run time
+    offset = ArrayAttribute((3,))  # [m], assignable at run time
 
     class Params(TaskParams):
         target: tuple[float, float, float] | None = None  # [m], None: hold the first tick's CoM
         augmented: bool = False  # track the object-augmented CoM of eq. 16
+        waist_shift: bool = False  # the controller's waist shift (eqs. 12-13) is its offset
 
     def __init__(
         self,
@@ -47,10 +56,13 @@ class CoMTask(Task):
         target: np.ndarray | None = None,
         payload: Payload | None = None,
         augmented: bool = False,
+        waist_shift: bool = False,
         **kwargs: Any,
     ) -> None:
         super().__init__(name, **kwargs)
         self.target = target
+        self.offset = np.zeros(3)
+        self.waist_shift = waist_shift
         self.payload = payload if payload is not None else Payload()
         self.augmented = augmented
 
@@ -68,7 +80,7 @@ class CoMTask(Task):
         if self.target is None:
             self.initialize(configuration)
         c, J = self.point(configuration)
-        return c - self.target, J
+        return c - (self.target + self.offset), J
 
     def compute_error(self, configuration: Configuration) -> np.ndarray:
         return self.compute_error_and_jacobian(configuration)[0]
@@ -83,6 +95,7 @@ class CoMTask(Task):
             target=params.target,
             payload=context.payload,
             augmented=params.augmented,
+            waist_shift=params.waist_shift,
             gain=params.gain,
             weight=params.weight,
             mask=params.mask,
