@@ -105,12 +105,12 @@ def margin_after_lift(run_dir: Path) -> float:
 
 
 def _run(mass: float, mode: str, out: Path) -> dict:
-    from wbc.control.runner import run_carry
+    from wbc.control.runner import run_scenario
     from wbc.scenario import load_scenario
 
     overrides = [f"world.object.mass={mass}", f"controller.compensation={mode}"]
     scenario = load_scenario("lift_box_far", [*overrides, "phases.hold.duration=1.0"])
-    return run_carry(scenario, out, quiet=True).metrics
+    return run_scenario(scenario, out, quiet=True).metrics
 
 
 @pytest.mark.slow

@@ -10,7 +10,7 @@ import json
 import numpy as np
 import pytest
 
-from wbc.control.runner import run_carry
+from wbc.control.runner import run_scenario
 from wbc.control.walking import plan_walk
 from wbc.scenario import load_scenario
 
@@ -36,7 +36,7 @@ def test_sideways_plan_keeps_feet_apart_and_moves_the_body(lateral, steps):
 
 
 def test_squat_succeeds_with_margin(tmp_path):
-    result = run_carry(load_scenario("squat"), tmp_path, quiet=True)
+    result = run_scenario(load_scenario("squat"), tmp_path, quiet=True)
     m = result.metrics
     assert m["success"] and not m["fell"]
     assert m["phases_completed"] == ["stand", "squat", "hold", "stand_up"]
@@ -48,7 +48,7 @@ def test_squat_succeeds_with_margin(tmp_path):
 
 
 def test_walk_one_meter_without_falling(tmp_path):
-    result = run_carry(load_scenario("walk"), tmp_path, quiet=True)
+    result = run_scenario(load_scenario("walk"), tmp_path, quiet=True)
     m = result.metrics
     assert not m["fell"]
     assert m["walked_distance_m"] > 1.0
@@ -58,7 +58,7 @@ def test_walk_one_meter_without_falling(tmp_path):
 def test_lift_box_squeezes_lifts_and_identifies(tmp_path):
     """A 4 kg box is squeezed off its stand (no weld) and weighed by the wrist sensors."""
     scenario = load_scenario("lift_box", ["world.object.mass=4", "phases.hold.duration=0.5"])
-    result = run_carry(scenario, tmp_path, quiet=True)
+    result = run_scenario(scenario, tmp_path, quiet=True)
     m = result.metrics
     assert not m["fell"] and not m["object_dropped"]
     assert "lift" in m["phases_completed"] and "stand_up" in m["phases_completed"]

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 
-from wbc.control.runner import run_carry
+from wbc.control.runner import run_scenario
 from wbc.scenario.load import load_scenario
 
 
@@ -15,7 +15,7 @@ def test_default_carry_succeeds_with_noisy_dropping_and_nan_sensors(tmp_path):
         "faults.ft.force_std=2.0", "faults.ft.torque_std=0.2", "faults.ft.dropout=0.01",
         "faults.ft.nan_probability=0.005", "faults.ft.inf_probability=0.001",
     ]  # fmt: skip
-    result = run_carry(load_scenario("carry_box", faults), tmp_path, quiet=True)
+    result = run_scenario(load_scenario("carry_box", faults), tmp_path, quiet=True)
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert result.metrics["success"] is True and m["error"] is None
     injected = m["faults"]["ft_faults_injected"]

@@ -8,7 +8,7 @@ import json
 import pytest
 
 from wbc.control.carry_ik import CarryIK
-from wbc.control.runner import run_carry
+from wbc.control.runner import run_scenario
 from wbc.errors import InfeasibleQP
 from wbc.scenario.load import load_scenario
 
@@ -27,7 +27,7 @@ def _failing_solve(fail_from: float, fail_until: float):
 def test_a_few_failed_solves_are_held_and_logged(tmp_path, monkeypatch):
     monkeypatch.setattr(CarryIK, "solve", _failing_solve(0.9975, 1.0975))  # 20 ticks
     scenario = load_scenario("squat", ["phases.squat.duration=1.5", "phases.stand_up.duration=1.5"])
-    result = run_carry(scenario, tmp_path, quiet=True)
+    result = run_scenario(scenario, tmp_path, quiet=True)
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert result.metrics["success"] is True
     assert m["qp_failures"] == 20 and m["qp_held"] == 20 and m["qp_relaxed"] == 0
@@ -39,7 +39,7 @@ def test_a_few_failed_solves_are_held_and_logged(tmp_path, monkeypatch):
 def test_failures_that_do_not_stop_end_the_run_with_metrics(tmp_path, monkeypatch):
     monkeypatch.setattr(CarryIK, "solve", _failing_solve(0.9975, 99.0))
     scenario = load_scenario("squat")
-    result = run_carry(scenario, tmp_path, quiet=True)
+    result = run_scenario(scenario, tmp_path, quiet=True)
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert result.metrics["success"] is False
     assert m["error"].startswith("SimulationError") and "held the last command" in m["error"]

@@ -11,14 +11,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from wbc.control.controller import CarryController
+from wbc.control.runner import run_scenario
 from wbc.errors import InfeasibleQP
-from wbc.sim.runner import HoldPosture, JointCommand, run_scenario
-from wbc.sim.scenario import load_scenario
+from wbc.scenario.load import load_scenario
 from wbc.sim.sensors import SensorReadings
 
 
 def _stand(*overrides: str):
-    return load_scenario("stand", ["duration=1.5", *overrides])
+    return load_scenario("stand", ["phases.stand.duration=1.5", *overrides])
 
 
 def _outputs(out: Path) -> dict:
@@ -42,62 +43,57 @@ def test_a_light_push_is_survived(tmp_path: Path) -> None:
     assert run_scenario(scenario, tmp_path, quiet=True).success
 
 
-class _Recorder(HoldPosture):
-    """Holds the posture and records whether it ever saw a non-finite reading."""
+def test_nan_and_inf_readings_never_reach_the_controller(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    seen_bad: list[float] = []
+    tick = CarryController.tick
 
-    saw_bad = False
-
-    def __call__(self, readings: SensorReadings) -> JointCommand:
+    def recording_tick(self: CarryController, readings: SensorReadings):  # type: ignore[no-untyped-def]
         for w in readings.wrenches.values():
             if not (np.all(np.isfinite(w.force)) and np.all(np.isfinite(w.torque))):
-                self.saw_bad = True
-        return super().__call__(readings)
+                seen_bad.append(readings.time)
+        return tick(self, readings)
 
-
-def test_nan_and_inf_readings_never_reach_the_controller(tmp_path: Path) -> None:
-    from wbc.robot import load_robot
-
+    monkeypatch.setattr(CarryController, "tick", recording_tick)
     scenario = _stand("faults.ft.nan_probability=0.05", "faults.ft.inf_probability=0.05")
-    robot = load_robot("talos")
-    controller = _Recorder(robot)
-    result = run_scenario(scenario, tmp_path, controller=controller, robot=robot, quiet=True)
+    result = run_scenario(scenario, tmp_path, quiet=True)
     metrics = _outputs(tmp_path)
-    assert not controller.saw_bad
+    assert not seen_bad
     injected = metrics["faults"]["ft_faults_injected"]
-    assert injected["nan"] > 50 and injected["inf"] > 50
+    assert injected["nan"] > 20 and injected["inf"] > 20
     assert sum(metrics["sensor_rejections"].values()) == injected["nan"] + injected["inf"]
     assert result.success
+    # the faulty forces the sensors delivered are logged next to the true ones
+    assert not np.all(np.isfinite(result.log["sensed_f_left_ankle"]))
+    assert np.all(np.isfinite(result.log["f_left_ankle"]))
 
 
-class _Failing(HoldPosture):
-    def __call__(self, readings: SensorReadings) -> JointCommand:
+def test_a_controller_failure_still_writes_metrics_and_log(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    tick = CarryController.tick
+
+    def failing_tick(self: CarryController, readings: SensorReadings):  # type: ignore[no-untyped-def]
         if readings.time > 0.2:
             raise InfeasibleQP("test failure", level=2, conflicts=["com_x"])
-        return super().__call__(readings)
+        return tick(self, readings)
 
-
-def test_a_controller_failure_still_writes_metrics_and_log(tmp_path: Path) -> None:
-    from wbc.robot import load_robot
-
-    robot = load_robot("talos")
-    result = run_scenario(_stand(), tmp_path, controller=_Failing(robot), robot=robot, quiet=True)
+    monkeypatch.setattr(CarryController, "tick", failing_tick)
+    result = run_scenario(_stand(), tmp_path, quiet=True)
     metrics = _outputs(tmp_path)
     assert not result.success and not metrics["success"]
-    assert "InfeasibleQP" in metrics["fall_reason"] and "com_x" in metrics["fall_reason"]
+    assert "InfeasibleQP" in metrics["error"] and "com_x" in metrics["error"]
     assert metrics["sim_time_s"] == pytest.approx(0.2, abs=0.01)
 
 
-def test_the_carry_runner_writes_metrics_when_the_loop_fails(tmp_path: Path) -> None:
-    """A WbcError in the carry loop (here: a sensor that only reads NaN) ends the run
-    cleanly: metrics.json says why, and the log is written."""
-    pytest.importorskip("wbc.control.runner")
-    from wbc.control.runner import run_carry
-    from wbc.scenario.load import load_scenario as load_task
-
-    scenario = load_task(
+def test_the_runner_writes_metrics_when_the_loop_fails(tmp_path: Path) -> None:
+    """A WbcError in the loop (here: a sensor that only reads NaN) ends the run cleanly:
+    metrics.json says why, and the log is written."""
+    scenario = load_scenario(
         "carry_box", ["faults.ft.nan_probability=1.0", "sensor_guard.max_consecutive=5"]
     )
-    result = run_carry(scenario, tmp_path, quiet=True)
+    result = run_scenario(scenario, tmp_path, quiet=True)
     metrics = _outputs(tmp_path)
     assert not result.success and not metrics["success"]
     assert "SimulationError" in metrics["error"] and "in a row" in metrics["error"]

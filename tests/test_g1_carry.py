@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbc.control.runner import run_carry
+from wbc.control.runner import run_scenario
 from wbc.scenario import load_scenario
 
 
 def test_g1_carries_its_box_to_the_place_stand(tmp_path):
     scenario = load_scenario("carry_box_g1")
-    m = run_carry(scenario, tmp_path, quiet=True).metrics
+    m = run_scenario(scenario, tmp_path, quiet=True).metrics
     assert m["success"] and not m["fell"] and not m["object_dropped"]
     assert m["phases_completed"][-1] == "step_back"
     assert m["walked_distance_m"] >= 1.0

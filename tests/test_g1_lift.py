@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wbc.control.runner import run_carry
+from wbc.control.runner import run_scenario
 from wbc.scenario import load_scenario
 
 #: [m] box motion relative to the hands from stand-up on; 0.03-0.3 cm measured over 0-3 kg,
@@ -22,7 +22,7 @@ SLIP_BOUND = 0.01
 @pytest.mark.parametrize("mass", [1.5, 3.0])
 def test_g1_lifts_box_and_identifies_its_mass(tmp_path, mass):
     scenario = load_scenario("lift_box_g1", [f"world.object.mass={mass}"])
-    m = run_carry(scenario, tmp_path, quiet=True).metrics
+    m = run_scenario(scenario, tmp_path, quiet=True).metrics
     assert m["success"] and not m["fell"] and not m["object_dropped"]
     assert m["phases_completed"][-1] == "hold"
     assert m["mass_error_pct"] is not None and m["mass_error_pct"] < 5.0
@@ -38,6 +38,6 @@ def test_g1_lifts_box_and_identifies_its_mass(tmp_path, mass):
 def test_a_box_that_never_rises_is_no_success(tmp_path):
     """Too slippery to hold: whatever phases complete, a lift scenario without a lift fails."""
     scenario = load_scenario("lift_box_g1", ["world.object.friction=0.05"])
-    m = run_carry(scenario, tmp_path, quiet=True).metrics
+    m = run_scenario(scenario, tmp_path, quiet=True).metrics
     assert m["object_max_rise_m"] < 0.02
     assert not m["object_lifted"] and not m["success"] and m["failed_phase"] is not None

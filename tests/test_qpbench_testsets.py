@@ -10,7 +10,6 @@ import pytest
 
 import wbc.control.runner
 import wbc.qpbench.testsets as testsets
-from wbc.errors import ConfigError
 from wbc.qpbench import QPRecord, load_records
 
 
@@ -19,21 +18,14 @@ def test_build_recorded_runs_the_scenario_on_wbc_with_a_recorder(
 ) -> None:
     runs: list[dict[str, Any]] = []
 
-    def fake_run_carry(scenario: Any, out: Path, quiet: bool = False, **kw: Any) -> None:
+    def fake_run_scenario(scenario: Any, out: Path, quiet: bool = False, **kw: Any) -> None:
         runs.append({"engine": scenario.controller.engine, "quiet": quiet, **kw})
         for tick in range(4):  # what the IK's cascade hands over, one level per tick
             kw["recorder"].add(QPRecord(P=np.eye(2), q=np.zeros(2), tick=tick, scenario="squat"))
 
     monkeypatch.setattr(testsets, "TESTSET_DIR", tmp_path)
-    monkeypatch.setattr(wbc.control.runner, "run_carry", fake_run_carry)
+    monkeypatch.setattr(wbc.control.runner, "run_scenario", fake_run_scenario)
     path = testsets.build_recorded("squat", every=2)
     assert path == tmp_path / "squat.npz"
     assert [(r["engine"], r["quiet"]) for r in runs] == [("wbc", True)]
     assert [r.tick for r in load_records(path)] == [0, 2]
-
-
-def test_build_recorded_refuses_a_plain_scenario(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
-    monkeypatch.setattr(testsets, "TESTSET_DIR", tmp_path)
-    with pytest.raises(ConfigError, match="poses no QP"):
-        testsets.build_recorded("stand")
-    assert not any(tmp_path.iterdir())

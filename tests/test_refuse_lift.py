@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import json
 
-from wbc.control.runner import run_carry
+from wbc.control.runner import run_scenario
 from wbc.scenario import load_scenario
 
 
 def test_overload_is_refused_without_falling(tmp_path):
     overrides = ["world.object.mass=30", "controller.compensation=none", "phases.hold.duration=1.0"]
-    metrics = run_carry(load_scenario("lift_box_far", overrides), tmp_path, quiet=True).metrics
+    metrics = run_scenario(load_scenario("lift_box_far", overrides), tmp_path, quiet=True).metrics
     assert metrics["lift_refused"] is True
     assert metrics["fell"] is False
     assert metrics["success"] is False
@@ -28,7 +28,7 @@ def test_overload_is_refused_without_falling(tmp_path):
 
 def test_light_box_is_not_refused(tmp_path):
     scenario = load_scenario("lift_box", ["world.object.mass=10", "phases.hold.duration=0.5"])
-    metrics = run_carry(scenario, tmp_path, quiet=True).metrics
+    metrics = run_scenario(scenario, tmp_path, quiet=True).metrics
     assert metrics["lift_refused"] is False
     assert metrics["lift_limit_n"] is None
     assert metrics["success"] is True

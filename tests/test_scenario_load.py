@@ -9,21 +9,21 @@ from wbc.errors import ConfigError
 from wbc.models.compensation import Compensation
 from wbc.scenario import PhaseStatus, apply_override, evaluate, load_scenario
 from wbc.scenario.conditions import ExitCondition
-from wbc.scenario.load import is_task_scenario
 
-TASK_SCENARIOS = ["carry_box", "carry_box_g1", "squat"]
+TASK_SCENARIOS = ["carry_box", "carry_box_g1", "squat", "stand", "walk"]
 
 
 @pytest.mark.parametrize("name", TASK_SCENARIOS)
 def test_shipped_scenarios_validate(name):
     scenario = load_scenario(name)
-    assert scenario.phases, "a task scenario has phases"
-    assert is_task_scenario(name)
+    assert scenario.phases, "a scenario has phases"
     assert len({p.name for p in scenario.phases}) == len(scenario.phases)
 
 
-def test_stand_is_not_a_task_scenario():
-    assert not is_task_scenario("stand")
+def test_stand_is_one_stand_phase():
+    s = load_scenario("stand")
+    assert [(p.name, p.action.value, p.duration) for p in s.phases] == [("stand", "stand", 10.0)]
+    assert load_scenario("stand", ["phases.stand.duration=2"]).phases[0].duration == 2.0
 
 
 def test_overrides_reach_nested_keys_list_items_and_named_phases():

@@ -1,26 +1,29 @@
-"""Standing in MuJoCo: Talos and G1 hold the nominal posture for 10 s."""
+"""Standing in MuJoCo: Talos and G1 hold the nominal posture for 10 s (one ``stand`` phase)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from wbc.sim.runner import run_scenario
-from wbc.sim.scenario import load_scenario
+from wbc.control.runner import run_scenario
+from wbc.scenario.load import load_scenario
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("robot", "min_margin"), [("talos", 0.03), ("g1", 0.02)])
+@pytest.mark.parametrize(
+    ("robot", "min_margin"),
+    # the margins of the plain runner that held q_nominal before (9.34 cm, 8.60 cm): kept
+    [("talos", 0.0933), ("g1", 0.0859)],
+)
 def test_robot_stands_10_s(robot, min_margin, tmp_path):
     scenario = load_scenario("stand", [f"robot={robot}"])
-    assert scenario.duration == 10.0 and scenario.control_rate == 1000.0
+    assert [p.duration for p in scenario.phases] == [10.0]
     result = run_scenario(scenario, tmp_path, quiet=True)
     m = result.metrics
     assert m["success"] and not m["fell"]
-    assert m["sim_time_s"] == pytest.approx(10.0, abs=1e-6)
+    assert m["sim_time_s"] == pytest.approx(10.0, abs=0.011)
     assert m["min_zmp_margin_m"] > min_margin
     assert m["zmp_true_cop_error_max_m"] < 0.003
-    assert m["ticks"] == 10000
     # the pelvis stays put: no drift, no sinking
     q = result.log["q"]
     assert np.abs(q[-1, :3] - q[0, :3]).max() < 0.03
@@ -32,11 +35,11 @@ def test_stand_on_slippery_floor_and_with_a_box_on_a_stand(tmp_path):
     scenario = load_scenario(
         "stand",
         [
-            "duration=1.0",
+            "phases.stand.duration=1.0",
             "world.floor_friction=0.3",
             "world.stands=[{name: pick, size: [0.3, 0.3, 0.5], position: [0.7, 0.0, 0.25]}]",
             "world.object={mass: 6.0, size: [0.2, 0.2, 0.2], position: [0.7, 0.0, 0.6]}",
         ],
     )
     result = run_scenario(scenario, None, quiet=True)
-    assert result.metrics["success"]
+    assert result.success

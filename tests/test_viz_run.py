@@ -9,8 +9,8 @@ import pytest
 
 import wbc.viz.observer as observer_module
 from wbc.cli.main import main
-from wbc.sim.runner import run_scenario
-from wbc.sim.scenario import load_scenario
+from wbc.control.runner import run_scenario
+from wbc.scenario.load import load_scenario
 from wbc.viz.observer import Observers
 
 # a push makes the standing robot sway, so consecutive video frames differ
@@ -40,7 +40,7 @@ class Recorder:
 
 
 def _scenario(duration: float):
-    return load_scenario("stand", [f"duration={duration}", "control_rate=500"])
+    return load_scenario("stand", [f"phases.stand.duration={duration}", "controller.rate_hz=500"])
 
 
 def test_viewer_off_builds_no_frames(monkeypatch):
@@ -58,8 +58,9 @@ def test_viewer_on_reports_its_overhead_and_sees_every_tick():
     result = run_scenario(_scenario(0.2), quiet=True, observers=Observers([rec]))
     m = result.metrics
     assert rec.started and rec.closed
-    assert rec.ticks == round(0.2 * 500)
-    assert m["recorder_frames"] == len(rec.frames) == 10
+    # every tick, the one that ends the phase included
+    assert rec.ticks == m["ticks"] and abs(rec.ticks - round(0.2 * 500)) <= 1
+    assert m["recorder_frames"] == len(rec.frames) == -(-rec.ticks // 10)
     assert m["viewer_overhead_s"] > 0.0
     assert m["viewer_overhead_per_tick_us"] == pytest.approx(
         1e6 * m["viewer_overhead_s"] / rec.ticks
@@ -81,8 +82,24 @@ def test_run_video_has_expected_frames_and_motion(tmp_path):
 
     out, video = tmp_path / "run", tmp_path / "stand.mp4"
     duration, fps = 0.6, 20.0
-    argv = ["run", "stand", "--quiet", "--out", str(out), "--set", f"duration={duration}"]
-    argv += ["--set", "control_rate=500", *PUSH, "--video", str(video), "--video-fps", str(fps)]
+    argv = [
+        "run",
+        "stand",
+        "--quiet",
+        "--out",
+        str(out),
+        "--set",
+        f"phases.stand.duration={duration}",
+    ]
+    argv += [
+        "--set",
+        "controller.rate_hz=500",
+        *PUSH,
+        "--video",
+        str(video),
+        "--video-fps",
+        str(fps),
+    ]
     assert main(argv) in (0, 1)  # the video does not depend on the run's success
     metrics = json.loads((out / "metrics.json").read_text())
     expected = int(np.floor(duration * fps + 1e-6)) + 1  # a frame at t = 0, 1/fps, ..., duration
@@ -107,8 +124,8 @@ def test_replay_video_of_a_run_folder(tmp_path):
     import imageio_ffmpeg
 
     out, video = tmp_path / "run", tmp_path / "replay.mp4"
-    argv = ["run", "stand", "--quiet", "--out", str(out), "--set", "duration=0.4"]
-    assert main([*argv, "--set", "control_rate=500", *PUSH]) in (0, 1)
+    argv = ["run", "stand", "--quiet", "--out", str(out), "--set", "phases.stand.duration=0.4"]
+    assert main([*argv, "--set", "controller.rate_hz=500", *PUSH]) in (0, 1)
     assert main(["replay", str(out), "--video", str(video), "--fps", "25"]) == 0
     n_frames, _ = imageio_ffmpeg.count_frames_and_secs(str(video))
     assert n_frames == int(np.floor(0.4 * 25 + 1e-6)) + 1

@@ -5,17 +5,21 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from wbc.control.runner import run_scenario
 from wbc.errors import ConfigError
+from wbc.scenario.load import load_scenario
 from wbc.sim.log import LogWriter
-from wbc.sim.runner import run_scenario
-from wbc.sim.scenario import load_scenario
 from wbc.viz.runlog import footholds, frames_from_run
 
 
 @pytest.fixture(scope="module")
 def stand_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("stand")
-    run_scenario(load_scenario("stand", ["duration=0.3", "control_rate=500"]), out, quiet=True)
+    run_scenario(
+        load_scenario("stand", ["phases.stand.duration=0.3", "controller.rate_hz=500"]),
+        out,
+        quiet=True,
+    )
     return out
 
 

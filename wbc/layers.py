@@ -12,9 +12,9 @@ by ``tests/test_layers.py`` on every import of ``wbc/`` (inside functions and
 Why ``wbc.faults`` sits where it does: the fault *model* that the simulation
 loop applies (the ``faults:`` section, pushes, F/T faults, the joint velocity
 cap, the sensor guard and :class:`~wbc.sim.faults.hooks.FaultHooks`) lives in
-:mod:`wbc.sim.faults`, because the plain runner of :mod:`wbc.sim` wires it
-around the simulator. :mod:`wbc.faults` is the controller side (the QP failure
-policy) and re-exports the simulation side, so it sits in the control layer,
+:mod:`wbc.sim.faults`, because it wraps the simulator, below the controller (the
+runner, :mod:`wbc.control.runner`, wires it). :mod:`wbc.faults` is the controller
+side (the QP failure policy) and re-exports the simulation side, so it sits in the control layer,
 above :mod:`wbc.sim`.
 """
 

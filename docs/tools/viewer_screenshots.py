@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from wbc.control.runner import run_carry
+from wbc.control.runner import run_scenario
 from wbc.scenario.load import load_scenario
 from wbc.viz.browser import Browser
 from wbc.viz.live import LiveViewer
@@ -98,7 +98,7 @@ def main(out: Path) -> None:
             _wait_for_scene(browser)
             shooter = Shooter(browser, viewer, out)
             run_dir = out / ".." / ".." / "runs" / "docs-carry_box"
-            run_carry(scenario, run_dir, quiet=True, observers=Observers([viewer, shooter]))
+            run_scenario(scenario, run_dir, quiet=True, observers=Observers([viewer, shooter]))
     finally:
         viewer.close()
 

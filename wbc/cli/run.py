@@ -1,7 +1,10 @@
-"""``wbc run [SCENARIO] [--set key=value ...] [--out DIR] [--quiet]``.
+"""``wbc run [SCENARIO] [--set key=value ...] [--out DIR] [--overwrite] [--quiet]``.
 
+Runs :func:`wbc.control.runner.run` (the one runner, also the Python call).
 Exit code: 0 when the scenario succeeded, 1 when it failed (fell, ZMP left the
-support polygon, ...), 2 for bad input (unknown scenario, invalid key or value).
+support polygon, ...), 2 for bad input (unknown scenario, invalid key or value, a
+combination that cannot run, an ``--out`` folder that already holds a run), reported
+before the output folder is created or touched.
 """
 
 from __future__ import annotations
@@ -14,9 +17,6 @@ from typing import Any
 
 from wbc.cli import viewer
 from wbc.errors import ConfigError
-from wbc.paths import available
-from wbc.sim.runner import run_scenario
-from wbc.sim.scenario import load_scenario
 
 #: The scenario ``wbc run`` runs without argument.
 DEFAULT_SCENARIO = "carry_box"
@@ -25,7 +25,11 @@ DEFAULT_SCENARIO = "carry_box"
 RUNS_DIR = Path("runs")
 
 #: Metrics printed at the end of a run.
-SUMMARY_KEYS = ("success", "fell", "sim_time_s", "realtime_factor", "min_zmp_margin_m")
+SUMMARY_KEYS = (
+    "success", "fell", "failed_phase", "identified_object_mass_kg", "mass_error_pct",
+    "min_zmp_margin_m", "walked_distance_m", "place_error_m", "object_slip_m",
+    "realtime_factor", "sim_time_s",
+)  # fmt: skip
 
 
 def add_parser(subparsers: Any) -> None:
@@ -51,8 +55,9 @@ def add_parser(subparsers: Any) -> None:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="override a scenario value by dotted key, the value parsed as YAML "
-        "(e.g. --set robot=g1 --set duration=2 --set world.floor_friction=0.6); repeatable",
+        help="override a scenario value by dotted key, the value parsed as YAML; list items "
+        "by index or by name (e.g. --set robot=g1 --set phases.stand.duration=2 "
+        "--set phases[0].duration=2 --set world.floor_friction=0.6); repeatable",
     )
     p.add_argument(
         "--out",
@@ -60,6 +65,11 @@ def add_parser(subparsers: Any) -> None:
         default=None,
         metavar="DIR",
         help=f"output folder (default: a new timestamped folder under {RUNS_DIR}/)",
+    )
+    p.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="write over the outputs of an earlier run in --out (refused without)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress line and no summary")
     p.add_argument(
@@ -92,64 +102,38 @@ def _default_out(name: str) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Load the scenario (with overrides), run it, write the outputs; the exit code.
+    """Load the scenario (with overrides), check it and the output folder, run it, write
+    the outputs; the exit code."""
+    from wbc.control.runner import run_scenario
+    from wbc.scenario.load import check_output_dir, load_scenario
 
-    A task scenario (one with ``phases:``, :mod:`wbc.scenario`) runs the carry controller
-    (:func:`wbc.control.runner.run_carry`); a plain one (``stand``) the foundation runner.
-    """
-    from wbc.scenario.load import is_task_scenario
-
-    if is_task_scenario(args.scenario):
-        return _run_task(args)
-    if args.record_qp is not None:
-        raise ConfigError(
-            f"--record-qp: scenario '{args.scenario}' poses no QP (a plain scenario holds the "
-            "nominal posture); record a task scenario (one with phases:) on controller.engine=wbc",
-            choices=available("scenarios"),
-        )
+    if args.record_every < 1:
+        raise ConfigError(f"--record-every must be at least 1, not {args.record_every}")
     scenario = load_scenario(args.scenario, args.overrides)
     out = args.out if args.out is not None else _default_out(scenario.name)
-    observers = viewer.build_observers(args, scenario.robot, scenario.world)
-    try:
-        result = run_scenario(scenario, out, quiet=args.quiet, observers=observers)
-    finally:
-        viewer.close_observers(args, observers)
-    if not args.quiet:
-        summary = {k: result.metrics.get(k) for k in SUMMARY_KEYS}
-        print(json.dumps(summary))
-        print(f"outputs in {out}/")
-    return 0 if result.success else 1
-
-
-#: Metrics printed at the end of a task run.
-TASK_SUMMARY_KEYS = (
-    "success", "failed_phase", "identified_object_mass_kg", "mass_error_pct",
-    "min_zmp_margin_m", "walked_distance_m", "place_error_m", "object_slip_m",
-    "realtime_factor", "sim_time_s",
-)  # fmt: skip
-
-
-def _run_task(args: argparse.Namespace) -> int:
-    from wbc.control.runner import run_carry
-    from wbc.scenario.load import load_scenario as load_task_scenario
-
-    task = load_task_scenario(args.scenario, args.overrides)
-    out = args.out if args.out is not None else _default_out(task.name)
+    check_output_dir(out, overwrite=args.overwrite)
+    if args.record_qp is not None and scenario.controller.engine != "wbc":
+        raise ConfigError(
+            f"--record-qp records wbc's own IK, not engine '{scenario.controller.engine}'",
+            file=scenario.source,
+            key="controller.engine",
+            choices=["wbc"],
+        )
     recorder = None
     if args.record_qp is not None:
-        if args.record_every < 1:
-            raise ConfigError(f"--record-every must be at least 1, not {args.record_every}")
         from wbc.qpbench.record import QPRecorder
 
         recorder = QPRecorder(args.record_qp, every=args.record_every)
-    observers = viewer.build_observers(args, task.robot, task.world)
+    observers = viewer.build_observers(args, scenario.robot, scenario.world)
     try:
-        result = run_carry(task, out, quiet=args.quiet, observers=observers, recorder=recorder)
+        result = run_scenario(
+            scenario, out, quiet=args.quiet, observers=observers, recorder=recorder
+        )
     finally:
         viewer.close_observers(args, observers)
         if recorder is not None:
             recorder.close()
     if not args.quiet:
-        print(json.dumps({k: result.metrics.get(k) for k in TASK_SUMMARY_KEYS}))
+        print(json.dumps({k: result.metrics.get(k) for k in SUMMARY_KEYS}))
         print(f"outputs in {out}/")
     return 0 if result.success else 1

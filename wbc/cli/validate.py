@@ -1,8 +1,10 @@
 """``wbc validate SCENARIO [--set key=value ...]``: check a scenario without running it.
 
-Validates the file (keys, types, choices, references to robots and task stacks) and
-loads the robot it names, so an unknown frame or joint is reported too. Exit code 0
-when valid, 2 otherwise (the error names the file and the key).
+Validates the file as ``wbc run`` does before it runs (keys, types, signs and ranges,
+choices, combinations that cannot run, references to robots and task stacks), loads the
+robot it names and every phase's stack, so an unknown frame or joint is reported too,
+and resolves push bodies on the MuJoCo model. Exit code 0 when valid, 2 otherwise (one
+line naming the file, the key and what is allowed).
 """
 
 from __future__ import annotations
@@ -33,27 +35,19 @@ def add_parser(subparsers: Any) -> None:
 def validate(args: argparse.Namespace) -> int:
     """Validate; errors (a :class:`~wbc.errors.ConfigError`) propagate to exit code 2."""
     from wbc.control.carry_ik import check_scenario_stacks
-    from wbc.errors import ConfigError
-    from wbc.robot.model import load_robot
-    from wbc.scenario.load import is_task_scenario, load_scenario
-    from wbc.scenario.model import scenario_robot_config
+    from wbc.control.runner import load_scenario_robot
+    from wbc.scenario.load import load_scenario
 
-    if is_task_scenario(args.scenario):
-        scenario = load_scenario(args.scenario, args.overrides)
-        robot = load_robot(scenario_robot_config(scenario))
-        check_scenario_stacks(scenario, robot)  # every phase's stack, with its roles
-        n = len(scenario.phases)
-        print(f"{scenario.source}: valid ({robot.name}, {n} phases: "
-              + ", ".join(p.name for p in scenario.phases) + ")")  # fmt: skip
-        return 0
-    from wbc.sim.scenario import load_scenario as load_plain
+    scenario = load_scenario(args.scenario, args.overrides)
+    robot = load_scenario_robot(scenario)
+    check_scenario_stacks(scenario, robot)  # every phase's stack, with its roles
+    if scenario.faults.all_pushes():  # push bodies are names of the MuJoCo model
+        from wbc.robot.mujoco_model import build_mujoco
+        from wbc.sim.faults import FaultHooks
 
-    plain = load_plain(args.scenario, args.overrides)
-    try:
-        load_robot(plain.robot)
-    except ConfigError as exc:
-        if exc.file is not None:  # the robot file itself is at fault: it is named
-            raise
-        raise ConfigError(exc.reason, file=plain.source, key="robot", choices=exc.choices) from None
-    print(f"{plain.source}: valid ({plain.robot}, plain scenario)")
+        mm = build_mujoco(robot, scenario.world, scenario.controller.physics_dt)
+        FaultHooks.build(scenario.faults, mm, file=scenario.source)
+    n = len(scenario.phases)
+    print(f"{scenario.source}: valid ({robot.name}, {n} phases: "
+          + ", ".join(p.name for p in scenario.phases) + ")")  # fmt: skip
     return 0

@@ -1,7 +1,22 @@
-"""Running a task scenario in MuJoCo: the controller loop, the log, the metrics.
+"""The one runner: a scenario in MuJoCo under the carry controller, its log and metrics.
 
-Outputs in ``out``: ``metrics.json``, ``log.npz`` (see :mod:`wbc.sim.log`;
-``true_*`` columns are simulator truth, logged for evaluation only),
+:func:`run` is the documented call (notebooks, tests, ``wbc run``)::
+
+    import wbc.control
+    result = wbc.control.run("stand", overrides=["robot=g1"], out_dir="runs/g1-stand")
+    result.success, result.min_zmp_margin_m, result.metrics["fall_reason"]
+
+Every scenario has phases (``stand`` is one ``stand`` phase). Each control tick:
+the simulator's readings -> the sensor faults of ``faults:`` (:mod:`wbc.sim.faults`, the
+one sensor-fault model, seeded by ``faults.seed``) -> the sensor guard -> the controller
+(:class:`~wbc.control.controller.CarryController`) -> a :class:`~wbc.sim.command.JointCommand`
+-> the velocity cap and the pushes -> one simulation step; then fall detection, the
+metrics tracker and one log row.
+
+Outputs in ``out_dir`` (written only after the scenario, its robot, its stacks and its
+fault bodies were all checked): ``metrics.json``, ``log.npz`` (see :mod:`wbc.sim.log`;
+``true_*`` columns are simulator truth, logged for evaluation only; ``sensed_f_<sensor>``
+the forces the faulty sensors delivered, before the guard, when F/T faults are on),
 ``scenario.yaml`` (the resolved scenario) and ``plots/``.
 """
 
@@ -9,7 +24,8 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +36,7 @@ from wbc.control.controller import CarryController
 from wbc.control.metrics import MetricsTracker
 from wbc.errors import ConfigError, WbcError
 from wbc.robot.model import load_robot
+from wbc.scenario.load import check_output_dir, load_scenario, override_scenario
 from wbc.scenario.model import Scenario, scenario_robot_config
 from wbc.sim.fall import FallConfig, FallDetector
 from wbc.sim.faults import FaultHooks, SensorGuard
@@ -28,13 +45,71 @@ from wbc.sim.simulation import Simulation
 
 
 @dataclass
-class CarryResult:
+class RunResult:
+    """Outcome of a run: the metrics (``metrics.json``), where the outputs went, the log.
+
+    The properties are the metrics most callers read, typed.
+    """
+
     metrics: dict[str, Any]
-    out: Path
+    out_dir: Path | None = None
+    log: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
 
     @property
     def success(self) -> bool:
         return bool(self.metrics.get("success"))
+
+    @property
+    def fell(self) -> bool:
+        return bool(self.metrics.get("fell"))
+
+    @property
+    def min_zmp_margin_m(self) -> float | None:
+        """Smallest ZMP margin of the run [m] (positive: inside the support polygon)."""
+        value = self.metrics.get("min_zmp_margin_m")
+        return float(value) if value is not None else None
+
+    @property
+    def sim_time_s(self) -> float:
+        return float(self.metrics.get("sim_time_s", 0.0))
+
+    @property
+    def failed_phase(self) -> str | None:
+        return self.metrics.get("failed_phase")
+
+
+def run(
+    scenario: Scenario | str | Path,
+    overrides: Sequence[str] = (),
+    out_dir: str | Path | None = None,
+    *,
+    overwrite: bool = False,
+    quiet: bool = True,
+    observers: Any = None,
+    recorder: Any = None,
+) -> RunResult:
+    """Run a scenario (a :class:`Scenario`, a name in ``scenarios/`` or a path).
+
+    Args:
+        scenario: the scenario, or its name or path.
+        overrides: ``--set`` assignments (``"robot=g1"``, ``"phases.stand.duration=2"``).
+        out_dir: output folder (None: nothing written).
+        overwrite: allow an ``out_dir`` that already holds a run's outputs.
+        quiet: no progress line.
+        observers: viewers / recorders following the run (:class:`wbc.viz.observer.Observers`).
+        recorder: QP recorder (:class:`wbc.qpbench.record.QPRecorder`).
+
+    Raises:
+        ConfigError: bad input (file, key, what is allowed), raised before ``out_dir`` is
+            created or touched.
+    """
+    if isinstance(scenario, Scenario):
+        task = override_scenario(scenario, overrides) if overrides else scenario
+    else:
+        task = load_scenario(scenario, list(overrides))
+    if out_dir is not None:
+        check_output_dir(out_dir, overwrite=overwrite)
+    return run_scenario(task, out_dir, quiet=quiet, observers=observers, recorder=recorder)
 
 
 def _perception(scenario: Scenario) -> tuple[tuple[np.ndarray, np.ndarray] | None, np.ndarray]:
@@ -51,47 +126,71 @@ def _perception(scenario: Scenario) -> tuple[tuple[np.ndarray, np.ndarray] | Non
     return box, place if place is not None else np.zeros(3)
 
 
-def run_carry(
+def load_scenario_robot(scenario: Scenario) -> Any:
+    """The scenario's robot; a robot name that does not load is reported on ``robot``."""
+    try:
+        return load_robot(scenario_robot_config(scenario))
+    except ConfigError as exc:
+        if exc.file is not None:  # the robot file itself is at fault: it is named
+            raise
+        raise ConfigError(
+            exc.reason, file=scenario.source, key="robot", choices=exc.choices
+        ) from None
+
+
+def _sensed_forces(readings: Any) -> dict[str, np.ndarray]:
+    """The F/T forces with the sensor faults (before the guard), ``sensed_f_<sensor>``."""
+    return {f"sensed_f_{r.removesuffix('_ft')}": w.force for r, w in readings.wrenches.items()}
+
+
+def run_scenario(
     scenario: Scenario,
-    out: Path,
+    out: str | Path | None = None,
     quiet: bool = False,
     observers: Any = None,
     recorder: Any = None,
-) -> CarryResult:
-    """Run a scenario with phases; write the outputs into ``out``.
+) -> RunResult:
+    """Run a validated scenario; write the outputs into ``out`` (None: nothing written).
 
     ``observers`` (:class:`wbc.viz.observer.Observers`): live viewer / video recorder,
     their loop time reported as ``viewer_overhead_*`` metrics.
     ``recorder`` (:class:`wbc.qpbench.record.QPRecorder`): receives every QP of the IK
     cascade, tagged with robot, scenario and phase (``wbc run --record-qp``); needs
     ``controller.engine: wbc``.
+
+    Raises:
+        ConfigError: the robot, a stack or a push body is invalid (nothing written then).
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "scenario.yaml").write_text(
-        yaml.safe_dump(scenario.model_dump(mode="json"), sort_keys=False)
-    )
-    robot = load_robot(scenario_robot_config(scenario))
+    robot = load_scenario_robot(scenario)
     cfg = scenario.controller
     dt = 1.0 / cfg.rate_hz
-    sim = Simulation(robot, scenario.world, dt=dt, physics_dt=cfg.physics_dt, noise=cfg.ft.noise)
-    readings = sim.reset()
+    sim = Simulation(robot, scenario.world, dt=dt, physics_dt=cfg.physics_dt)
     box, place = _perception(scenario)
     ctrl = CarryController(robot, scenario, box, place)
     qp_tags = _attach_recorder(ctrl, recorder, scenario) if recorder is not None else None
     # Faults (wbc.sim.faults): the controller sees faulty-then-guarded readings; the tracker
-    # and the log keep the simulator's sensor values.
+    # and the log keep the simulator's sensor values (and the faulty forces, sensed_f_*).
     hooks = FaultHooks.build(scenario.faults, sim.mm, file=scenario.source)
     guard = SensorGuard(scenario.sensor_guard)
+    log_sensed = hooks.injector.config.active
+    if out is not None:  # everything checked: from here on the outputs are written
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "scenario.yaml").write_text(
+            yaml.safe_dump(scenario.model_dump(mode="json"), sort_keys=False)
+        )
+    readings = sim.reset()
     error: str | None = None
     fall_phase: str | None = None
     fall = FallDetector(float(robot.q_nominal[2]), FallConfig(), tilt_body="torso")
     torso_body = int(sim.model.site_bodyid[sim.mm.frame_sites["torso"]])
     tracker = MetricsTracker(scenario, robot, sim, place)
     log = LogWriter(meta={"robot": robot.name, "scenario": scenario.name, "dt": dt,
+                          "joint_names": robot.joint_names,
                           "phases": [p.name for p in scenario.phases],
                           "sole": [robot.config.sole.length, robot.config.sole.width]})  # fmt: skip
     budget = sum((p.max_duration or p.duration or 5.0) for p in scenario.phases) + 30.0
+    cop_errors: list[float] = []
     if observers is not None:
         observers.on_start(sim)
     wall0 = time.perf_counter()
@@ -106,7 +205,8 @@ def run_carry(
         if qp_tags is not None:
             qp_tags["phase"] = ctrl.phase_name or "settle"
         try:
-            cmd = ctrl.tick(guard.filter(hooks.on_readings(readings, now)))
+            sensed = hooks.on_readings(readings, now)  # the sensor faults
+            cmd = ctrl.tick(guard.filter(sensed))
             q_target = hooks.on_targets(sim.q_target, cmd.q_target, dt)
             hooks.before_step(sim.model, sim.data, now, ctrl.phase_name)
             sim.step(q_target, v_target=cmd.v_target, tau_ff=cmd.tau_ff)
@@ -122,6 +222,12 @@ def run_carry(
             fall_phase = ctrl.phase_name or ("settle" if ctrl.finished else None)
         row = tracker.update(ctrl, readings, cmd.solve_time_s)
         row.update(log_columns(readings, sim))  # q, world-frame wrenches, box quat (replays)
+        row["q_target"] = q_target
+        if log_sensed:
+            row.update(_sensed_forces(sensed))
+        cop = sim.ground_truth.foot_cop()
+        if cop is not None and np.all(np.isfinite(row["zmp"])):
+            cop_errors.append(float(np.linalg.norm(row["zmp"] - cop[:2])))
         log.record(**row)
         if observers is not None:
             observers.tick(readings, ctrl)
@@ -140,10 +246,16 @@ def run_carry(
         ctrl.failed = ctrl.phase_name or "timeout"
     metrics = tracker.finish(ctrl, fall.fell, wall)
     metrics.update(
+        scenario=scenario.name,
+        robot=robot.name,
         fall_time_s=fall.time,
         fall_phase=fall_phase,
         fall_reason=fall.reason,
         error=error,
+        ticks=len(log),
+        control_rate_hz=cfg.rate_hz,
+        zmp_true_cop_error_max_m=max(cop_errors) if cop_errors else None,
+        zmp_true_cop_error_median_m=float(np.median(cop_errors)) if cop_errors else None,
         faults=hooks.summary(),
         sensor_rejections=dict(guard.rejections),
         **ctrl.qp_policy.summary(),
@@ -152,12 +264,15 @@ def run_carry(
         metrics["success"] = False
     if observers is not None:
         metrics.update(observers.on_close(wall))
-    log.save(out / "log.npz")
-    write_metrics(out / "metrics.json", metrics)
-    from wbc.plots.figures import make_figures
+    result = RunResult(metrics=metrics, out_dir=None, log=log.arrays())
+    if out is not None:
+        log.save(out / "log.npz")
+        write_metrics(out / "metrics.json", metrics)
+        from wbc.plots.figures import make_figures
 
-    make_figures(out / "log.npz", out / "plots")
-    return CarryResult(metrics=metrics, out=out)
+        make_figures(out / "log.npz", out / "plots")
+        result.out_dir = out
+    return result
 
 
 def _attach_recorder(ctrl: CarryController, recorder: Any, scenario: Scenario) -> dict[str, Any]:

@@ -217,24 +217,18 @@ def build_recorded(scenario: str, every: int = 1) -> Path:
     """
     import tempfile
 
-    from wbc.control.runner import run_carry
-    from wbc.scenario.load import is_task_scenario, load_scenario
+    from wbc.control.runner import run_scenario
+    from wbc.scenario.load import load_scenario
 
     if every < 1:
         raise ConfigError(f"--record-every must be at least 1, not {every}")
-    if not is_task_scenario(scenario):
-        raise ConfigError(
-            f"scenario '{scenario}' poses no QP (a plain scenario holds the nominal posture); "
-            "record a task scenario (one with phases:)",
-            choices=list(RECORDED_SCENARIOS),
-        )
     task = load_scenario(scenario, ["controller.engine=wbc"])
     out = recorded_path(scenario)
     out.parent.mkdir(parents=True, exist_ok=True)
     run_dir = Path(tempfile.mkdtemp(prefix=f"wbc-record-{scenario}-"))
     recorder = QPRecorder(out, every=every)
     try:
-        run_carry(task, run_dir, quiet=True, recorder=recorder)
+        run_scenario(task, run_dir, quiet=True, recorder=recorder)
     finally:
         recorder.close()
     if not out.exists():

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import math
 import re
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -75,32 +77,101 @@ def apply_override(data: dict[str, Any], assignment: str, *, file: str | None = 
             node = node[part]
 
 
-def is_task_scenario(name_or_path: str | Path) -> bool:
-    """Whether a scenario file is a task scenario (it has ``phases:``).
+#: Files of a run in its output folder: a folder holding one of them holds a run.
+RUN_FILES = ("metrics.json", "log.npz", "scenario.yaml")
+
+
+def scenario_path(name_or_path: str | Path) -> Path:
+    """The file of a scenario given by name (``stand``: ``scenarios/stand.yaml``) or path.
 
     Raises:
-        ConfigError: no such file, or bad YAML.
+        ConfigError: a path that is no file (a folder, a missing file), or an unknown name
+            (the message lists the scenarios that exist).
     """
-    data = load_yaml(resolve("scenarios", name_or_path))
-    return isinstance(data, dict) and "phases" in data
+    path = Path(name_or_path)
+    if path.is_file():
+        return path
+    if path.is_dir():
+        raise ConfigError("is a folder, not a scenario file", file=path,
+                          choices=available("scenarios"))  # fmt: skip
+    if path.suffix and path.parent != Path(".") and path.parent.name != "scenarios":
+        raise ConfigError("file not found", file=path, choices=available("scenarios"))
+    return resolve("scenarios", name_or_path)
 
 
-def load_scenario(name_or_path: str | Path, overrides: list[str] | None = None) -> Scenario:
+def _check_finite(node: Any, path: Path, key: str = "") -> None:
+    """Every number of a scenario is finite (``.inf`` and ``.nan`` run no simulation)."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            _check_finite(v, path, f"{key}.{k}" if key else str(k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            _check_finite(v, path, f"{key}[{i}]")
+    elif isinstance(node, float) and not math.isfinite(node):
+        raise ConfigError(f"{node} is not a finite number", file=path, key=key)
+
+
+def load_scenario(name_or_path: str | Path, overrides: Sequence[str] | None = None) -> Scenario:
     """Read, override and validate a scenario (by name in ``scenarios/`` or by path).
 
     Raises:
-        ConfigError: missing file, bad YAML, bad override, or invalid content (file + key).
+        ConfigError: missing file, bad YAML, bad override, invalid content or a combination
+            that cannot run (file + key + what is allowed).
     """
-    path = resolve("scenarios", name_or_path)
+    path = scenario_path(name_or_path)
     data = load_yaml(path)
     if not isinstance(data, dict):
-        raise ConfigError("a scenario is a mapping", file=path)
+        kind = "empty" if data is None else f"a {type(data).__name__}"
+        raise ConfigError(f"a scenario is a mapping with phases:, this file is {kind}",
+                          file=path)  # fmt: skip
     for assignment in overrides or []:
         apply_override(data, assignment, file=str(path))
+    return _validated(data, path)
+
+
+def _validated(data: dict[str, Any], path: Path | str) -> Scenario:
+    if isinstance(data, dict) and isinstance(path, Path):
+        data.setdefault("name", path.stem)
+    _check_finite(data, Path(path))
     scenario = validate(Scenario, data, file=path)
     scenario.source = str(path)
     check_references(scenario)
     return scenario
+
+
+def override_scenario(scenario: Scenario, overrides: Sequence[str]) -> Scenario:
+    """A copy of ``scenario`` with ``--set`` assignments applied, validated again.
+
+    Raises:
+        ConfigError: as :func:`load_scenario`.
+    """
+    data = scenario.model_dump(mode="json")
+    source = scenario.source or "<scenario>"
+    for assignment in overrides:
+        apply_override(data, assignment, file=source)
+    return _validated(data, source)
+
+
+def check_output_dir(out: str | Path, *, overwrite: bool = False) -> Path:
+    """Refuse an output folder that is a file, or that holds a run unless ``overwrite``.
+
+    Nothing is created or changed here.
+
+    Raises:
+        ConfigError: naming the folder and ``--out`` / ``--overwrite``.
+    """
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ConfigError("is a file, not an output folder", file=out, key="--out")
+    held = [f for f in RUN_FILES if (out / f).exists()] if out.is_dir() else []
+    if held and not overwrite:
+        raise ConfigError(
+            f"already holds a run ({', '.join(held)}): choose another --out folder, or pass "
+            "--overwrite to write over it",
+            file=out,
+            key="--out",
+        )
+    return out
 
 
 def check_references(scenario: Scenario) -> None:
@@ -142,3 +213,51 @@ def check_references(scenario: Scenario) -> None:
     ):
         raise ConfigError("grasp phases need a world.object", file=scenario.source,
                           key="world.object")  # fmt: skip
+    check_combinations(scenario)
+
+
+#: [s] largest physics step a scenario may ask for (MuJoCo contacts go unstable above)
+MAX_PHYSICS_DT = 0.01
+
+
+def check_combinations(scenario: Scenario) -> None:
+    """Values that are each valid but cannot run together.
+
+    Raises:
+        ConfigError: naming the file, the key and what is allowed.
+    """
+    src, cfg = scenario.source, scenario.controller
+    if cfg.physics_dt > MAX_PHYSICS_DT:
+        raise ConfigError(f"physics step {cfg.physics_dt} s is above {MAX_PHYSICS_DT} s",
+                          file=src, key="controller.physics_dt")  # fmt: skip
+    period = 1.0 / cfg.rate_hz
+    substeps = round(period / cfg.physics_dt)
+    if substeps < 1 or abs(substeps * cfg.physics_dt - period) > 1e-9:
+        raise ConfigError(
+            f"the control period 1/rate_hz = {period:g} s must be a whole multiple of "
+            f"controller.physics_dt = {cfg.physics_dt:g} s",
+            file=src,
+            key="controller.rate_hz",
+        )
+    actions = {p.action.value for p in scenario.phases}
+    for i, phase in enumerate(scenario.phases):
+        if phase.action.value != "place":
+            continue
+        if scenario.world.object is None:
+            raise ConfigError("a place phase needs a world.object to place", file=src,
+                              key=f"phases[{i}]")  # fmt: skip
+        if scenario.perception.place_position is None:
+            raise ConfigError("a place phase needs perception.place_position [x, y, z] (m)",
+                              file=src, key="perception.place_position")  # fmt: skip
+    if "place" in actions and "lift" not in actions:
+        raise ConfigError("a place phase needs a lift phase before it (nothing is held)",
+                          file=src, key="phases")  # fmt: skip
+    names = [p.name for p in scenario.phases]
+    f = scenario.faults
+    for key, push in zip(f.push_keys(), f.all_pushes(), strict=True):
+        if push.phase is not None and push.phase not in names:
+            raise ConfigError(f"unknown phase '{push.phase}'", file=src, key=f"{key}.phase",
+                              choices=names)  # fmt: skip
+    if f.ft.end is not None and f.ft.end < f.ft.start:
+        raise ConfigError(f"ends before it starts ({f.ft.start} s)", file=src,
+                          key="faults.ft.end")  # fmt: skip

@@ -281,7 +281,8 @@ class Scenario(StrictModel):
     world: WorldConfig = Field(default_factory=WorldConfig)
     controller: ControllerConfig = Field(default_factory=ControllerConfig)
     perception: Perception = Field(default_factory=Perception)
-    phases: list[PhaseConfig] = Field(default_factory=list)
+    #: at least one (``stand``: a single ``stand`` phase); a file without is no scenario
+    phases: list[PhaseConfig] = Field(min_length=1)
     settle_time: NonNegative = 0.5  # [s] after the last phase, to check the final state
     #: [m] a scenario with a ``place`` phase succeeds only with the box's centre this close to
     #: ``perception.place_position`` at the end

@@ -41,12 +41,15 @@ class LogWriter:
         return self._rows
 
     def record(self, **columns: float | np.ndarray) -> None:
-        """Append one row; every row must hold the same column names."""
+        """Append one row; every row must hold the same column names. Values are stored as
+        floats, except text arrays (numpy ``U`` dtype, e.g. constraint names)."""
         if self._rows and columns.keys() != self._columns.keys():
             missing = set(self._columns) ^ set(columns)
             raise SimulationError(f"log row has different columns: {sorted(missing)}")
         for name, value in columns.items():
-            self._columns.setdefault(name, []).append(np.asarray(value, dtype=float))
+            text = isinstance(value, np.ndarray) and value.dtype.kind == "U"
+            row = np.asarray(value) if text else np.asarray(value, dtype=float)
+            self._columns.setdefault(name, []).append(row)
         self._rows += 1
 
     def arrays(self) -> dict[str, np.ndarray]:
@@ -111,7 +114,7 @@ def log_columns(readings: Any, sim: Any) -> dict[str, Any]:
 
     ``q`` (Pinocchio order), the four F/T wrenches in the world frame as
     ``f_<sensor>``, ``tau_<sensor>``, ``p_<sensor>`` (``left_wrist`` ... ``right_ankle``,
-    as :mod:`wbc.sim.runner` logs them) and the box orientation ``true_object_quat``
+    as :mod:`wbc.control.runner` logs them) and the box orientation ``true_object_quat``
     (xyzw, simulator truth: for display and evaluation only).
     """
     row: dict[str, Any] = {"q": np.asarray(readings.q, dtype=float).copy()}

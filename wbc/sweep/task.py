@@ -56,7 +56,8 @@ class RunTask:
         args = [*prefix, self.scenario]
         for key, value in self.overrides.items():
             args += ["--set", f"{key}={format_value(value)}"]
-        return [*args, "--out", self.out_dir, "--quiet"]
+        # only a point without metrics.json runs: what a killed run left is written over
+        return [*args, "--out", self.out_dir, "--overwrite", "--quiet"]
 
 
 @dataclass

@@ -7,9 +7,9 @@
 - :class:`JointVelocitySaturation`: cap on commanded joint velocities.
 - :class:`FaultHooks`: the calls a runner makes (see its module for the wiring).
 
-They sit in :mod:`wbc.sim` because both runners wire them around the simulator,
-the plain one of :mod:`wbc.sim.runner` included (:mod:`wbc.layers`);
-:mod:`wbc.faults` re-exports them next to the controller's QP failure policy.
+They sit in :mod:`wbc.sim` because they wrap the simulator, below the controller
+(:mod:`wbc.layers`); the runner (:mod:`wbc.control.runner`) wires them; :mod:`wbc.faults`
+re-exports them next to the controller's QP failure policy.
 """
 
 from wbc.sim.faults.config import FaultsConfig, FTFaultConfig, PushConfig
