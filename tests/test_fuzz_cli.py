@@ -95,8 +95,11 @@ WALK, SQUAT = _phase_key("carry_box", "walk"), _phase_key("carry_box", "squat")
 #: (scenario, override, words the message must contain): file, key, what is wrong, choices.
 BAD_OVERRIDES = [
     ("stand", "world.floor_friction=-1", ["stand.yaml", "world.floor_friction", "greater than"]),
-    ("stand", "duration=long", ["stand.yaml", "duration", "number"]),
-    ("stand", "durtion=3", ["stand.yaml", "durtion", "unknown key", "duration"]),
+    ("stand", "phases.stand.duration=long", ["stand.yaml", "phases[0].duration", "number"]),
+    ("stand", "settle_tme=3", ["stand.yaml", "settle_tme", "unknown key", "settle_time"]),
+    ("stand", "phases.stand.duration=.inf", ["stand.yaml", "phases[0].duration", "finite"]),
+    ("stand", "controller.rate_hz=300", ["stand.yaml", "controller.rate_hz", "multiple"]),
+    ("stand", "phases.stand.action=place", ["stand.yaml", "world.object"]),
     ("stand", "robot=asimo", ["stand.yaml", "robot", "talos", "g1"]),
     ("stand", "faults.push.force=-5", ["faults.push.force", "greater than"]),
     ("stand", "faults.push.direction=sideways", ["faults.push.direction", "forward", "left"]),
@@ -135,10 +138,6 @@ def test_bad_overrides_name_key_and_choices(
 ) -> None:
     if not _accepts(command, scenario):
         pytest.skip(f"wbc {command} does not take {scenario} yet")
-    if command == "validate" and ".body=" in override:
-        pytest.skip(
-            "push bodies are checked against the MuJoCo model, which validate does not build"
-        )
     code, stderr = _cli(command, scenario, "--set", override)
     assert code == 2, stderr
     _check_message(stderr, None)
@@ -170,3 +169,55 @@ def test_a_real_process_prints_no_traceback(tmp_path: Path) -> None:
     assert proc.returncode == 2
     _check_message(proc.stderr, path)
     assert "line 1" in proc.stderr or "line 2" in proc.stderr  # where the YAML breaks
+
+
+def _stand() -> dict:
+    return yaml.safe_load((data_dir("scenarios") / "stand.yaml").read_text())
+
+
+@FUZZ
+@given(data=st.data())
+def test_run_refuses_mutated_scenarios_before_writing(tmp_path: Path, data: st.DataObject) -> None:
+    """A mutated scenario that validate refuses: run refuses it too, with exit code 2, and
+    creates no output folder (runs that validate are not started: they take seconds)."""
+    path = _write(tmp_path, dump(data.draw(mutated(_stand()))))
+    code, stderr = _cli("validate", str(path))
+    assert code in (0, 2), stderr
+    if code == 0:
+        return
+    out = tmp_path / f"out_{next(_counter)}"
+    code, stderr = _cli("run", str(path), "--out", str(out), "--quiet")
+    assert code == 2, stderr
+    _check_message(stderr, None)
+    assert not out.exists()
+
+
+def _stack(name: str) -> dict:
+    return yaml.safe_load((data_dir("tasks") / f"{name}.yaml").read_text())
+
+
+@FUZZ
+@given(data=st.data())
+def test_validate_a_scenario_on_a_mutated_stack_file(tmp_path: Path, data: st.DataObject) -> None:
+    """A phase's stack file, mutated: validate loads it with the phase's roles; 0 or 2."""
+    stack = _write(tmp_path, dump(data.draw(mutated(_stack("carry")))))
+    scenario = _stand()
+    scenario["phases"][0]["stack"] = str(stack)
+    path = _write(tmp_path, dump(scenario))
+    code, stderr = _cli("validate", str(path))
+    assert code in (0, 2), stderr
+    if code == 2:
+        _check_message(stderr, None)
+
+
+@FUZZ
+@given(text=yaml_text())
+def test_validate_a_scenario_on_a_malformed_stack_file(tmp_path: Path, text: str) -> None:
+    stack = _write(tmp_path, text)
+    scenario = _stand()
+    scenario["phases"][0]["stack"] = str(stack)
+    path = _write(tmp_path, dump(scenario))
+    code, stderr = _cli("validate", str(path))
+    assert code in (0, 2), stderr
+    if code == 2:
+        _check_message(stderr, None)

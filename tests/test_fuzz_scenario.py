@@ -1,7 +1,6 @@
 """Fuzzing the scenario loaders and ``--set`` overrides: only WbcError, never another exception.
 
-Covers the task-scenario format (:mod:`wbc.scenario`) and the foundation's simple
-scenarios (:mod:`wbc.sim.scenario`), on every file of ``scenarios/``.
+Covers the one scenario format (:mod:`wbc.scenario`) on every file of ``scenarios/``.
 """
 
 from __future__ import annotations
@@ -36,16 +35,8 @@ def _scenario_files() -> list[Path]:
         return []
 
 
-def _loader_of(path: Path) -> str:
-    """The loader a scenario file is written for: phases/controller -> wbc.scenario."""
-    data = yaml.safe_load(path.read_text()) or {}
-    if "phases" in data or "controller" in data:
-        return "wbc.scenario"
-    return "wbc.sim.scenario"
-
-
 SCENARIOS = [pytest.param(p, id=p.stem) for p in _scenario_files()]
-LOADERS = ["wbc.scenario", "wbc.sim.scenario"]
+LOADERS = ["wbc.scenario"]
 
 
 def _write(tmp_path: Path, text: str) -> Path:
@@ -67,7 +58,7 @@ def test_malformed_scenario_text(tmp_path: Path, module: str, text: str) -> None
 @FUZZ
 @given(data=st.data())
 def test_mutated_scenarios(tmp_path: Path, path: Path, data: st.DataObject) -> None:
-    load = _loader(_loader_of(path))
+    load = _loader("wbc.scenario")
     doc = data.draw(mutated(yaml.safe_load(path.read_text())))
     bad = _write(tmp_path, dump(doc))
     error = assert_only_wbc_errors(lambda: load(bad))
@@ -91,8 +82,7 @@ _key_part = st.one_of(
     value=st.one_of(junk_values.map(lambda v: yaml.safe_dump(v).strip()), st.text(max_size=10)),
 )
 def test_random_overrides(path: Path, keys: list[str], value: str) -> None:
-    module = _loader_of(path)
-    load = _loader(module)
+    load = _loader("wbc.scenario")
     assignment = f"{'.'.join(keys)}={value}"
     assert_only_wbc_errors(lambda: load(path, [assignment]))
 
