@@ -143,6 +143,19 @@ def test_injector_nan_inf_window_and_sensor_choice() -> None:
     assert bad == injector.counts["nan"] + injector.counts["inf"]
 
 
+def test_injector_latency_delivers_the_reading_that_old() -> None:
+    """10 ms latency at 1 kHz: the force read at t - 0.01 s, the first one before."""
+    injector = FaultInjector(FTFaultConfig(sensors=["left_ankle_ft"], latency=0.01), seed=0)
+    delivered = []
+    for k in range(30):
+        t = 0.001 * k
+        out = injector.apply(_readings(t, f=float(k)), t)
+        delivered.append(out.wrenches["left_ankle_ft"].force[2])
+        assert out.wrenches["right_ankle_ft"].force[2] == float(k)  # not a faulty sensor
+    assert delivered[:11] == [0.0] * 11
+    assert delivered[11:] == [float(k - 10) for k in range(11, 30)]
+
+
 def test_guard_rejects_nan_inf_and_absurd_and_holds_last_good() -> None:
     guard = SensorGuard(SensorGuardConfig(max_force=1000.0))
     good = guard.filter(_readings(0.0, f=12.0))

@@ -99,3 +99,18 @@ def test_the_runner_writes_metrics_when_the_loop_fails(tmp_path: Path) -> None:
     assert "SimulationError" in metrics["error"] and "in a row" in metrics["error"]
     assert metrics["failed_phase"] is not None
     assert metrics["faults"]["ft_faults_injected"]["nan"] >= 5
+
+
+def test_sensor_latency_is_applied_logged_and_seeded(tmp_path: Path) -> None:
+    """faults.ft: 20 ms latency plus noise; the delivered forces are logged, and the same
+    faults.seed gives the same run."""
+    overrides = ("faults.ft.latency=0.02", "faults.ft.force_std=1.0", "faults.seed=4")
+    runs = [run_scenario(_stand(*overrides), None, quiet=True) for _ in range(2)]
+    log = runs[0].log
+    assert runs[0].success
+    sensed, true = log["sensed_f_left_ankle"], log["f_left_ankle"]
+    assert np.all(np.isfinite(sensed)) and not np.allclose(sensed, true)
+    assert np.array_equal(sensed, runs[1].log["sensed_f_left_ankle"])
+    assert not np.array_equal(
+        sensed, run_scenario(_stand(*overrides[:2]), None, quiet=True).log["sensed_f_left_ankle"]
+    )

@@ -16,6 +16,7 @@ Example (``scenarios/*.yaml`` or ``--set faults.push.force=300``)::
         torque_std: 0.2           # [N m]
         dropout: 0.01             # probability per tick per sensor
         nan_probability: 0.001    # probability per tick per sensor of a NaN reading
+        latency: 0.01             # [s] every reading arrives this late
       joint_velocity_limit: 3.0   # [rad/s] cap on commanded joint velocities
 
 All faults are off by default; every random draw comes from ``seed``.
@@ -123,6 +124,8 @@ class FTFaultConfig(StrictModel):
         dropout_mode: a lost reading repeats the previous one (``hold``) or reads ``nan``.
         nan_probability: probability per tick and sensor of a NaN reading.
         inf_probability: probability per tick and sensor of an infinite reading.
+        latency: every reading of the sensors is delivered this late [s] (the newest
+            reading at least this old; before the first one is, the first).
         start: faults active from this time [s].
         end: faults active until this time [s] (None: to the end).
     """
@@ -136,6 +139,7 @@ class FTFaultConfig(StrictModel):
     dropout_mode: Literal["hold", "nan"] = "hold"
     nan_probability: Probability = 0.0
     inf_probability: Probability = 0.0
+    latency: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
     start: NonNegative = 0.0
     end: NonNegative | None = None
 
@@ -149,6 +153,7 @@ class FTFaultConfig(StrictModel):
             or self.dropout
             or self.nan_probability
             or self.inf_probability
+            or self.latency
         )
 
 

@@ -1,4 +1,8 @@
-"""Sensor faults: noise, bias, dropout and NaN/Inf readings on the F/T sensors.
+"""Sensor faults: latency, noise, bias, dropout and NaN/Inf readings on the F/T sensors.
+
+The one sensor-fault model of a run (the ``faults.ft`` section): the runner
+(:mod:`wbc.control.runner`) applies it between the simulator and the controller and logs
+what it delivered (``sensed_f_<sensor>``); the simulator's own readings are exact.
 
 :class:`FaultInjector` sits between the simulator's sensors and the controller:
 ``readings = injector.apply(reader.read(data), t)``. It is seeded, so a run
@@ -8,7 +12,7 @@ with faults is reproducible.
 from __future__ import annotations
 
 import dataclasses
-from collections import Counter
+from collections import Counter, deque
 
 import numpy as np
 
@@ -19,9 +23,9 @@ from wbc.sim.sensors import SensorReadings, Wrench
 class FaultInjector:
     """Corrupts the F/T readings of :class:`SensorReadings` as a :class:`FTFaultConfig` says.
 
-    Per tick and sensor, in this order: a dropout (the reading is lost: the previous
-    delivered reading repeats, or NaN), else a NaN or an Inf reading, else the true
-    reading plus bias plus white noise.
+    Per tick and sensor, in this order: the reading ``latency`` seconds old is taken, then
+    a dropout (the reading is lost: the previous delivered reading repeats, or NaN), else
+    a NaN or an Inf reading, else that reading plus bias plus white noise.
 
     Args:
         config: the faults.
@@ -39,7 +43,17 @@ class FaultInjector:
     def reset(self) -> None:
         self._rng = np.random.default_rng(self.seed)
         self._last: dict[str, Wrench] = {}
+        self._history: deque[tuple[float, dict[str, Wrench]]] = deque()
         self.counts: Counter[str] = Counter()
+
+    def _delayed(self, readings: SensorReadings, t: float) -> dict[str, Wrench]:
+        """The wrenches of the newest readings at least ``latency`` old (the oldest kept
+        before any is)."""
+        self._history.append((t, dict(readings.wrenches)))
+        latency = self.config.latency
+        while len(self._history) > 1 and self._history[1][0] <= t - latency + 1e-9:
+            self._history.popleft()
+        return dict(self._history[0][1])
 
     def _in_window(self, t: float) -> bool:
         c = self.config
@@ -75,6 +89,9 @@ class FaultInjector:
         if not self.config.active or not self._in_window(t):
             return readings
         wrenches = dict(readings.wrenches)
+        if self.config.latency:
+            delayed = self._delayed(readings, t)
+            wrenches.update({r: delayed[r] for r in self.config.sensors if r in delayed})
         for role in self.config.sensors:
             if role not in wrenches:
                 continue
