@@ -102,3 +102,18 @@ def test_the_stack_file_chooses_the_method(tmp_path) -> None:
     path.write_text("extends: reach\nmethod: cascade\n")
     assert TaskPrioritySolver(robot, load_stack(path, robot)).method == "cascade"
     assert TaskPrioritySolver(robot, load_stack("reach", robot)).method == "hierarchical"
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_active_rows_hold_with_equality(seed: int) -> None:
+    """The reported active rows hold with equality at the solution, and there are some (the
+    random problem's far targets press on the bounds and inequalities); each has a name."""
+    hard, levels = random_problem(seed)
+    hqp = HierarchicalQP(QPSolver("proxqp"))
+    v, results = hqp.solve(levels, hard)
+    G, h = hard.inequality_rows()
+    active = results[0].active_rows
+    assert active.size > 0
+    np.testing.assert_allclose(G[active] @ v, h[active], atol=1e-6)
+    names = results[0].active
+    assert len(names) == active.size and all("[" in n for n in names)

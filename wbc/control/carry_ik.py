@@ -89,6 +89,36 @@ _HOLD_MARGIN = 1e-4
 _FRAMES = ("left_sole", "right_sole", "left_hand", "right_hand", "pelvis", "torso")
 
 
+#: roles whose error norms the log keeps every tick, and their units
+LOGGED_ROLES = (
+    "com",
+    "left_hand",
+    "right_hand",
+    "left_palm",
+    "right_palm",
+    "left_wrist_axis",
+    "right_wrist_axis",
+    "torso",
+    "pelvis",
+    "waist",
+    "posture",
+)
+LOGGED_UNITS = ("m", "m", "m", "1", "1", "1", "1", "rad", "rad", "m", "rad")
+#: levels whose residuals the log keeps
+MAX_LEVELS = 3
+
+
+@dataclass
+class Diagnostics:
+    """One tick of the IK, for the log: role error norms (shape (len(LOGGED_ROLES),), in
+    LOGGED_UNITS, NaN where absent), level residuals (shape (MAX_LEVELS,), weighted rows'
+    units [m/s, rad/s], NaN below the last level), the active hard rows' names."""
+
+    errors: np.ndarray
+    residuals: np.ndarray
+    active: list[str]
+
+
 class Engine(Protocol):
     """What solves a stack: one velocity per tick (``TaskPrioritySolver``, ``PlacoEngine``)."""
 
@@ -213,6 +243,9 @@ class CarryIK:
         self._blend: tuple[float, dict[str, float]] | None = None
         self._time = 0.0
         self.recorder: Any = None
+        #: the first failed solve: time, stack, message, conflicting rows, the levels and
+        #: task errors of the tick before (written into metrics.json by the runner)
+        self.first_failure: dict[str, Any] | None = None
         self.tags: dict[str, Any] = {}
         self.choice = stack
         self.stack, self.engine = self._get(stack)
@@ -465,15 +498,38 @@ class CarryIK:
             solver.tags.update(self.tags)
         try:
             v = solver.solve(self._q, self.dt)
-        except InfeasibleQP:
+        except InfeasibleQP as exc:
+            self._note_failure(exc)
             raise
         except QPError as exc:
+            self._note_failure(exc)
             raise InfeasibleQP(f"{self.engine_name}: {exc}", level=exc.level) from exc
         except RuntimeError as exc:  # placo
+            self._note_failure(exc)
             raise InfeasibleQP(f"{self.engine_name}: {exc}") from exc
         self._q = pin.integrate(self.robot.model, self._q, v * self.dt)
         self._dirty = True
         return self.q
+
+    def diagnostics(self) -> Diagnostics:
+        """What the last solve did, for the log and the viewer (wbc engine; NaN and none
+        for placo): the error norm of each role of :data:`LOGGED_ROLES` (NaN if the stack
+        lacks it or it is off), each level's residual, the active hard rows' names."""
+        errors = np.full(len(LOGGED_ROLES), np.nan)
+        residuals = np.full(MAX_LEVELS, np.nan)
+        active: list[str] = []
+        engine = self.engine
+        if isinstance(engine, TaskPrioritySolver):
+            by_task = engine.task_errors()
+            for i, role in enumerate(LOGGED_ROLES):
+                if role in by_task and self._on.get(role, True):
+                    errors[i] = by_task[role]
+            levels = engine.levels
+            for k, lv in enumerate(levels[:MAX_LEVELS]):
+                residuals[k] = lv.residual
+            # the rows active at the solution (one DAQP solve: the same for every level)
+            active = list(dict.fromkeys(name for lv in levels for name in lv.active))
+        return Diagnostics(errors, residuals, active)
 
     @property
     def relaxable_levels(self) -> int:
@@ -482,6 +538,30 @@ class CarryIK:
         if self.engine_name != "wbc":
             return 0
         return max(len(self.stack.levels) - 1, 0)
+
+    def _note_failure(self, exc: Exception) -> None:
+        """Keep the first failed tick's report (:attr:`first_failure`)."""
+        if self.first_failure is not None:
+            return
+        engine = self.engine
+        levels = engine.levels if isinstance(engine, TaskPrioritySolver) else None
+        self.first_failure = {
+            "time_s": self._time,
+            "stack": self.stack.name,
+            "stack_file": self.stack.source,
+            "engine": self.engine_name,
+            "message": str(exc),
+            "conflicts": list(getattr(exc, "conflicts", [])),
+            "level": getattr(exc, "level", None),
+            "levels_before": None
+            if levels is None
+            else [
+                {"level": lv.level, "residual": lv.residual, "active": lv.active} for lv in levels
+            ],
+            "task_errors_before": {}
+            if not isinstance(self.engine, TaskPrioritySolver)
+            else self.engine.task_errors(),
+        }
 
     def report(self) -> Any:
         """The wbc engine's last report (levels, task errors), None for placo."""

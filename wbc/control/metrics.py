@@ -23,6 +23,13 @@ SIDES = ("left", "right")
 MIN_LIFT_RISE = 0.02
 
 
+#: active hard rows of the IK kept in the log per tick (the first ones), and their name length
+ACTIVE_LOGGED = 4
+ACTIVE_CHARS = 64
+#: [m] an IK hand error above this in the place is reported as the place's target unreached
+UNREACHED = 0.01
+
+
 class MetricsTracker:
     """Collects what the metrics need while a scenario runs."""
 
@@ -44,6 +51,8 @@ class MetricsTracker:
         obj = sim.ground_truth.object_pose()
         self.obj_z0 = obj[0][2] if obj is not None else None
         self.max_rise = 0.0  # [m] highest rise of the box above its start (truth)
+        #: the place phase's largest IK hand error [m] and the hard rows active then
+        self.place_ik: tuple[float, list[str]] | None = None
 
     def _hands_mid(self) -> np.ndarray:
         d, mm = self.sim.data, self.sim.mm
@@ -88,6 +97,14 @@ class MetricsTracker:
         self._walked(c)
         e = est.estimate
         nan3 = np.full(3, np.nan)
+        diag = c.ik.diagnostics()
+        active = (diag.active + [""] * ACTIVE_LOGGED)[:ACTIVE_LOGGED]
+        if action is Action.PLACE:  # why a place falls short: the IK's hands and limits
+            hands = (
+                float(np.nanmax(diag.errors[1:3])) if np.isfinite(diag.errors[1:3]).any() else 0.0
+            )
+            if self.place_ik is None or hands >= self.place_ik[0]:
+                self.place_ik = (hands, list(diag.active))
         return dict(
             time=r.time,
             phase=float(c.index),
@@ -118,6 +135,10 @@ class MetricsTracker:
             true_hand_left=self.sim.data.site_xpos[self.sim.mm.frame_sites["left_hand"]].copy(),
             true_hand_right=self.sim.data.site_xpos[self.sim.mm.frame_sites["right_hand"]].copy(),
             solve_time_us=solve_time * 1e6,
+            ik_error=diag.errors,
+            ik_residual=diag.residuals,
+            ik_active=np.array(active, dtype=f"<U{ACTIVE_CHARS}"),
+            ik_n_active=float(len(diag.active)),
             true_object_position=obj_pos,
             true_object_com=obj_com,
             true_object_mass=truth.object_mass or 0.0,
@@ -193,7 +214,32 @@ class MetricsTracker:
             "robot_mass_kg": self.robot.mass,
             "compensation": self.scenario.controller.compensation.value,
             "final_feet_center": feet,
+            # the first failed IK solve (stack, message, conflicting rows, levels before)
+            "ik_first_failure": c.ik.first_failure,
+            "failure_reason": None if success else self._reason(fell, placed, place_err, c),
         }
+
+    def _reason(self, fell: bool, placed: bool, place_err: float | None, c: CarryController) -> str:
+        """One line on why the run failed, with what the IK saw where it explains it."""
+        if fell:
+            text = "fell"
+        elif self.object_dropped:
+            text = "the box was dropped"
+        elif c.failed is not None:
+            text = f"phase '{c.failed}' failed"
+        elif not placed and place_err is not None:
+            text = f"the box is {100 * place_err:.1f} cm from its place target"
+        else:
+            text = "not every phase completed"
+        if self.place_ik is not None and self.place_ik[0] > UNREACHED:
+            hands, active = self.place_ik
+            text += (
+                f"; in the place the IK's hands stayed up to {1000 * hands:.0f} mm off their "
+                "targets"
+            )
+            if active:
+                text += f", held by the hard rows {', '.join(active)}"
+        return text
 
     def _walked(self, c: CarryController) -> float:
         """Largest forward distance of the measured feet midpoint from the start [m]."""

@@ -8,6 +8,7 @@ print(solver.report())
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -116,6 +117,7 @@ class TaskPrioritySolver:
         self._initialized = False
         self._last: Report | None = None
         self._last_levels: list[LevelResult] = []
+        self._last_rows: tuple[list[Level], float] | None = None
         self._last_time = 0.0
         # per level: (rows per task, A, b, task spans), reused while the masks stay
         self._rows: dict[int, tuple[tuple[int, ...], np.ndarray, np.ndarray, list[Any]]] = {}
@@ -158,6 +160,7 @@ class TaskPrioritySolver:
         levels = [self._stack_level(k, level, cfg, dt) for k, level in enumerate(self.stack.levels)]
         solver = self.hqp if self.hqp is not None and self.recorder is None else self.cascade
         v, self._last_levels = solver.solve(levels, hard, tick=self.tick)
+        self._last_rows = (levels, dt)
         self.tick += 1
         self._last_time = time.perf_counter() - t0
         return v
@@ -182,6 +185,29 @@ class TaskPrioritySolver:
     def step(self, q: np.ndarray, dt: float) -> np.ndarray:
         """Configuration after one tick: ``integrate(q, solve(q, dt) dt)``, shape (nq,)."""
         return pin.integrate(self.robot.model, q, self.solve(q, dt) * dt)
+
+    @property
+    def levels(self) -> list[LevelResult]:
+        """The last tick's level results (cheap: :meth:`report` also evaluates every task)."""
+        return list(self._last_levels)
+
+    def task_errors(self) -> dict[str, float]:
+        """Norm of each task's error at the start of the last tick [the task's units], read
+        back from its rows (``b = -sqrt(weight) gain e / dt``): no kinematics, so it is
+        cheap enough to log every tick. Tasks with a zero weight or gain are left out."""
+        if self._last_rows is None:
+            return {}
+        levels, dt = self._last_rows
+        out: dict[str, float] = {}
+        for tasks, level in zip(self.stack.levels, levels, strict=False):
+            by_name = {t.name: t for t in tasks}
+            for name, start, stop in level.tasks:
+                t = by_name[name]
+                scale = math.sqrt(t.weight) * t.gain
+                if scale > 0.0:
+                    b = level.b[start:stop]
+                    out[name] = math.sqrt(float(b @ b)) * dt / scale
+        return out
 
     def report(self) -> Report:
         """Task errors at the current configuration and the last tick's level results."""

@@ -22,7 +22,7 @@ How a task level ``min ||A_k v - b_k||^2`` becomes such a group, exactly:
 Measured against the exact cascade (:class:`wbc.ik.hierarchy.Cascade`) on the carry stack
 and on random conflicting problems: level residuals equal to 1e-4 or better
 (``tests/test_ik_hqp.py``). Reports are the cascade's: per level its residual and the hard
-inequality rows active at the solution (from DAQP's multipliers); an infeasible hard set
+inequality rows active at the solution; an infeasible hard set
 raises :class:`~wbc.errors.InfeasibleQP` naming the conflicting rows.
 """
 
@@ -50,6 +50,8 @@ _BIG = 1e30
 EPS = 1e-9
 #: exit flags of DAQP that mean solved (2: some soft rows could not all hold, as expected)
 _SOLVED = (1, 2)
+#: a hard row within this of its bound (relative, DAQP's primal tolerance) is active
+ACTIVE_TOL = 1e-6
 
 
 def daqp_available() -> bool:
@@ -150,7 +152,7 @@ class HierarchicalQP:
             raise QPError(f"DAQP's hierarchical solve failed (exit flag {flag})")
         v = np.array(x[:nv], dtype=float)
         elapsed = (time.perf_counter() - t0) / max(len(levels), 1)
-        active = _ActiveRows(np.asarray(info["lam"]), hard, n, buf.stops[-1])
+        active = _ActiveRows(v, hard)
         results = []
         for k, lv in enumerate(levels):
             e = lv.A @ v - lv.b
@@ -203,27 +205,18 @@ class _Buffers:
 
 
 class _ActiveRows:
-    """Active hard inequality rows from DAQP's multipliers (called once, when needed)."""
+    """Active hard inequality rows at the solution (called once, when needed): the rows of
+    ``hard.inequality_rows()`` that hold with equality, to DAQP's primal tolerance. (DAQP's
+    multipliers after a hierarchical solve are the last level's only.)"""
 
-    def __init__(self, lam: np.ndarray, hard: HardConstraints, n: int, first_in: int) -> None:
-        self.lam = lam
+    def __init__(self, v: np.ndarray, hard: HardConstraints) -> None:
+        self.v = v
         self.hard = hard
-        self.n = n  # number of variables (simple bounds) before the general rows
-        self.first_in = first_in  # first general row of the hard inequalities
+        self._rows: np.ndarray | None = None
 
     def __call__(self) -> np.ndarray:
-        """Indices into ``hard.inequality_rows()`` of the rows with a nonzero multiplier.
-
-        DAQP's multipliers are ordered as its rows: the simple bounds (positive: upper
-        bound active, negative: lower), then the general rows (:class:`_Buffers`).
-        """
-        hard, lam = self.hard, self.lam
-        nv, m_in = hard.nv, hard.G.shape[0]
-        start = self.n + self.first_in
-        ineq = np.flatnonzero(lam[start : start + m_in] > 0.0)
-        bounds = lam[:nv]
-        up = np.flatnonzero(np.isfinite(hard.ub))
-        lo = np.flatnonzero(np.isfinite(hard.lb))
-        up_rows = m_in + np.flatnonzero(bounds[up] > 0.0)
-        lo_rows = m_in + up.size + np.flatnonzero(bounds[lo] < 0.0)
-        return np.concatenate((ineq, up_rows, lo_rows)).astype(int)
+        if self._rows is None:
+            G, h = self.hard.inequality_rows()
+            gap = h - G @ self.v if G.shape[0] else np.zeros(0)
+            self._rows = np.flatnonzero(gap <= ACTIVE_TOL * (1.0 + np.abs(h)))
+        return self._rows
