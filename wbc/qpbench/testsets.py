@@ -28,8 +28,8 @@ from wbc.qpbench.record import QPRecorder, load_records
 TESTSET_DIR = Path(os.environ.get("WBC_QPBENCH_DIR", "runs/qpbench")) / "testsets"
 #: Reference solvers of the ``builtin_piqp_reference`` variant (see generate.py).
 PIQP_REFERENCE = ("piqp", "clarabel")
-#: Scenarios whose recorded runs make test sets. ``stand`` is a plain scenario (it holds
-#: the nominal posture without IK): its QPs are the ``stand`` phases of these runs.
+#: Scenarios whose recorded runs make test sets (``stand``'s QPs, one stand phase, are
+#: those of the ``stand`` phases of these runs).
 RECORDED_SCENARIOS = ("squat", "lift_box", "carry_box", "carry_box_g1")
 
 
