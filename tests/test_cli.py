@@ -182,6 +182,13 @@ def test_log_and_metrics_files(tmp_path):
         ("levels: [[{name: com, type: com}]]\n", ["phases", "required"]),  # a stack file
         ("name: talos\nurdf: talos.urdf\n", ["phases", "required"]),  # a robot file
         ("phases: [{name: s, action: stand, duration: .inf}]\n", ["phases[0].duration", "finite"]),
+        ("phases: [{name: s, action: stand, duration: 1e400}]\n", ["phases[0].duration", "number"]),
+        ("phases: [{name: s, action: stand, duration: '3'}]\n", ["phases[0].duration", "number"]),
+        ("phases: [{name: s, action: stand, duration: true}]\n", ["phases[0].duration", "number"]),
+        (
+            "phases: [{name: s, action: stand, duration: 1}]\ncontroller: {identification: 1}\n",
+            ["controller.identification", "boolean"],
+        ),
         (
             "phases: [{name: s, action: stand, duration: 1}]\ncontroller: {rate_hz: 300}\n",
             ["controller.rate_hz", "multiple"],

@@ -71,6 +71,20 @@ def test_malformed_files(tmp_path: Path, command: str, text: str) -> None:
         _check_message(stderr, path)
 
 
+@pytest.mark.parametrize("command", ["validate", "run"])
+@FUZZ
+@given(blob=st.binary(max_size=64))
+def test_binary_files(tmp_path: Path, command: str, blob: bytes) -> None:
+    """Whatever the bytes, never a traceback: a file that is no scenario is exit code 2."""
+    path = tmp_path / f"blob_{next(_counter)}.yaml"
+    path.write_bytes(blob)
+    out = tmp_path / f"out_{next(_counter)}"
+    code, stderr = _cli(command, str(path), *(["--out", str(out)] if command == "run" else []))
+    assert code == 2, stderr
+    _check_message(stderr, path)
+    assert not out.exists()
+
+
 @FUZZ
 @given(data=st.data())
 def test_validate_mutated_carry_box(tmp_path: Path, data: st.DataObject) -> None:

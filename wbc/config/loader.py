@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -30,6 +31,10 @@ def load_yaml(path: str | Path) -> Any:
         text = path.read_text()
     except FileNotFoundError:
         raise ConfigError("file not found", file=path) from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"not a text (UTF-8) file: byte {exc.start} cannot be decoded", file=path
+        ) from None
     except OSError as exc:
         raise ConfigError(f"cannot read file: {exc}", file=path) from None
     try:
@@ -51,7 +56,14 @@ def _dotted(loc: tuple[Any, ...]) -> str:
     return out
 
 
-def validate(model: type[M], data: Any, *, file: str | Path | None = None, prefix: str = "") -> M:
+def validate(
+    model: type[M],
+    data: Any,
+    *,
+    file: str | Path | None = None,
+    prefix: str = "",
+    strict: bool = False,
+) -> M:
     """Validate ``data`` against ``model``; the first error names file and dotted key.
 
     Args:
@@ -59,6 +71,9 @@ def validate(model: type[M], data: Any, *, file: str | Path | None = None, prefi
         data: parsed YAML.
         file: file the data came from, for the message.
         prefix: dotted key of ``data`` inside the file, for nested validation.
+        strict: no conversion between types: a string (``'3'``, or ``1e400`` unquoted,
+            which YAML reads as a string) and ``true`` are no numbers, ``1`` is no
+            boolean; lists still fill tuples (validated as JSON in pydantic's strict mode).
 
     Raises:
         ConfigError: with ``file``, ``key`` and, for literal/enum errors, the valid choices.
@@ -66,6 +81,9 @@ def validate(model: type[M], data: Any, *, file: str | Path | None = None, prefi
     if data is None:
         data = {}
     try:
+        if strict:
+            text = json.dumps(data, default=str)
+            return model.model_validate_json(text, strict=True)
         return model.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]

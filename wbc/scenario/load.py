@@ -134,7 +134,7 @@ def _validated(data: dict[str, Any], path: Path | str) -> Scenario:
     if isinstance(data, dict) and isinstance(path, Path):
         data.setdefault("name", path.stem)
     _check_finite(data, Path(path))
-    scenario = validate(Scenario, data, file=path)
+    scenario = validate(Scenario, data, file=path, strict=True)
     scenario.source = str(path)
     check_references(scenario)
     return scenario
