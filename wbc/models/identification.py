@@ -84,6 +84,8 @@ class ObjectEstimate:
             z is the grasp-frame origin's height while not observable.
         com_std: standard deviations [m], shape (3,); inf for an unobservable component.
         com_grasp: CoG in the grasp frame [m], shape (3,).
+        com_grasp_std: its standard deviations [m], shape (3,) (grasp-frame axes; inf along
+            an unobservable direction: the grasp frame's z while it kept one orientation).
         com_from_zmp: horizontal CoG from the ZMP [m], shape (2,) (nan if no ZMP samples).
         com_from_zmp_std: its standard deviation [m], shape (2,).
         vertical_observable: the samples span enough orientations for the vertical CoG.
@@ -101,6 +103,7 @@ class ObjectEstimate:
     vertical_observable: bool
     lifted: bool
     n_samples: int
+    com_grasp_std: FloatArray = field(default_factory=lambda: np.full(3, np.inf))
 
 
 @dataclass
@@ -234,6 +237,24 @@ class ObjectIdentifier:
             wrench[j, 3:] -= np.cross(R_h[j] @ np.asarray(hand.com, dtype=float), weight)
         return wrench
 
+    def restart(self, forgetting: float | None = None) -> None:
+        """Forget every sample so far, keep the tare and the lift-off state.
+
+        For a still hold after a transient (the lift, the stand-up) whose samples bias the
+        estimate: the hold's samples alone are then used, with ``forgetting`` (default: as
+        before; 1 keeps them all).
+        """
+        if forgetting is not None:
+            if not 0.0 < forgetting <= 1.0:
+                raise ModelError(f"forgetting must be in (0, 1], got {forgetting}")
+            self.forgetting = forgetting
+        self._pending.clear()
+        self._mass = _Accumulator(1)
+        self._moment = _Accumulator(3)
+        self._zmp_sums = np.zeros((5, 2))
+        self._zmp_count = 0
+        self._n = 0
+
     # -- streaming ----------------------------------------------------------
     def update(self, sample: WristSample) -> ObjectEstimate:
         """Process one tick and return the estimate (:meth:`push` is the cheap form)."""
@@ -299,8 +320,13 @@ class ObjectIdentifier:
         R, o = self._last_pose
         com = o + R @ com_grasp
         com_std = np.sqrt(np.clip(np.diag(R @ cov_c @ R.T), 0.0, None))
+        grasp_std = np.sqrt(np.clip(np.diag(cov_c), 0.0, None))
         if not observable:
             com_std[2] = np.inf
+            # the unobservable direction is gravity's in the grasp frame: inf on the axes
+            # it has a share of
+            g_grasp = R.T @ self.g_vec / np.linalg.norm(self.g_vec)
+            grasp_std[np.abs(g_grasp) > 0.1] = np.inf
         zmp_com, zmp_std = self._zmp_estimate(mass)
         return ObjectEstimate(
             mass=mass,
@@ -313,6 +339,7 @@ class ObjectIdentifier:
             vertical_observable=observable,
             lifted=self.detector.lifted,
             n_samples=self._n,
+            com_grasp_std=grasp_std,
         )
 
     def _solve_moment(self) -> tuple[FloatArray, FloatArray, bool]:
