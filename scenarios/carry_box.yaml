@@ -113,9 +113,11 @@ phases:
     action: stand_up
     duration: 3.0
     targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.34}
-  # Still, with the box: the identification converges (the lift's transient biased it by 6 %);
-  # it is frozen while walking (controller.identify_while_walking).
-  - {name: hold, action: stand, duration: 2.0}
+  # Still, with the box: the identification restarts (the lift's transient biased it by 6 %)
+  # and converges; it is frozen while walking (controller.identify_while_walking). The box is
+  # pitched 0.2 rad (11 deg) about the grasp axis and back (tilt, wbc.control.phases.Stand):
+  # from a single orientation its CoG height does not show in the wrist torques.
+  - {name: hold, action: stand, duration: 5.0, targets: {tilt: 0.2}}
   # Sideways first: walking straight ahead from the grasp, the knees hit the pick stand
   # (the bent knees are 0.19-0.22 m ahead of the ankles and 0.37 m high).
   # Slow steps (1.5 s, 40 % double support): at 0.9 s the lateral weight transfer with the box

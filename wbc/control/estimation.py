@@ -6,7 +6,12 @@
 - the vertical load of the object on the hands;
 - the measured ZMP from the ankle sensors (and the support polygon);
 - the object's mass and CoG, by :class:`wbc.models.identification.ObjectIdentifier`
-  from the lift on (its lift-off detector excludes samples while the box rests).
+  from the lift on (its lift-off detector excludes samples while the box rests), in the
+  **grasp frame**: origin the midpoint of the two grasp points, axes fixed to the hands
+  (x forward, y from the right grasp point to the left, z up at the first sample), all from
+  the encoders and the base pose; the hands' own weight (the grippers below the wrist
+  sensors, from the robot model) removed at their current orientation, so that a tilt of
+  the held box (the hold's ``tilt`` target) makes the vertical CoG observable.
 """
 
 from __future__ import annotations
@@ -14,17 +19,75 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from wbc.control.references import ramp
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import lowpass_alpha
-from wbc.models.identification import ObjectEstimate, ObjectIdentifier, WristSample
+from wbc.models.identification import HandModel, ObjectEstimate, ObjectIdentifier, WristSample
 from wbc.models.lift_off import LiftOffDetector
 from wbc.robot.model import Robot
 from wbc.sim.sensors import SensorReadings
 from wbc.sim.support import SupportMonitor
 
 SIDES = ("left", "right")
+
+
+def _below(model: pin.Model, frame: int, stop: set[int]) -> bool:
+    """Whether the parent-frame chain of ``frame`` reaches one of ``stop``."""
+    while frame != 0:
+        if frame in stop:
+            return True
+        frame = model.frames[frame].parentFrame
+    return False
+
+
+def hand_model(robot: Robot, sensor_frame: str, q: np.ndarray) -> HandModel:
+    """What hangs below one wrist sensor (the gripper), from the robot model at ``q``, shape
+    (nq,): its mass [kg] and CoM [m] in the sensor frame.
+
+    The links fused into the sensor's joint beyond the sensor carry their inertia on their
+    fixed-joint frames (pinocchio 3); the moving joints beyond it (the gripper's) count whole.
+    """
+    model = robot.model
+    sensor = robot.frame_id(sensor_frame)
+    f_s = model.frames[sensor]
+    data = model.createData()
+    pin.forwardKinematics(model, data, q)
+    pin.updateFramePlacements(model, data)
+    pieces: list[tuple[float, np.ndarray]] = []  # (mass [kg], CoM in the world [m])
+    if model.frames[f_s.parentFrame].type == pin.FrameType.JOINT:
+        stop = {sensor}
+        inertia = model.inertias[f_s.parentJoint]
+        pieces.append((inertia.mass, data.oMi[f_s.parentJoint].act(inertia.lever)))
+    else:
+        stop = {sensor, f_s.parentFrame}
+        for fid, fr in enumerate(model.frames):
+            if (fr.type == pin.FrameType.FIXED_JOINT and fr.parentJoint == f_s.parentJoint
+                    and _below(model, fid, stop)):  # fmt: skip
+                inertia = fr.placement.act(fr.inertia)
+                pieces.append((inertia.mass, data.oMi[fr.parentJoint].act(inertia.lever)))
+    for j in range(1, model.njoints):
+        if j != f_s.parentJoint and _below(
+            model, model.getFrameId(model.names[j], pin.FrameType.JOINT), stop
+        ):
+            inertia = model.inertias[j]
+            pieces.append((inertia.mass, data.oMi[j].act(inertia.lever)))
+    mass = float(sum(m for m, _ in pieces))
+    if mass <= 0.0:
+        return HandModel(0.0)
+    com = sum(m * c for m, c in pieces) / mass
+    return HandModel(mass, data.oMf[sensor].actInv(com))
+
+
+def _grasp_axes(p_left: np.ndarray, p_right: np.ndarray) -> np.ndarray:
+    """Grasp-frame axes [x y z], shape (3, 3): y from the right grasp point to the left,
+    x horizontal and perpendicular to it (forward), z = x cross y."""
+    y = p_left - p_right
+    y /= np.linalg.norm(y)
+    x = np.cross(y, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, y, np.cross(x, y)])
 
 
 @dataclass
@@ -70,11 +133,27 @@ class Estimator:
         self.zmp: np.ndarray | None = None
         self.zmp_margin = float("nan")
         self.readings: SensorReadings | None = None
+        self._data = robot.new_data()
+        self._frames = {
+            s: (robot.frame_id(robot.frame(f"{s}_hand")),
+                robot.frame_id(robot.frame(f"{s}_wrist_ft"))) for s in SIDES
+        }  # fmt: skip
+        #: each hand's rotation to the grasp frame, fixed at the first identification sample
+        self._hand_grasp: dict[str, np.ndarray] | None = None
+        #: grasp frame (origin [m], shape (3,); rotation, shape (3, 3)) this tick, encoders
+        self.grasp_pose: tuple[np.ndarray, np.ndarray] | None = None
+        self._R_sensors = np.tile(np.eye(3), (2, 1, 1))
+        #: the estimate the controller used before :meth:`restart_identification`, served
+        #: until the restarted identifier has RESTART_SAMPLES samples
+        self._previous: ObjectEstimate | None = None
         self._alpha_load = lowpass_alpha(0.5, dt)
         self.load_slow = 0.0  # [N] the load low-passed at 0.5 Hz, for compensation
         #: [s] the model goes from the measured load to the identified one over this time
         self.model_blend_s = 0.0
         self._identified_since: float | None = None
+
+    #: samples of a restarted identification before its estimate replaces the previous one
+    RESTART_SAMPLES = 40
 
     def tare(self, readings: SensorReadings) -> None:
         """Add a pre-contact sample to the hands' tare (their own weight)."""
@@ -83,16 +162,51 @@ class Estimator:
             w = readings.wrenches[f"{s}_wrist_ft"]
             self._tare[s] += (np.r_[w.force, w.torque] - self._tare[s]) / self._tare_n
         self.tared = True
-        self.identifier.tare(self._sample(readings, tared=False))
+        if self.identifier.hand_models is None:  # the grippers' weight, from the robot model
+            self.identifier.hand_models = [
+                hand_model(self.robot, self.robot.frame(f"{s}_wrist_ft"), readings.q) for s in SIDES
+            ]
+        self._kinematics(readings)
+        self.identifier.tare(self._sample(readings))
+        self._hand_grasp = None  # the grasp frame is fixed at the first identification sample
 
-    def _sample(self, r: SensorReadings, tared: bool) -> WristSample:
+    def restart_identification(self) -> None:
+        """Identify from here on only (a still hold after the lift's transient), without
+        forgetting; the previous estimate is served meanwhile (:attr:`RESTART_SAMPLES`)."""
+        if not self.identification or not self.lifted:
+            return
+        self._previous = self.estimate
+        self.identifier.restart(forgetting=1.0)
+
+    def _kinematics(self, r: SensorReadings) -> None:
+        """Wrist sensor orientations and the grasp frame from the encoders and base pose."""
+        model, data = self.robot.model, self._data
+        pin.forwardKinematics(model, data, r.q)
+        hands = {}
+        for k, s in enumerate(SIDES):
+            hand, sensor = self._frames[s]
+            hands[s] = pin.updateFramePlacement(model, data, hand)
+            self._R_sensors[k] = pin.updateFramePlacement(model, data, sensor).rotation
+        o = 0.5 * (hands["left"].translation + hands["right"].translation)
+        if self._hand_grasp is None:
+            axes = _grasp_axes(hands["left"].translation, hands["right"].translation)
+            self._hand_grasp = {s: hands[s].rotation.T @ axes for s in SIDES}
+        # the mean of both hands' view of the grasp frame, back onto a rotation
+        u, _, vt = np.linalg.svd(sum(hands[s].rotation @ self._hand_grasp[s] for s in SIDES))
+        self.grasp_pose = (o, u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt)
+
+    def _sample(self, r: SensorReadings) -> WristSample:
         ws = [r.wrenches[f"{s}_wrist_ft"] for s in SIDES]
+        o, R = self.grasp_pose if self.grasp_pose is not None else (None, None)
         return WristSample(
             p_hands=np.array([w.point for w in ws]),
             f_hands=np.array([w.force for w in ws]),
             tau_hands=np.array([w.torque for w in ws]),
+            R_world_grasp=R,
+            p_grasp=o,
             zmp=self.zmp[:2] if self.zmp is not None else None,
             com=self._com if self.zmp is not None else None,
+            R_world_hands=self._R_sensors.copy(),
         )
 
     def update(self, readings: SensorReadings, com: np.ndarray) -> None:
@@ -108,8 +222,15 @@ class Estimator:
             h.point = w.point.copy()
         self.load_slow += self._alpha_load * (self.load - self.load_slow)
         self.zmp_margin, self.zmp = self.support.zmp_margin(readings)
-        if self.identification and self.identifying and not self.frozen:
-            self.estimate = self.identifier.update(self._sample(readings, tared=False))
+        if self.identification and self.identifying:
+            self._kinematics(readings)
+            if not self.frozen:
+                est = self.identifier.update(self._sample(readings))
+                if self._previous is not None and est.n_samples < self.RESTART_SAMPLES:
+                    est = self._previous
+                else:
+                    self._previous = None
+                self.estimate = est
 
     def squeeze_force(self, side: str, palm_normal: np.ndarray) -> float:
         """Inward force of one hand [N]: the box pushes the palm back along ``-palm_normal``."""
@@ -132,15 +253,19 @@ class Estimator:
     def object_model(self) -> tuple[float, np.ndarray]:
         """Mass [kg] and CoG [m] of the held object the controller believes in.
 
-        Identified values once available; before, the measured load (low-passed, 0.5 Hz)
-        at the hands' midpoint.
+        Identified values once available, the CoG carried by the grasp frame as it is now
+        (its height the grasp point's while the vertical CoG is not observable); before,
+        the measured load (low-passed, 0.5 Hz) at the wrist sensors' midpoint.
         """
         mid = self.sensor_midpoint
         est = self.estimate
         m_load = max(self.load_slow, 0.0) / G
-        if self.identification and est is not None and est.lifted and np.isfinite(est.mass):
-            com = mid.copy()
-            com[:2] = mid[:2] + est.com_grasp[:2]
+        if (self.identification and est is not None and est.lifted and np.isfinite(est.mass)
+                and self.grasp_pose is not None):  # fmt: skip
+            o, R = self.grasp_pose
+            com = o + R @ est.com_grasp
+            if not est.vertical_observable:
+                com[2] = o[2]
             now = self.readings.time if self.readings is not None else 0.0
             if self._identified_since is None:
                 self._identified_since = now

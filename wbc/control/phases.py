@@ -44,7 +44,56 @@ class Behaviour:
 
 
 class Stand(Behaviour):
-    """Hold the current references."""
+    """Hold the current references; holding a lifted box with a ``tilt`` target, pitch it
+    by ``tilt`` about the grasp axis and back (the vertical CoG becomes observable).
+
+    The tilt turns both hands' wrist axes about the line through the grasp points (the
+    grasp points stay): still for :attr:`SETTLE_S`, up over :attr:`TILT_UP` of the time
+    left before the last :attr:`AFTER_S`, held, down over as long. The identification
+    restarts at the phase's start: the hold's samples alone, none of the lift's transient.
+    """
+
+    SETTLE_S = 0.5  # [s] still before the tilt
+    AFTER_S = 1.0  # [s] still after it
+    TILT_UP = 0.35  # share of the tilt's time going up (as much coming back)
+
+    def start(self, c: CarryController) -> None:
+        super().start(c)
+        r = c.refs
+        self.tilting = (self.targets.tilt != 0.0 and r.hands_active and c.estimator.lifted
+                        and c.estimator.identifying)  # fmt: skip
+        if not self.tilting:
+            return
+        c.estimator.restart_identification()
+        self.wrist0 = {}
+        for s in SIDES:
+            axis = r.wrist_axis[s]
+            self.wrist0[s] = (c.wrist_axis if axis is None else axis).copy()
+        self.axis = r.normal("right")  # right -> left grasp point: the grasp axis
+        self.span = max(self.duration - self.SETTLE_S - self.AFTER_S, 0.0)
+
+    def tilt_angle(self, t: float) -> float:
+        """The box's pitch [rad] at ``t`` [s] since the phase began."""
+        if not self.tilting or self.span <= 0.0:
+            return 0.0
+        u = (t - self.SETTLE_S) / self.span
+        up = smooth(u / self.TILT_UP)
+        down = smooth((u - (1.0 - self.TILT_UP)) / self.TILT_UP)
+        return self.targets.tilt * (up - down)
+
+    def update(self, c: CarryController, t: float) -> bool:
+        if self.tilting:
+            R = axis_rotation(self.axis, self.tilt_angle(t))
+            for s in SIDES:
+                c.refs.wrist_axis[s] = R @ self.wrist0[s]
+        return t >= self.duration
+
+
+def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation by ``angle`` [rad] about the unit ``axis``, shape (3, 3) (Rodrigues)."""
+    k = np.asarray(axis, dtype=float)
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
 
 
 class Squat(Behaviour):

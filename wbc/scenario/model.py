@@ -247,6 +247,10 @@ class PhaseTargets(StrictModel):
     #: fraction of single support by which the swing foot has landed (it holds on the ground
     #: for the rest): the joint servos' lag landed it late, the ZMP reference had moved on
     swing_end: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
+    #: [rad] stand (a hold with the box): the held box is pitched by this about the grasp
+    #: axis (the line through both grasp points) and back, smoothly, during the phase, so
+    #: that its vertical CoG shows in the wrist torques and is identified; 0: no tilt
+    tilt: Annotated[float, Field(ge=-0.35, le=0.35)] = 0.0
 
 
 class PhaseConfig(StrictModel):
