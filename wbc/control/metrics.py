@@ -30,6 +30,11 @@ ACTIVE_CHARS = 64
 UNREACHED = 0.01
 
 
+def _finite(v: float | np.floating) -> float | None:
+    """A float for metrics.json, None when infinite or undefined."""
+    return float(v) if np.isfinite(v) else None
+
+
 class MetricsTracker:
     """Collects what the metrics need while a scenario runs."""
 
@@ -48,6 +53,9 @@ class MetricsTracker:
         self.margin_now = float("nan")
         self.start_feet: np.ndarray | None = None
         self.com_error: float | None = None
+        #: the identification's last update (estimate - truth in the grasp frame [m], shape
+        #: (3,); the estimate's standard deviations there [m], shape (3,); mass std [kg])
+        self.ident: tuple[np.ndarray, np.ndarray, float] | None = None
         obj = sim.ground_truth.object_pose()
         self.obj_z0 = obj[0][2] if obj is not None else None
         self.max_rise = 0.0  # [m] highest rise of the box above its start (truth)
@@ -97,6 +105,16 @@ class MetricsTracker:
         self._walked(c)
         e = est.estimate
         nan3 = np.full(3, np.nan)
+        # the estimate against the truth in the frame it lives in: the grasp frame of the
+        # encoders (a box slipping in the grasp moves its true CoG there)
+        true_grasp, pitch = nan3, np.nan
+        if est.grasp_pose is not None and est.identifying:
+            o, R = est.grasp_pose
+            true_grasp = R.T @ (obj_com - o)
+            pitch = float(np.arctan2(-R[2, 0], R[0, 0]))
+            if (e is not None and e.lifted and np.isfinite(e.mass) and not est.frozen
+                    and action is not Action.LIFT):  # fmt: skip
+                self.ident = (e.com_grasp - true_grasp, e.com_grasp_std.copy(), e.mass_std)
         diag = c.ik.diagnostics()
         active = (diag.active + [""] * ACTIVE_LOGGED)[:ACTIVE_LOGGED]
         if action is Action.PLACE:  # why a place falls short: the IK's hands and limits
@@ -124,6 +142,11 @@ class MetricsTracker:
             mass_estimate=e.mass if e is not None else np.nan,
             mass_std=e.mass_std if e is not None else np.nan,
             com_estimate=e.com if e is not None else nan3,
+            com_std=e.com_std if e is not None else nan3,
+            com_grasp_estimate=e.com_grasp if e is not None else nan3,
+            com_grasp_std=e.com_grasp_std if e is not None else nan3,
+            true_com_grasp=true_grasp,
+            grasp_pitch=pitch,
             lifted=float(est.lifted),
             waist_offset=c.waist_offset,
             stabilizer_offset=c.stabilizer.offset,
@@ -198,7 +221,18 @@ class MetricsTracker:
             "true_object_mass_kg": true_mass,
             "identified_object_mass_kg": ident,
             "mass_error_pct": err,
-            "com_xy_error_m": self.com_error,
+            # the identification's final estimate (end of the hold: frozen while walking)
+            # against the truth, in the grasp frame (x, y about horizontal, z up)
+            "com_xy_error_m": _finite(float(np.linalg.norm(self.ident[0][:2])))
+            if self.ident
+            else None,
+            "com_z_error_m": _finite(float(abs(self.ident[0][2]))) if self.ident else None,
+            "com_error_grasp_m": [_finite(v) for v in self.ident[0]] if self.ident else None,
+            "com_std_m": [_finite(v) for v in self.ident[1]] if self.ident else None,
+            "mass_std_kg": _finite(self.ident[2]) if self.ident else None,
+            # the controller's CoG model (world) against the truth, last while the box is
+            # held (walk and place included: slips in the grasp add to it)
+            "com_xy_error_held_m": self.com_error,
             "min_zmp_margin_m": margin,
             "max_zmp_shift_lift_m": shift,
             "walked_distance_m": walked,

@@ -5,7 +5,9 @@
 - ``fig7_zmp_support.png``: measured ZMP against its reference and the support-polygon
   margin over time (Fig. 7);
 - ``fig9_walk.png``: CoM, ZMP and footprints seen from above while walking (Fig. 9);
-- ``fig10_identification.png``: identified mass and CoG against the truth (Fig. 10).
+- ``fig10_identification.png``: identified mass and CoG converging, each with its 2-sigma
+  band and the true value, the CoG in the grasp frame it is identified in, and the tilt of
+  the grasp (Fig. 10).
 """
 
 from __future__ import annotations
@@ -100,17 +102,64 @@ def fig_walk(
     plt.close(fig)
 
 
+def _band(ax: plt.Axes, t: np.ndarray, value: np.ndarray, std: np.ndarray, label: str) -> None:
+    """An estimate with its 2-sigma band (where the std is finite)."""
+    (line,) = ax.plot(t, value, label=label)
+    ok = np.isfinite(value) & np.isfinite(std)
+    ax.fill_between(t, value - 2.0 * std, value + 2.0 * std, where=ok, color=line.get_color(),
+                    alpha=0.25, lw=0, label="±2σ")  # fmt: skip
+
+
+def _zoom(ax: plt.Axes, *curves: np.ndarray, pad: float) -> None:
+    """Y limits around the finite values of ``curves`` (the first seconds of an estimate
+    span metres and would hide its convergence), at least ``pad`` either side."""
+    v = np.concatenate([np.asarray(c, dtype=float).ravel() for c in curves])
+    v = v[np.isfinite(v)]
+    if len(v):
+        lo, hi = np.percentile(v, [2, 98])
+        ax.set_ylim(lo - pad, hi + pad)
+
+
 def fig_identification(log: dict[str, np.ndarray], names: list[str], path: Path) -> None:
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
+    """Mass and CoG estimates over time, each with its 2-sigma band and the true value, in
+    the frame the estimate lives in: the CoG in the grasp frame (origin the grasp points'
+    midpoint, axes turning with the hands; the truth brought into it each tick). Only the
+    ticks where the box is held (the truth in the grasp frame finite) are drawn."""
     t = log["time"]
-    axes[0].plot(t, log["mass_estimate"], label="identified mass")
-    axes[0].plot(t, log["true_object_mass"], "k--", lw=0.8, label="true mass")
+    grasp = "com_grasp_estimate" in log and "true_com_grasp" in log
+    rows = 5 if grasp else 2
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.0 * rows + 1), sharex=True)
+    sel = np.isfinite(log["mass_estimate"])
+    if grasp:
+        sel &= np.isfinite(log["true_com_grasp"]).all(axis=1)
+    if not sel.any():
+        sel = np.ones_like(t, dtype=bool)
+    ts = t[sel]
+    m, m_std = log["mass_estimate"][sel], log.get("mass_std", np.full_like(t, np.nan))[sel]
+    _band(axes[0], ts, m, m_std, "identified mass")
+    axes[0].plot(ts, log["true_object_mass"][sel], "k--", lw=0.8, label="true mass")
+    _zoom(axes[0], log["true_object_mass"][sel], m[len(m) // 4 :], pad=0.2)
     axes[0].set_ylabel("mass [kg]")
-    for i, axis in enumerate("xy"):
-        axes[1].plot(t, log["com_estimate"][:, i], label=f"identified CoG {axis}")
-        axes[1].plot(t, log["true_object_com"][:, i], "--", lw=0.8, label=f"true CoG {axis}")
-    axes[1].set_ylabel("CoG [m]")
-    axes[1].set_xlabel("time [s]")
+    if not grasp:  # a log from before the grasp-frame columns: world frame, as it was
+        for i, axis in enumerate("xy"):
+            axes[1].plot(ts, log["com_estimate"][sel, i], label=f"identified CoG {axis}")
+            axes[1].plot(ts, log["true_object_com"][sel, i], "--", lw=0.8,
+                         label=f"true CoG {axis}")  # fmt: skip
+        axes[1].set_ylabel("CoG (world) [m]")
+    else:
+        est, std = log["com_grasp_estimate"][sel], log["com_grasp_std"][sel]
+        true = log["true_com_grasp"][sel]
+        for i, axis in enumerate("xyz"):
+            ax = axes[1 + i]
+            _band(ax, ts, 100.0 * est[:, i], 100.0 * std[:, i], f"identified CoG {axis}")
+            ax.plot(ts, 100.0 * true[:, i], "k--", lw=0.8, label=f"true CoG {axis}")
+            _zoom(ax, 100.0 * true[:, i], 100.0 * est[len(est) // 4 :, i], pad=1.0)
+            ax.set_ylabel(f"{axis}, grasp frame [cm]")
+        if "grasp_pitch" in log:
+            axes[4].plot(ts, np.degrees(log["grasp_pitch"][sel]), label="grasp pitch")
+            axes[4].set_ylabel("tilt [deg]")
+    axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlim(ts[0], ts[-1])
     _finish(fig, axes, log, names, path)
 
 
