@@ -210,28 +210,25 @@ def _stack(name: str) -> dict:
     return yaml.safe_load((data_dir("tasks") / f"{name}.yaml").read_text())
 
 
-@FUZZ
-@given(data=st.data())
-def test_validate_a_scenario_on_a_mutated_stack_file(tmp_path: Path, data: st.DataObject) -> None:
-    """A phase's stack file, mutated: validate loads it with the phase's roles; 0 or 2."""
-    stack = _write(tmp_path, dump(data.draw(mutated(_stack("carry")))))
+def _validate_on_stack(tmp_path: Path, stack_text: str) -> None:
+    """``wbc validate`` of ``stand`` whose phase solves the stack ``stack_text``: 0 or 2."""
+    stack = _write(tmp_path, stack_text)
     scenario = _stand()
     scenario["phases"][0]["stack"] = str(stack)
-    path = _write(tmp_path, dump(scenario))
-    code, stderr = _cli("validate", str(path))
+    code, stderr = _cli("validate", str(_write(tmp_path, dump(scenario))))
     assert code in (0, 2), stderr
     if code == 2:
         _check_message(stderr, None)
+
+
+@FUZZ
+@given(data=st.data())
+def test_validate_a_scenario_on_a_mutated_stack_file(tmp_path: Path, data: st.DataObject) -> None:
+    """A phase's stack file, mutated: validate loads it with the phase's roles."""
+    _validate_on_stack(tmp_path, dump(data.draw(mutated(_stack("carry")))))
 
 
 @FUZZ
 @given(text=yaml_text())
 def test_validate_a_scenario_on_a_malformed_stack_file(tmp_path: Path, text: str) -> None:
-    stack = _write(tmp_path, text)
-    scenario = _stand()
-    scenario["phases"][0]["stack"] = str(stack)
-    path = _write(tmp_path, dump(scenario))
-    code, stderr = _cli("validate", str(path))
-    assert code in (0, 2), stderr
-    if code == 2:
-        _check_message(stderr, None)
+    _validate_on_stack(tmp_path, text)

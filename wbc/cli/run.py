@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from wbc.cli import viewer
+from wbc.cli.options import add_set_option
 from wbc.errors import ConfigError
 
 #: The scenario ``wbc run`` runs without argument.
@@ -49,16 +50,7 @@ def add_parser(subparsers: Any) -> None:
         default=DEFAULT_SCENARIO,
         help=f"scenario name (scenarios/<name>.yaml) or path (default: {DEFAULT_SCENARIO})",
     )
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a scenario value by dotted key, the value parsed as YAML; list items "
-        "by index or by name (e.g. --set robot=g1 --set phases.stand.duration=2 "
-        "--set phases[0].duration=2 --set world.floor_friction=0.6); repeatable",
-    )
+    add_set_option(p)
     p.add_argument(
         "--out",
         type=Path,

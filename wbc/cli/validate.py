@@ -12,6 +12,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from wbc.cli.options import add_set_option
+
 
 def add_parser(subparsers: Any) -> None:
     """Register the ``validate`` sub-command."""
@@ -21,14 +23,7 @@ def add_parser(subparsers: Any) -> None:
         description="Validate a scenario (and the robot it names). Exit 0: valid, 2: invalid.",
     )
     p.add_argument("scenario", help="scenario name (scenarios/<name>.yaml) or path")
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a value by dotted key before validating; repeatable",
-    )
+    add_set_option(p)
     p.set_defaults(func=validate)
 
 
