@@ -25,7 +25,7 @@ def page(tmp_path_factory):
     # carry_box cut to its first phases: robot, box, stands, targets, phase labels
     phases = (
         "phases=[{name: stand, action: stand, stack: carry, duration: 0.3},"
-        " {name: squat, action: squat, stack: squat, duration: 0.3, targets: {com_drop: 0.1}}]"
+        " {name: squat, action: squat, duration: 0.3, targets: {com_drop: 0.1}}]"
     )
     argv = ["run", "carry_box", "--quiet", "--out", str(run), "--set", phases]
     assert main([*argv, "--set", "settle_time=0.0"]) in (0, 1)

@@ -145,7 +145,7 @@ def test_carry_box_video(tmp_path):
     out, video = tmp_path / "run", tmp_path / "carry_box.mp4"
     phases = (
         "phases=[{name: stand, action: stand, stack: carry, duration: 0.4},"
-        " {name: squat, action: squat, stack: squat, duration: 0.6, targets: {com_drop: 0.1}}]"
+        " {name: squat, action: squat, duration: 0.6, targets: {com_drop: 0.1}}]"
     )
     argv = ["run", "carry_box", "--quiet", "--out", str(out), "--set", phases]
     argv += ["--set", "settle_time=0.1", "--video", str(video)]
