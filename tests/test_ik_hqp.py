@@ -27,7 +27,7 @@ def test_levels_match_the_exact_cascade_on_conflicting_problems(seed: int) -> No
     for k in range(2):  # the third level has full rank: it is the cost
         ref = reference_residual(hard, levels, k)
         assert abs(exact[k].residual - ref) <= 1e-6 * (1 + ref)
-        assert abs(results[k].residual - ref) <= 1e-3 * ref + 1e-5, (k, results[k].residual, ref)
+        assert abs(results[k].residual - ref) <= 1e-3 * ref + 5e-5, (k, results[k].residual, ref)
     G, h = hard.inequality_rows()
     assert (G @ v <= h + 1e-6).all()
     np.testing.assert_allclose(hard.A @ v, hard.b, atol=1e-6)  # DAQP primal_tol

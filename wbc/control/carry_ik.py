@@ -238,6 +238,9 @@ class CarryIK:
         self._dirty = True
         self._on: dict[str, bool] = dict.fromkeys(SWITCHED, False)
         self._held: dict[int, float] = {}
+        self._joint_index = {name: j for j, name in enumerate(robot.joint_names)}
+        self._hold_lo = np.asarray(robot.model.lowerPositionLimit[7:]) + _HOLD_MARGIN
+        self._hold_hi = np.asarray(robot.model.upperPositionLimit[7:]) - _HOLD_MARGIN
         self._payload: tuple[float, np.ndarray] = (0.0, np.zeros(3))
         self._shift = np.zeros(3)
         self._blend: tuple[float, dict[str, float]] | None = None
@@ -460,20 +463,21 @@ class CarryIK:
         if values is None:
             self._held.clear()
         else:
-            lo = self.robot.model.lowerPositionLimit
-            hi = self.robot.model.upperPositionLimit
+            index, lo, hi = self._joint_index, self._hold_lo, self._hold_hi
             for name, value in values.items():
-                j = self.robot.joint_index(name)
-                v = min(max(value, lo[7 + j] + _HOLD_MARGIN), hi[7 + j] - _HOLD_MARGIN)
-                self._held[j] = float(v)
-                self._q[7 + j] = self._held[j]
+                j = index[name] if name in index else self.robot.joint_index(name)
+                v = float(min(max(value, lo[j]), hi[j]))
+                self._held[j] = v
+                self._q[7 + j] = v
             self._dirty = True
         self._apply_held()
 
     def _apply_held(self) -> None:
         held = next((c for c in self.stack.constraints if isinstance(c, HeldJoints)), None)
         if held is not None:
-            held.joints = sorted(self._held)
+            joints = sorted(self._held)
+            if joints != held.joints:
+                held.joints = joints
         elif self._held:
             raise ConfigError(
                 "the controller holds joints but the stack has no held_joints constraint",

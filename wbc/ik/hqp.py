@@ -7,23 +7,29 @@ slacks then frozen for the groups below.
 
 How a task level ``min ||A_k v - b_k||^2`` becomes such a group, exactly:
 
-- **Residual variables.** DAQP measures a soft row's slack in its normalised (least
-  distance) form, so a group of rows ``A_k v = b_k`` would minimise the distances to the
-  rows' hyperplanes, not ``||A_k v - b_k||``: the task weights inside a level would be lost
-  (scaling a row changes nothing). Each level gets its residual as variables instead,
-  ``x = (v, w_0, w_1, ...)``: the hard rows ``A_k v - w_k = b_k`` define them, and the
-  level's soft group is ``w_k = 0``, unit rows whose slack is the residual itself.
+- **Rows of equal norm.** DAQP works on the least-distance form of the QP (``u = R v``,
+  ``H = R^T R``) and measures a soft row's slack per *normalised* row, i.e. as the distance
+  of ``v`` to the row's hyperplane in the metric of ``H``: a group ``A_k v = b_k`` would
+  minimise ``sum_i (a_i v - b_i)^2 / (a_i H^-1 a_i^T)``, not ``||A_k v - b_k||^2``, and the
+  weights inside a level would be lost (measured: levels 3-30 % above the exact optimum on
+  random conflicting problems). The level is therefore given to DAQP as the equivalent rows
+  ``Q^T [A_k; 0] v = Q^T [b_k; 0]``, ``Q`` orthogonal (the same least-squares problem, the
+  same optimal set) chosen so that every row has the same norm in that metric: with
+  ``A_k H^-1 A_k^T = U L U^T`` and a normalised Hadamard matrix ``F`` (entries
+  ``+-1/sqrt(p)``, ``p`` the level's row count rounded up to a power of two, the rows
+  padded with zeros), ``Q = U F`` gives each row the norm ``trace(L) / p``. Then DAQP's
+  objective is ``||A_k v - b_k||^2`` up to a constant: the hierarchy is exact, with no
+  variable added.
 - **The lowest level as the cost.** A lowest level whose rows have full column rank (the
-  posture and damping regularisers) leaves no freedom below it: it is the cost,
-  ``c ||A v - b||^2 + eps ||x||^2``, scaled by :data:`COST_SCALE` so that it never trades
-  against the soft groups' slacks (weighted by ``1 / rho_soft``). Solved as a group of its
-  own it would need one residual variable per row (70 on Talos): 20 times slower.
+  posture and damping regularisers) leaves no freedom below it: it is the cost
+  ``c/2 ||A v - b||^2 + eps ||v||^2``, scaled by :data:`COST_SCALE` so that it never trades
+  against the soft groups' slacks (weighted by ``1 / rho_soft``).
 
 Measured against the exact cascade (:class:`wbc.ik.hierarchy.Cascade`) on the carry stack
 and on random conflicting problems: level residuals equal to 1e-4 or better
 (``tests/test_ik_hqp.py``). Reports are the cascade's: per level its residual and the hard
-inequality rows active at the solution; an infeasible hard set
-raises :class:`~wbc.errors.InfeasibleQP` naming the conflicting rows.
+inequality rows active at the solution; an infeasible hard set raises
+:class:`~wbc.errors.InfeasibleQP` naming the conflicting rows.
 """
 
 from __future__ import annotations
@@ -33,16 +39,18 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
+from scipy.linalg import cho_factor, cho_solve
+from scipy.linalg.lapack import dsyevd
 
 from wbc.errors import InfeasibleQP, QPError
 from wbc.ik.hard import HardConstraints, find_conflicts
 from wbc.ik.hierarchy import Level, LevelResult
 from wbc.ik.solvers import QPSolver
 
-#: slack weight of DAQP's soft groups [1] (measured on the carry stack: 1e-6 left 2e-5 on
-#: level 0, 1e-9 leaves 2e-8; 1e-12 ends in DAQP's exit flag 3 on random problems)
+#: slack weight of DAQP's soft groups [1] (measured on random problems: 1e-6 left levels
+#: up to 1.6e-2 off, 1e-9 within 1e-4)
 RHO_SOFT = 1e-9
-#: scale of the lowest level when it is the cost [1]: 1e-2 let it pull level 1 by 4 %
+#: scale of the lowest level when it is the cost [1] (unscaled it left 1e-5 on level 0)
 COST_SCALE = 1e-6
 #: DAQP's "infinite" bound
 _BIG = 1e30
@@ -90,7 +98,6 @@ class HierarchicalQP:
         self.recorder = None  # recordings go through the cascade (per-level QPs)
         self.tags: dict[str, object] = {}
         self.iterations = 0
-        self._cache: dict[tuple[int, int, int, tuple[int, ...]], _Buffers] = {}
 
     def solve(
         self, levels: Sequence[Level], hard: HardConstraints, tick: int = -1
@@ -104,40 +111,50 @@ class HierarchicalQP:
         t0 = time.perf_counter()
         nv = hard.nv
         n_soft = len(levels)
+        f: np.ndarray | None = None
         if self.cost_level and levels and levels[-1].A.shape[0] >= nv:
             n_soft -= 1
+            last = levels[-1]
+            H = (COST_SCALE * last.A.T) @ last.A
+            H.flat[:: nv + 1] += EPS
+            f = -COST_SCALE * (last.A.T @ last.b)
+        else:
+            H = EPS * np.eye(nv)
+        metric = _Metric(H)
+        soft = [_equal_rows(lv.A, lv.b, metric) for lv in levels[:n_soft]]
         m_eq, m_in = hard.A.shape[0], hard.G.shape[0]
-        sizes = tuple(lv.A.shape[0] for lv in levels[:n_soft])
-        buf = self._buffers(nv, m_eq, m_in, sizes)
-        A, upper, lower, n = buf.A, buf.upper, buf.lower, buf.n
-        # variable bounds: v's from the hard constraints, the residuals' free
+        m = m_eq + m_in + sum(A.shape[0] for A, _ in soft)
+        A = np.empty((m, nv))
+        upper = np.empty(nv + m)
+        lower = np.empty(nv + m)
+        sense = np.zeros(nv + m, dtype=np.int32)
         np.minimum(hard.ub, _BIG, out=upper[:nv])
         np.maximum(hard.lb, -_BIG, out=lower[:nv])
-        A[:m_eq, :nv] = hard.A
-        upper[n : n + m_eq] = hard.b
-        lower[n : n + m_eq] = hard.b
-        for lv, start, stop in zip(levels, buf.stops[:-1], buf.stops[1:], strict=False):
-            A[start:stop, :nv] = lv.A  # A_k v - w_k = b_k (the -I block is fixed)
-            upper[n + start : n + stop] = lv.b
-            lower[n + start : n + stop] = lv.b
-        row = buf.stops[-1]
-        A[row : row + m_in, :nv] = hard.G
-        upper[n + row : n + row + m_in] = hard.h
-        H, f = buf.H, buf.f
-        if n_soft < len(levels):
-            last = levels[-1]
-            np.matmul(COST_SCALE * last.A.T, last.A, out=H[:nv, :nv])
-            H.flat[:: n + 1] += EPS
-            np.matmul(last.A.T, last.b, out=f[:nv])
-            f[:nv] *= -COST_SCALE
+        A[:m_eq] = hard.A
+        upper[nv : nv + m_eq] = hard.b
+        lower[nv : nv + m_eq] = hard.b
+        sense[nv : nv + m_eq] = 5  # equalities
+        A[m_eq : m_eq + m_in] = hard.G
+        upper[nv + m_eq : nv + m_eq + m_in] = hard.h
+        lower[nv + m_eq : nv + m_eq + m_in] = -_BIG
+        row = m_eq + m_in
+        breaks = [nv + row]
+        for A_k, b_k in soft:
+            k = A_k.shape[0]
+            A[row : row + k] = A_k
+            upper[nv + row : nv + row + k] = b_k
+            lower[nv + row : nv + row + k] = b_k
+            sense[nv + row : nv + row + k] = 5
+            row += k
+            breaks.append(nv + row)
         x, _, flag, info = self._daqp.solve(
             H,
-            f if n_soft < len(levels) else None,
+            f,
             A,
             upper,
-            lower.copy(),  # DAQP moves the soft rows' bounds by their slacks, in place
-            buf.sense,
-            break_points=buf.breaks,
+            lower,
+            sense,
+            break_points=np.asarray(breaks, dtype=np.int32),
             rho_soft=self.rho_soft,
         )
         self.iterations = int(info["iterations"])
@@ -150,7 +167,7 @@ class HierarchicalQP:
                     conflicts=conflicts,
                 )
             raise QPError(f"DAQP's hierarchical solve failed (exit flag {flag})")
-        v = np.array(x[:nv], dtype=float)
+        v = np.array(x, dtype=float)
         elapsed = (time.perf_counter() - t0) / max(len(levels), 1)
         active = _ActiveRows(v, hard)
         results = []
@@ -161,47 +178,58 @@ class HierarchicalQP:
             )
         return v, results
 
-    def _buffers(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> _Buffers:
-        key = (nv, m_eq, m_in, sizes)
-        buffers = self._cache.get(key)
-        if buffers is None:
-            if len(self._cache) > 16:  # row counts change only with the stack's masks
-                self._cache.clear()
-            buffers = self._cache[key] = _Buffers(nv, m_eq, m_in, sizes)
-        return buffers
+
+class _Metric:
+    """``H^-1`` applied to row vectors: a diagonal ``H`` (posture and damping) directly,
+    else through its Cholesky factor."""
+
+    def __init__(self, H: np.ndarray) -> None:
+        d = np.diag(H)
+        if np.count_nonzero(H - np.diag(d)) == 0:
+            self.inv_diag: np.ndarray | None = 1.0 / d
+            self.factor = None
+        else:
+            self.inv_diag = None
+            self.factor = cho_factor(H, lower=False, check_finite=False)
+
+    def gram(self, A: np.ndarray) -> np.ndarray:
+        """``A H^-1 A^T``, shape (m, m)."""
+        if self.inv_diag is not None:
+            return (A * self.inv_diag) @ A.T
+        assert self.factor is not None
+        return A @ cho_solve(self.factor, A.T, check_finite=False)
 
 
-class _Buffers:
-    """The arrays of one problem shape, reused from tick to tick.
+def _equal_rows(A: np.ndarray, b: np.ndarray, metric: _Metric) -> tuple[np.ndarray, np.ndarray]:
+    """Rows ``Q^T [A; 0]``, ``Q^T [b; 0]`` equivalent to ``A v = b`` in least squares whose
+    rows all have the same norm in the metric of ``H`` (see the module doc)."""
+    m = A.shape[0]
+    if m <= 1:  # one row: its normalisation is a constant factor
+        return A, b
+    p = 1 << (m - 1).bit_length()  # a power of two >= m
+    _, U, info = dsyevd(metric.gram(A))  # LAPACK directly: numpy's wrapper costs more
+    if info != 0:
+        raise QPError(f"eigendecomposition of a level's rows failed (LAPACK info {info})")
+    # Q = blockdiag(U, I) F, F symmetric: Q^T [A; 0] = F[:, :m] U^T A (p rows)
+    W = _hadamard(p)[:, :m] @ U.T
+    return W @ A, W @ b
 
-    Variables ``x = (v, w_0, ..., w_K)``; rows (after the simple bounds of ``x``): the hard
-    equalities, each soft level's ``A_k v - w_k = b_k``, the hard inequalities, then each
-    level's soft group ``w_k = 0``.
-    """
 
-    def __init__(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> None:
-        m_w = sum(sizes)
-        self.n = n = nv + m_w
-        m = m_eq + m_w + m_in + m_w
-        self.A = np.zeros((m, n))
-        self.upper = np.full(n + m, _BIG)
-        self.lower = np.full(n + m, -_BIG)
-        self.sense = np.zeros(n + m, dtype=np.int32)
-        #: first row of each level's definition ``A_k v - w_k = b_k``, and the end of the last
-        self.stops = np.cumsum((m_eq, *sizes)).tolist()
-        self.sense[n : n + self.stops[-1]] = 5  # equalities
-        eye = np.eye(m_w)
-        self.A[m_eq : m_eq + m_w, nv:] = -eye
-        first = m_eq + m_w + m_in
-        self.A[first:, nv:] = eye
-        self.upper[n + first :] = 0.0
-        self.lower[n + first :] = 0.0
-        self.sense[n + first :] = 5
-        self.breaks = np.asarray(
-            [n + first + s for s in np.cumsum((0, *sizes)).tolist()], dtype=np.int32
-        )
-        self.H = EPS * np.eye(n)
-        self.f = np.zeros(n)
+_HADAMARD: dict[int, np.ndarray] = {}
+
+
+def _hadamard(p: int) -> np.ndarray:
+    """The normalised Sylvester-Hadamard matrix of order ``p`` (a power of two): orthogonal,
+    every entry ``+-1/sqrt(p)``."""
+    H = _HADAMARD.get(p)
+    if H is None:
+        H = np.ones((1, 1))
+        while H.shape[0] < p:
+            H = np.block([[H, H], [H, -H]])
+        H = H / math.sqrt(p)
+        H.setflags(write=False)
+        _HADAMARD[p] = H
+    return H
 
 
 class _ActiveRows:

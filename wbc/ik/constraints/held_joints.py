@@ -34,14 +34,19 @@ class HeldJoints(Constraint):
         super().__init__(name)
         self.robot = robot
         self.joints: list[int] = []
+        self._rows: tuple[tuple[int, ...], Equalities] | None = None
 
     def compute(self, configuration: Configuration, dt: float) -> Equalities | None:
         if not self.joints:
             return None
-        n = len(self.joints)
-        A = np.zeros((n, configuration.nv))
-        A[np.arange(n), 6 + np.asarray(self.joints)] = 1.0
-        return Equalities(A, np.zeros(n), [self.robot.joint_names[j] for j in self.joints])
+        key = tuple(self.joints)
+        if self._rows is None or self._rows[0] != key:  # the same joints tick after tick
+            n = len(key)
+            A = np.zeros((n, configuration.nv))
+            A[np.arange(n), 6 + np.asarray(key)] = 1.0
+            labels = [self.robot.joint_names[j] for j in key]
+            self._rows = (key, Equalities(A, np.zeros(n), labels))
+        return self._rows[1]
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> HeldJoints:
