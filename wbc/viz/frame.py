@@ -3,7 +3,8 @@
 A :class:`VizFrame` carries everything the meshcat scene and its overlays need
 for one tick: the robot configuration, the box pose, the centres of mass, the
 ZMPs, the support polygon, the wrenches of the four force/torque sensors, the
-phase name, the targets of the frame tasks and the footstep plan. Live sessions
+phase name, the targets of the frame tasks, the footstep plan and the IK's
+debugging values (:class:`~wbc.viz.ik_panel.IKDiagnostics`). Live sessions
 build one from the controller state; replays build a list from a run's output
 folder (:mod:`wbc.viz.runlog`). :func:`synthetic_frames` makes frames from the
 robot model alone (nominal posture, a sinusoidal motion) so the viewer can be
@@ -19,6 +20,7 @@ import pinocchio as pin
 
 from wbc.models import polygon
 from wbc.robot.model import Robot
+from wbc.viz.ik_panel import IKDiagnostics
 
 #: Force/torque sensors drawn as wrench arrows: name -> frame role of ``robot.config.frames``.
 SENSORS: dict[str, str] = {
@@ -62,6 +64,8 @@ class VizFrame:
         phase: name of the current phase of the scenario.
         targets: frame-task name -> target pose, shape (4, 4).
         footsteps: the footstep plan.
+        ik: the IK's role errors, level residuals and active hard rows, or None (not
+            known: the panel is not shown).
     """
 
     t: float
@@ -76,6 +80,17 @@ class VizFrame:
     phase: str = ""
     targets: dict[str, np.ndarray] = field(default_factory=dict)
     footsteps: list[Footstep] = field(default_factory=list)
+    ik: IKDiagnostics | None = None
+
+
+#: roles, units and levels of the synthetic frames' IK diagnostics
+_SYNTHETIC_IK = (
+    ("com", "m", 0),
+    ("left_hand", "m", 1),
+    ("right_hand", "m", 1),
+    ("torso", "rad", 1),
+    ("posture", "rad", 1),
+)
 
 
 def nearest_rows(times: np.ndarray, fps: float) -> np.ndarray:
@@ -170,6 +185,23 @@ def synthetic_frames(robot: Robot, duration: float = 2.0, rate_hz: float = 30.0)
                     Footstep(side, np.array([0.2 * (i + 1), 0.1 if side == "left" else -0.1, 0]))
                     for i, side in enumerate(("left", "right", "left"))
                 ],
+                ik=_synthetic_ik(s),
             )
         )
     return frames
+
+
+def _synthetic_ik(s: float) -> IKDiagnostics:
+    """Made-up IK diagnostics that vary with the motion's phase ``s`` in [-1, 1]."""
+    roles = [r for r, _, _ in _SYNTHETIC_IK]
+    errors = np.array([1e-4, 2e-3 * (1 + s), 2e-3 * (1 - s), 0.01, 0.05])
+    active = ["joint_limits[knee upper]"] if s > 0.5 else []
+    return IKDiagnostics(
+        roles=roles,
+        units=[u for _, u, _ in _SYNTHETIC_IK],
+        errors=errors,
+        residuals=np.array([1e-8, 0.1 * (1 + s), np.nan]),
+        active=active,
+        n_active=len(active),
+        levels={r: level for r, _, level in _SYNTHETIC_IK},
+    )

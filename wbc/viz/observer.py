@@ -22,8 +22,10 @@ from typing import Any, Protocol
 import numpy as np
 import pinocchio as pin
 
+from wbc.control.carry_ik import LOGGED_ROLES, LOGGED_UNITS
 from wbc.robot.model import Robot
 from wbc.viz.frame import SENSORS, Footstep, VizFrame, convex_hull, sole_corners
+from wbc.viz.ik_panel import IKDiagnostics
 
 FrameFn = Callable[[], VizFrame]
 
@@ -135,7 +137,8 @@ def frame_from_state(
     ``refs.zmp_ref``, ``refs.feet`` (sole targets, (4, 4)), ``com_target``,
     ``refs.hand_target(side)``, ``estimator.object_model()`` (mass [kg], CoG [m]),
     ``walk_plan.footsteps`` (``(side, position)`` pairs) or ``footsteps`` (objects with
-    ``side``, ``position``, ``yaw``).
+    ``side``, ``position``, ``yaw``), ``ik.diagnostics()`` (``errors`` in ``LOGGED_ROLES``
+    order, ``residuals``, ``active``) with the levels of ``ik.stack.levels``.
     """
     q = np.asarray(readings.q, dtype=float)
     pin.framesForwardKinematics(robot.model, data, q)
@@ -203,6 +206,7 @@ def _controller_fields(frame: VizFrame, c: Any, robot: Robot) -> None:
             frame.com_augmented = (robot.mass * frame.com + m_o * np.asarray(p_o)) / (
                 robot.mass + m_o
             )
+    frame.ik = ik_diagnostics(getattr(c, "ik", None))
     plan = getattr(c, "walk_plan", None)
     for step in getattr(plan, "footsteps", None) or getattr(c, "footsteps", None) or []:
         if isinstance(step, tuple):  # (side, position) of wbc.control.walking.WalkPlan
@@ -210,6 +214,29 @@ def _controller_fields(frame: VizFrame, c: Any, robot: Robot) -> None:
         else:
             position = np.asarray(step.position, dtype=float)
             frame.footsteps.append(Footstep(str(step.side), position, float(step.yaw)))
+
+
+def ik_diagnostics(ik: Any) -> IKDiagnostics | None:
+    """What the controller's IK (``wbc.control.carry_ik.CarryIK``) did at its last solve,
+    with each role's level in the current stack; None without ``diagnostics()``."""
+    diagnostics = getattr(ik, "diagnostics", None)
+    if diagnostics is None:
+        return None
+    d = diagnostics()
+    errors = np.asarray(d.errors, dtype=float)
+    n = min(len(errors), len(LOGGED_ROLES))
+    stack_levels = getattr(getattr(ik, "stack", None), "levels", None) or []
+    levels = {t.name: k for k, level in enumerate(stack_levels) for t in level}
+    active = [str(a) for a in d.active]
+    return IKDiagnostics(
+        roles=LOGGED_ROLES[:n],
+        units=LOGGED_UNITS[:n],
+        errors=errors[:n].copy(),
+        residuals=np.array(d.residuals, dtype=float),
+        active=active,
+        n_active=len(active),
+        levels=levels,
+    )
 
 
 def _as_pose(target: Any) -> np.ndarray:

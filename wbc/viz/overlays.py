@@ -14,9 +14,11 @@ node                           what it shows
 ``overlays/footsteps/<k>``     planned sole rectangles (blue left, red right)
 ``overlays/targets/<task>``    target pose of each frame task (RGB triad)
 ``overlays/phase/<name>``      current phase name, above the robot
+``overlays/ik``                the IK's debugging panel (text in the top-left
+                               corner of the page: :mod:`wbc.viz.ik_panel`)
 =============================  ==================================================
 
-Every per-frame change is a pose, a scale or a visibility, so the same code
+Every per-frame change is a pose, a scale, a visibility or a text, so the same code
 drives a live session (:class:`~wbc.viz.sink.LiveSink`) and a replay animation
 (:class:`~wbc.viz.sink.AnimationSink`). Sets that vary (footsteps, support
 polygon edges, targets, phase labels) are pools of nodes created once;
@@ -35,6 +37,8 @@ import pinocchio as pin
 
 from wbc.robot.model import Robot
 from wbc.viz.frame import SENSORS, VizFrame
+from wbc.viz.ik_panel import NODE as IK_NODE
+from wbc.viz.ik_panel import PROPERTY, panel_text
 from wbc.viz.markers import R_Y_TO_Z, label, marker, rot_z_to, transform, triad, yaw_matrix
 from wbc.viz.sink import Sink
 
@@ -122,6 +126,8 @@ class Overlays:
         for folder in ("footsteps", "targets", "phase"):
             # the folders exist (and can be toggled) even before they hold anything
             vis[f"{ROOT}/{folder}"].set_property("visible", True)
+        # the panel's text property exists before an animation's string track binds to it
+        vis[IK_NODE].set_property(PROPERTY, "")
         for frame in frames:
             self.ensure(frame)
 
@@ -177,6 +183,7 @@ class Overlays:
         top = np.array([frame.q[0], frame.q[1], 2.0 * frame.com[2] + LABEL_HEIGHT])
         for name in self.phases:
             sink.pose(f"{ROOT}/phase/{name}", _T(top), ONES if name == frame.phase else HIDDEN)
+        sink.text(IK_NODE, panel_text(frame.ik, frame.t, frame.phase))
 
     def _marker(
         self,

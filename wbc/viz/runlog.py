@@ -21,6 +21,11 @@ column                    VizFrame field
 ``hand_target_<side>``,   quaternion xyzw, or (T, 16) row-major transforms
 ``com_target``,
 ``target_<task>``
+``ik_error``,             ``ik`` (the IK panel): role errors (T, k) in
+``ik_residual``,          ``LOGGED_ROLES`` order, level residuals (T, L), active hard
+``ik_active``,            rows (T, m) text and their count (T,); each role's level
+``ik_n_active``           from the phase's stack (the scenario's ``stack`` and
+                          overrides, loaded again); a log without ``ik_error``: no panel
 ========================  ===========================================================
 
 The footstep plan is ``footsteps.json`` in the folder (a list of
@@ -38,11 +43,15 @@ import numpy as np
 import pinocchio as pin
 import yaml
 
-from wbc.errors import ConfigError
+from wbc.control.carry_ik import LOGGED_ROLES, LOGGED_UNITS, phase_stack
+from wbc.errors import ConfigError, WbcError
+from wbc.ik import load_stack
 from wbc.robot.model import Robot, load_robot
 from wbc.robot.world import WorldConfig
+from wbc.scenario import Scenario
 from wbc.sim.log import load_log
 from wbc.viz.frame import SENSORS, Footstep, VizFrame, nearest_rows
+from wbc.viz.ik_panel import IKDiagnostics
 from wbc.viz.observer import support_polygon
 
 #: Other names of the sensors in logs.
@@ -122,6 +131,58 @@ def _footsteps(run: Path, columns: dict[str, np.ndarray]) -> list[Footstep]:
     return sorted(steps, key=lambda s: float(s.position[0]))
 
 
+def role_levels(scenario: dict[str, Any], robot: Robot) -> list[dict[str, int]]:
+    """Per phase, each task role's priority level (0 highest) in the phase's stack.
+
+    The stacks are loaded again as the run's controller loaded them (``stack``,
+    ``controller.stack_override`` and the phase's, the compensation mode); a phase whose
+    stack no longer loads (file changed or gone) gets ``{}``: the panel then lists its
+    roles without levels.
+    """
+    try:
+        model = Scenario.model_validate(scenario)
+    except ValueError:  # pydantic's ValidationError: not a scenario this version reads
+        return []
+    out: list[dict[str, int]] = []
+    for i in range(len(model.phases)):
+        choice = phase_stack(model, i)
+        try:
+            stack = load_stack(
+                choice.name,
+                robot,
+                overrides=choice.override_dict() or None,
+                compensation=choice.compensation,
+            )
+        except (WbcError, OSError, ValueError):
+            out.append({})
+            continue
+        out.append({t.name: k for k, level in enumerate(stack.levels) for t in level})
+    return out
+
+
+def ik_diagnostics(
+    cols: dict[str, np.ndarray], k: int, levels: dict[str, int] | None = None
+) -> IKDiagnostics | None:
+    """Row ``k`` of the ``ik_*`` columns, or None when the log has no ``ik_error``."""
+    if "ik_error" not in cols:
+        return None
+    errors = np.asarray(cols["ik_error"][k], dtype=float).reshape(-1)
+    n = min(len(errors), len(LOGGED_ROLES))
+    residuals = cols.get("ik_residual")
+    active = [str(a) for a in cols["ik_active"][k] if str(a)] if "ik_active" in cols else []
+    n_active = cols.get("ik_n_active")
+    count = float(n_active[k]) if n_active is not None else float(len(active))
+    return IKDiagnostics(
+        roles=LOGGED_ROLES[:n],
+        units=LOGGED_UNITS[:n],
+        errors=errors[:n],
+        residuals=np.zeros(0) if residuals is None else np.asarray(residuals[k], dtype=float),
+        active=active,
+        n_active=int(count) if np.isfinite(count) else len(active),
+        levels=dict(levels or {}),
+    )
+
+
 def frames_from_run(
     run_dir: str | Path, fps: float | None = 30.0
 ) -> tuple[Robot, WorldConfig, list[VizFrame]]:
@@ -145,6 +206,7 @@ def frames_from_run(
     targets.update({n[len("target_") :]: n for n in cols if n.startswith("target_")})
     if "com_target" in cols:
         targets["com"] = "com_target"
+    levels = role_levels(scenario, robot) if "ik_error" in cols else []
     frames = []
     for k in rows:
         q = cols["q"][k]
@@ -181,9 +243,13 @@ def frames_from_run(
             if on:
                 contacts.append(side)
         frame.support_polygon = support_polygon(robot, data, contacts)
+        i = -1
         if "phase" in cols:
             i = int(cols["phase"][k]) if np.isfinite(cols["phase"][k]) else -1
             frame.phase = phases[i] if 0 <= i < len(phases) else ""
+        # after the last phase (settling) the controller keeps the last phase's stack
+        stack_levels = levels[min(i, len(levels) - 1)] if i >= 0 and levels else None
+        frame.ik = ik_diagnostics(cols, k, stack_levels)
         for name, col in targets.items():
             if col in cols and (T := _pose(cols[col][k])) is not None:
                 frame.targets[name] = T

@@ -4,7 +4,8 @@
 :class:`meshcat.Visualizer` built on it records every command, keeping (as the
 meshcat server does) the last object, transform and animation of each path
 and every property. :meth:`StaticWindow.html` packs the viewer's JavaScript and
-the commands, in order, into one page that plays the scene from a file.
+the commands, in order, into one page that plays the scene from a file, with the
+script of the IK panel (:mod:`wbc.viz.ik_panel`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ from typing import Any
 
 import meshcat
 import umsgpack
+
+from wbc.viz.ik_panel import PAGE_SCRIPT
 
 _VIEWER_JS = Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
 
@@ -36,6 +39,7 @@ for (const c of commands) {{
 }}
 {camera}
 </script>
+<script>{panel_js}</script>
 </body>
 </html>
 """
@@ -84,7 +88,11 @@ class StaticWindow:
             # three.js is y-up: world (x, y, z) is (x, z, -y) there
             camera = f"viewer.controls.target.set({x}, {z}, {-y}); viewer.controls.update();"
         return _PAGE.format(
-            title=title, viewer_js=_VIEWER_JS.read_text(), commands=commands, camera=camera
+            title=title,
+            viewer_js=_VIEWER_JS.read_text(),
+            commands=commands,
+            camera=camera,
+            panel_js=PAGE_SCRIPT,
         )
 
     def write(self, path: str | os.PathLike[str], title: str = "wbc replay") -> Path:
