@@ -103,10 +103,10 @@ def test_shortcut_and_qp_give_the_same_velocity() -> None:
         np.testing.assert_allclose(v_ls, v_qp, atol=1e-6)
 
 
-def test_infeasible_hard_constraints_name_conflicting_rows() -> None:
+def infeasible_problem() -> tuple[HardConstraints, list[Level]]:
+    """v0 = 1 (a contact row) while v0 <= 0.5 (a bound) and v0 + v1 <= 0.2 (an inequality)."""
     nv = 4
     eye = np.eye(nv)
-    # v0 = 1 (equality) while v0 <= 0.5 (bound) and v0 + v1 <= 0.2 (inequality)
     hard = HardConstraints(
         nv,
         eye[:1],
@@ -120,7 +120,11 @@ def test_infeasible_hard_constraints_name_conflicting_rows() -> None:
         [""] * nv,
         ["joint_limits[j0 upper]", "", "", ""],
     )
-    levels = [Level(eye, np.zeros(nv))]
+    return hard, [Level(eye, np.zeros(nv))]
+
+
+def test_infeasible_hard_constraints_name_conflicting_rows() -> None:
+    hard, levels = infeasible_problem()
     with pytest.raises(InfeasibleQP) as info:
         Cascade(QPSolver("proxqp")).solve(levels, hard)
     assert "joint_limits[j0 upper]" in info.value.conflicts

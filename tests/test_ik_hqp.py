@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from test_ik_hierarchy import random_problem, reference_residual
+from test_ik_hierarchy import infeasible_problem, random_problem, reference_residual
 
 from wbc.errors import InfeasibleQP
 from wbc.ik import TaskPrioritySolver, load_stack
-from wbc.ik.hard import HardConstraints
 from wbc.ik.hierarchy import Cascade, Level
 from wbc.ik.hqp import HierarchicalQP
 from wbc.ik.solvers import QPSolver
@@ -45,23 +44,9 @@ def test_a_lower_level_never_changes_a_higher_one(seed: int) -> None:
 
 
 def test_infeasible_hard_constraints_name_the_conflicting_rows() -> None:
-    nv = 4
-    eye = np.eye(nv)
-    hard = HardConstraints(
-        nv,
-        eye[:1],
-        np.array([1.0]),
-        ["contact[left_sole x]"],
-        (eye[0] + eye[1]).reshape(1, nv),
-        np.array([0.2]),
-        ["support_polygon[edge 2]"],
-        np.full(nv, -10.0),
-        np.array([0.5, 10.0, 10.0, 10.0]),
-        [""] * nv,
-        ["joint_limits[j0 upper]", "", "", ""],
-    )
+    hard, levels = infeasible_problem()
     with pytest.raises(InfeasibleQP) as info:
-        HierarchicalQP(QPSolver("proxqp")).solve([Level(eye, np.zeros(nv))], hard)
+        HierarchicalQP(QPSolver("proxqp")).solve(levels, hard)
     assert "joint_limits[j0 upper]" in info.value.conflicts
     assert "contact[left_sole x]" in info.value.conflicts
 

@@ -89,20 +89,8 @@ _HOLD_MARGIN = 1e-4
 _FRAMES = ("left_sole", "right_sole", "left_hand", "right_hand", "pelvis", "torso")
 
 
-#: roles whose error norms the log keeps every tick, and their units
-LOGGED_ROLES = (
-    "com",
-    "left_hand",
-    "right_hand",
-    "left_palm",
-    "right_palm",
-    "left_wrist_axis",
-    "right_wrist_axis",
-    "torso",
-    "pelvis",
-    "waist",
-    "posture",
-)
+#: roles whose error norms the log keeps every tick (all but the damping), and their units
+LOGGED_ROLES = TASK_ROLES[:-1]
 LOGGED_UNITS = ("m", "m", "m", "1", "1", "1", "1", "rad", "rad", "m", "rad")
 #: levels whose residuals the log keeps
 MAX_LEVELS = 3
