@@ -54,9 +54,10 @@ class IKDiagnostics:
 
 
 def format_error(value: float, unit: str) -> str:
-    """An error norm for the panel: metres in mm, radians in rad, ratios bare."""
+    """An error norm for the panel: metres in mm, radians in rad, ratios bare; decimal
+    points and units aligned from one line to the next."""
     if unit == "m":
-        return f"{1e3 * value:9.2f} mm"
+        return f"{1e3 * value:7.2f}   mm"
     if unit == "rad":
         return f"{value:9.4f} rad"
     if unit == "1":
