@@ -105,6 +105,8 @@ class Diagnostics:
     errors: np.ndarray
     residuals: np.ndarray
     active: list[str]
+    #: the priority level of each role of LOGGED_ROLES in the stack solved now (NaN: absent)
+    levels: np.ndarray
 
 
 class Engine(Protocol):
@@ -220,6 +222,7 @@ class CarryIK:
         self.frame_ids = {role: robot.frame_id(robot.frame(role)) for role in _FRAMES}
         self.data = robot.new_data()
         self._stacks: dict[StackChoice, tuple[Stack, Engine]] = {}
+        self._role_levels: dict[StackChoice, np.ndarray] = {}
         #: each stack's weights as its file (and overrides) give them
         self._file_weights: dict[StackChoice, dict[str, float]] = {}
         self._q = np.array(robot.q_nominal, dtype=float)
@@ -510,6 +513,11 @@ class CarryIK:
         errors = np.full(len(LOGGED_ROLES), np.nan)
         residuals = np.full(MAX_LEVELS, np.nan)
         active: list[str] = []
+        levels_of = self._role_levels.get(self.choice)
+        if levels_of is None:
+            by_name = {t.name: k for k, lv in enumerate(self.stack.levels) for t in lv}
+            levels_of = np.array([by_name.get(r, np.nan) for r in LOGGED_ROLES], dtype=float)
+            self._role_levels[self.choice] = levels_of
         engine = self.engine
         if isinstance(engine, TaskPrioritySolver):
             by_task = engine.task_errors()
@@ -521,7 +529,7 @@ class CarryIK:
                 residuals[k] = lv.residual
             # the rows active at the solution (one DAQP solve: the same for every level)
             active = list(dict.fromkeys(name for lv in levels for name in lv.active))
-        return Diagnostics(errors, residuals, active)
+        return Diagnostics(errors, residuals, active, levels_of)
 
     @property
     def relaxable_levels(self) -> int:

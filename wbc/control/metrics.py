@@ -24,7 +24,7 @@ MIN_LIFT_RISE = 0.02
 
 
 #: active hard rows of the IK kept in the log per tick (the first ones), and their name length
-ACTIVE_LOGGED = 4
+ACTIVE_LOGGED = 8
 ACTIVE_CHARS = 64
 #: [m] an IK hand error above this in the place is reported as the place's target unreached
 UNREACHED = 0.01
@@ -160,6 +160,7 @@ class MetricsTracker:
             solve_time_us=solve_time * 1e6,
             ik_error=diag.errors,
             ik_residual=diag.residuals,
+            ik_level=diag.levels,
             ik_active=np.array(active, dtype=f"<U{ACTIVE_CHARS}"),
             ik_n_active=float(len(diag.active)),
             true_object_position=obj_pos,

@@ -98,6 +98,16 @@ class HierarchicalQP:
         self.recorder = None  # recordings go through the cascade (per-level QPs)
         self.tags: dict[str, object] = {}
         self.iterations = 0
+        self._cache: dict[tuple[int, int, int, tuple[int, ...]], _Buffers] = {}
+
+    def _buffers(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> _Buffers:
+        key = (nv, m_eq, m_in, sizes)
+        buf = self._cache.get(key)
+        if buf is None:
+            if len(self._cache) > 32:  # shapes change only with masks and held joints
+                self._cache.clear()
+            buf = self._cache[key] = _Buffers(nv, m_eq, m_in, sizes)
+        return buf
 
     def solve(
         self, levels: Sequence[Level], hard: HardConstraints, tick: int = -1
@@ -123,38 +133,27 @@ class HierarchicalQP:
         metric = _Metric(H)
         soft = [_equal_rows(lv.A, lv.b, metric) for lv in levels[:n_soft]]
         m_eq, m_in = hard.A.shape[0], hard.G.shape[0]
-        m = m_eq + m_in + sum(A.shape[0] for A, _ in soft)
-        A = np.empty((m, nv))
-        upper = np.empty(nv + m)
-        lower = np.empty(nv + m)
-        sense = np.zeros(nv + m, dtype=np.int32)
+        buf = self._buffers(nv, m_eq, m_in, tuple(A_k.shape[0] for A_k, _ in soft))
+        A, upper, lower = buf.A, buf.upper, buf.lower
         np.minimum(hard.ub, _BIG, out=upper[:nv])
         np.maximum(hard.lb, -_BIG, out=lower[:nv])
         A[:m_eq] = hard.A
         upper[nv : nv + m_eq] = hard.b
         lower[nv : nv + m_eq] = hard.b
-        sense[nv : nv + m_eq] = 5  # equalities
         A[m_eq : m_eq + m_in] = hard.G
         upper[nv + m_eq : nv + m_eq + m_in] = hard.h
-        lower[nv + m_eq : nv + m_eq + m_in] = -_BIG
-        row = m_eq + m_in
-        breaks = [nv + row]
-        for A_k, b_k in soft:
-            k = A_k.shape[0]
-            A[row : row + k] = A_k
-            upper[nv + row : nv + row + k] = b_k
-            lower[nv + row : nv + row + k] = b_k
-            sense[nv + row : nv + row + k] = 5
-            row += k
-            breaks.append(nv + row)
+        for (A_k, b_k), start, stop in zip(soft, buf.stops[:-1], buf.stops[1:], strict=True):
+            A[start:stop] = A_k
+            upper[nv + start : nv + stop] = b_k
+            lower[nv + start : nv + stop] = b_k
         x, _, flag, info = self._daqp.solve(
             H,
             f,
             A,
             upper,
             lower,
-            sense,
-            break_points=np.asarray(breaks, dtype=np.int32),
+            buf.sense,
+            break_points=buf.breaks,
             rho_soft=self.rho_soft,
         )
         self.iterations = int(info["iterations"])
@@ -177,6 +176,23 @@ class HierarchicalQP:
                 LevelResult(k, nv, 0, math.sqrt(float(e @ e)), self.name, active, elapsed, hard)
             )
         return v, results
+
+
+class _Buffers:
+    """DAQP's arrays for one problem shape, reused from tick to tick: rows (after the simple
+    bounds of ``v``) the hard equalities, the hard inequalities, then each soft level's."""
+
+    def __init__(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> None:
+        m = m_eq + m_in + sum(sizes)
+        self.A = np.zeros((m, nv))
+        self.upper = np.zeros(nv + m)
+        self.lower = np.full(nv + m, -_BIG)  # the inequalities' lower bounds stay -inf
+        self.sense = np.zeros(nv + m, dtype=np.int32)
+        self.sense[nv : nv + m_eq] = 5  # equalities
+        self.sense[nv + m_eq + m_in :] = 5  # the soft levels' rows (equalities with slacks)
+        #: first row of each soft level in A, and the end of the last
+        self.stops = np.cumsum((m_eq + m_in, *sizes)).tolist()
+        self.breaks = np.asarray([nv + s for s in self.stops], dtype=np.int32)
 
 
 class _Metric:

@@ -163,7 +163,8 @@ def role_levels(scenario: dict[str, Any], robot: Robot) -> list[dict[str, int]]:
 def ik_diagnostics(
     cols: dict[str, np.ndarray], k: int, levels: dict[str, int] | None = None
 ) -> IKDiagnostics | None:
-    """Row ``k`` of the ``ik_*`` columns, or None when the log has no ``ik_error``."""
+    """Row ``k`` of the ``ik_*`` columns, or None when the log has no ``ik_error``; each
+    role's level from ``ik_level`` when the log has it, else from ``levels``."""
     if "ik_error" not in cols:
         return None
     errors = np.asarray(cols["ik_error"][k], dtype=float).reshape(-1)
@@ -172,6 +173,11 @@ def ik_diagnostics(
     active = [str(a) for a in cols["ik_active"][k] if str(a)] if "ik_active" in cols else []
     n_active = cols.get("ik_n_active")
     count = float(n_active[k]) if n_active is not None else float(len(active))
+    if "ik_level" in cols:  # logged by the run: the stack it solved then (else reloaded)
+        row = np.asarray(cols["ik_level"][k], dtype=float).reshape(-1)[:n]
+        levels = {
+            r: int(lv) for r, lv in zip(LOGGED_ROLES[:n], row, strict=True) if np.isfinite(lv)
+        }
     return IKDiagnostics(
         roles=LOGGED_ROLES[:n],
         units=LOGGED_UNITS[:n],
