@@ -50,7 +50,11 @@ def test_bad_record_every(tmp_path, every, capsys):
     assert "--record-every" in capsys.readouterr().err
 
 
-def test_plain_scenario_has_no_qp(tmp_path, capsys):
-    argv = ["run", "stand", "--record-qp", str(tmp_path / "q"), "--out", str(tmp_path / "r")]
-    assert main(argv) == 2
-    assert "poses no QP" in capsys.readouterr().err
+def test_stand_records_its_qps_too(tmp_path):
+    """``stand`` is one stand phase on the carry stack now: its QPs are recorded like any
+    scenario's (there is no plain scenario without an IK left)."""
+    path = tmp_path / "q"
+    argv = ["run", "stand", "--set", "phases.0.duration=0.1", "--record-qp", str(path)]
+    assert main([*argv, "--out", str(tmp_path / "r"), "--quiet"]) == 0
+    records = load_records(path)
+    assert records and {r.scenario for r in records} == {"stand"}
