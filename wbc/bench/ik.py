@@ -1,9 +1,12 @@
-"""``wbc bench ik``: per-tick time of the carry stack, wbc's engine vs placo vs pink.
+"""``wbc bench ik``: per-tick time of one stack, wbc's engine vs placo vs pink.
 
-Every engine runs the same ``tasks/carry.yaml`` stack on the same robot with the
+Every engine runs the same ``tasks/reach.yaml`` stack (hard contacts and limits, then three
+strict levels: CoM; waist, torso and hands; posture and damping) on the same robot with the
 same moving targets (CoM xy sinusoids, 2 cm on Talos and 1 cm on G1, see
 :data:`COM_SWAY`; both hands moving up/down and forward),
-from the nominal posture, integrating its own solution. The time of one tick is
+from the nominal posture, integrating its own solution, all of them in lockstep (one tick
+of each engine in turn), so that a machine whose load drifts slows them alike. The time of
+one tick is
 the engine's ``solve(q, dt)`` call (kinematics update included). wbc runs once
 per installed QP backend with a QP on every level (``mode: qp``), plus its
 default mode (``mode: shortcut``: exact least-squares / active-set shortcut,
@@ -106,57 +109,75 @@ class Targets:
         return e_com, e_hand
 
 
-def _run(
-    robot: Robot,
-    stack: Stack,
-    targets: Targets,
-    solve: Callable[[np.ndarray, float], np.ndarray],
-    ticks: int,
-    result: EngineResult,
-    qp_levels: Callable[[], int] | None = None,
-) -> EngineResult:
-    q = robot.q_nominal.copy()
-    times, cpu, e_com, e_hand, n_qp = [], [], [], [], 0
-    for i in range(ticks):
-        targets.apply(i * DT)
-        t0, c0 = time.perf_counter(), time.thread_time()
-        try:
-            v = solve(q, DT)
-        except (WbcError, RuntimeError, ValueError) as exc:
-            result.failures += 1
-            result.error = f"{type(exc).__name__}: {exc}"[:200]
-            continue
-        times.append(time.perf_counter() - t0)
-        cpu.append(time.thread_time() - c0)
-        if qp_levels is not None:
-            n_qp += qp_levels()
-        q = pin.integrate(robot.model, q, v * DT)
-        if i >= ticks // 5:  # after the start-up transient
-            ec, eh = targets.errors(robot, q)
-            e_com.append(ec)
-            e_hand.append(eh)
-    result.ticks = len(times)
-    if times and result.failures <= ticks // 10:
-        us = np.array(times) * 1e6
+@dataclass
+class _Bench:
+    """One engine under test: its stack's targets, its solve, its state and its samples."""
+
+    targets: Targets
+    solve: Callable[[np.ndarray, float], np.ndarray]
+    result: EngineResult
+    q: np.ndarray
+    qp_levels: Callable[[], int] | None = None
+    times: list[float] = field(default_factory=list)
+    cpu: list[float] = field(default_factory=list)
+    e_com: list[float] = field(default_factory=list)
+    e_hand: list[float] = field(default_factory=list)
+    n_qp: int = 0
+
+
+def _tick(robot: Robot, b: _Bench, i: int, ticks: int) -> None:
+    b.targets.apply(i * DT)
+    t0, c0 = time.perf_counter(), time.thread_time()
+    try:
+        v = b.solve(b.q, DT)
+    except (WbcError, RuntimeError, ValueError) as exc:
+        b.result.failures += 1
+        b.result.error = f"{type(exc).__name__}: {exc}"[:200]
+        return
+    b.times.append(time.perf_counter() - t0)
+    b.cpu.append(time.thread_time() - c0)
+    if b.qp_levels is not None:
+        b.n_qp += b.qp_levels()
+    b.q = pin.integrate(robot.model, b.q, v * DT)
+    if i >= ticks // 5:  # after the start-up transient
+        ec, eh = b.targets.errors(robot, b.q)
+        b.e_com.append(ec)
+        b.e_hand.append(eh)
+
+
+def _finish(b: _Bench, ticks: int) -> EngineResult:
+    result = b.result
+    result.ticks = len(b.times)
+    if b.times and result.failures <= ticks // 10:
+        us = np.array(b.times) * 1e6
         result.median_us = float(np.median(us))
         result.p90_us = float(np.percentile(us, 90))
         result.p99_us = float(np.percentile(us, 99))
-        result.median_cpu_us = float(np.median(cpu) * 1e6)
+        result.median_cpu_us = float(np.median(b.cpu) * 1e6)
+        e_com, e_hand = b.e_com, b.e_hand
         result.com_rms_mm = float(np.sqrt(np.mean(np.square(e_com))) * 1e3) if e_com else None
         result.hands_rms_mm = float(np.sqrt(np.mean(np.square(e_hand))) * 1e3) if e_hand else None
-        if qp_levels is not None:
-            result.qp_levels = n_qp / len(times)
+        if b.qp_levels is not None:
+            result.qp_levels = b.n_qp / len(b.times)
     return result
+
+
+def run_lockstep(robot: Robot, benches: list[_Bench], ticks: int) -> list[EngineResult]:
+    """Every engine one tick in turn, ``ticks`` times: a machine whose load drifts during the
+    run slows them all alike, so their ratios hold (run one after the other, they did not)."""
+    for i in range(ticks):
+        for b in benches:
+            _tick(robot, b, i, ticks)
+    return [_finish(b, ticks) for b in benches]
 
 
 def bench_wbc(
     robot: Robot,
     solver: str,
     shortcut: bool,
-    ticks: int,
     com_sway: float | None = None,
     method: str = "cascade",
-) -> EngineResult:
+) -> _Bench:
     stack = load_stack("reach", robot)
     targets = Targets(stack, robot, com_sway)
     engine = TaskPrioritySolver(robot, stack, solver=solver, shortcut=shortcut, method=method)
@@ -167,29 +188,25 @@ def bench_wbc(
         result = EngineResult("wbc", solver, "cascade" if shortcut else "qp")
 
     def qp_levels() -> int:
-        return sum(lv.method == solver for lv in engine.report().levels)
+        return sum(lv.method == solver for lv in engine.levels)
 
-    return _run(robot, stack, targets, engine.solve, ticks, result, qp_levels)
+    return _Bench(targets, engine.solve, result, robot.q_nominal.copy(), qp_levels)
 
 
-def bench_placo(robot: Robot, ticks: int, com_sway: float | None = None) -> EngineResult:
+def bench_placo(robot: Robot, com_sway: float | None = None) -> _Bench:
     stack = load_stack("reach", robot)
     targets = Targets(stack, robot, com_sway)
     engine = PlacoEngine(robot, stack)
-    return _run(
-        robot, stack, targets, engine.solve, ticks, EngineResult("placo", "placo", "hard+soft")
-    )
+    result = EngineResult("placo", "placo", "hard+soft")
+    return _Bench(targets, engine.solve, result, robot.q_nominal.copy())
 
 
-def bench_pink(
-    robot: Robot, ticks: int, solver: str = "proxqp", com_sway: float | None = None
-) -> EngineResult:
+def bench_pink(robot: Robot, solver: str = "proxqp", com_sway: float | None = None) -> _Bench:
     stack = load_stack("reach", robot)
     targets = Targets(stack, robot, com_sway)
     engine = PinkEngine(robot, stack, solver=solver)
-    return _run(
-        robot, stack, targets, engine.solve, ticks, EngineResult("pink", solver, "weighted")
-    )
+    result = EngineResult("pink", solver, "weighted")
+    return _Bench(targets, engine.solve, result, robot.q_nominal.copy())
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -214,16 +231,17 @@ def run(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot)
     solvers = args.solvers if args.solvers else available_solvers()
     sway = args.com_sway if args.com_sway is not None else COM_SWAY.get(robot.name, 0.02)
-    results = [
-        bench_placo(robot, args.ticks, sway),
-        bench_wbc(robot, "proxqp", True, args.ticks, sway, method="hierarchical"),
-        bench_wbc(robot, "proxqp", True, args.ticks, sway),
+    benches = [
+        bench_placo(robot, sway),
+        bench_wbc(robot, "proxqp", True, sway, method="hierarchical"),
+        bench_wbc(robot, "proxqp", True, sway),
     ]
     if "daqp" in available_solvers():
-        results.append(bench_wbc(robot, "daqp", True, args.ticks, sway))
+        benches.append(bench_wbc(robot, "daqp", True, sway))
     if not args.no_qp_mode:
-        results += [bench_wbc(robot, s, False, args.ticks, sway) for s in solvers]
-    results.append(bench_pink(robot, args.ticks, com_sway=sway))
+        benches += [bench_wbc(robot, s, False, sway) for s in solvers]
+    benches.append(bench_pink(robot, com_sway=sway))
+    results = run_lockstep(robot, benches, args.ticks)
     placo, placo_cpu = results[0].median_us, results[0].median_cpu_us
     for r in results:
         if r.median_us is not None and placo:
