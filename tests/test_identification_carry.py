@@ -94,5 +94,15 @@ def test_hold_tilt_profile() -> None:
     assert a[t <= Stand.SETTLE_S].max() == 0.0 and a[t >= 5.0 - Stand.AFTER_S].max() == 0.0
     assert a.max() == pytest.approx(0.2) and a.min() >= 0.0
     assert np.abs(np.diff(a)).max() < 0.2 * 2.0 * 0.005 / (Stand.TILT_UP * stand.span)
+    # no identification samples while the box turns, nor PAUSE_S after
+    da = np.r_[0.0, np.abs(np.diff(a))]
+    turning = np.array([stand.turning(x) for x in t])
+    assert not (da[~turning] > 1e-12).any()
+    up_end = Stand.SETTLE_S + Stand.TILT_UP * stand.span
+    assert turning[(t > up_end) & (t < up_end + Stand.PAUSE_S - 0.01)].all()
+    held = (t > up_end + Stand.PAUSE_S + 0.01) & (
+        t < 5.0 - Stand.AFTER_S - Stand.TILT_UP * stand.span
+    )
+    assert held.any() and not turning[held].any()  # held tilted: identified
     R = axis_rotation(np.array([0.0, 1.0, 0.0]), 0.2)
     np.testing.assert_allclose(R @ [1.0, 0.0, 0.0], [np.cos(0.2), 0.0, -np.sin(0.2)])

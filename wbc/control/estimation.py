@@ -143,17 +143,23 @@ class Estimator:
         #: grasp frame (origin [m], shape (3,); rotation, shape (3, 3)) this tick, encoders
         self.grasp_pose: tuple[np.ndarray, np.ndarray] | None = None
         self._R_sensors = np.tile(np.eye(3), (2, 1, 1))
-        #: the estimate the controller used before :meth:`restart_identification`, served
-        #: until the restarted identifier has RESTART_SAMPLES samples
-        self._previous: ObjectEstimate | None = None
+        #: from :meth:`restart_identification` on, the mass [kg] and grasp-frame CoG [m],
+        #: shape (3,), the controller is served: low-passed towards the estimate
+        self._served: tuple[float, np.ndarray] | None = None
+        self._alpha_served = lowpass_alpha(self.SERVED_CUTOFF_HZ, dt)
         self._alpha_load = lowpass_alpha(0.5, dt)
         self.load_slow = 0.0  # [N] the load low-passed at 0.5 Hz, for compensation
         #: [s] the model goes from the measured load to the identified one over this time
         self.model_blend_s = 0.0
         self._identified_since: float | None = None
 
-    #: samples of a restarted identification before its estimate replaces the previous one
+    #: samples of a restarted identification before the controller's model follows it
     RESTART_SAMPLES = 40
+    #: [Hz] from a restart on, the controller's model follows the estimate through this
+    #: low-pass: the estimate jumps when the restarted identifier takes over and when the
+    #: samples resume after the tilt turned the box (20 kg: its CoG by 3 cm, the CoM target
+    #: by 2 mm in a tick, the ZMP margin fell from 9.7 to 3.0 cm for a tick)
+    SERVED_CUTOFF_HZ = 0.5
 
     def tare(self, readings: SensorReadings) -> None:
         """Add a pre-contact sample to the hands' tare (their own weight)."""
@@ -172,10 +178,12 @@ class Estimator:
 
     def restart_identification(self) -> None:
         """Identify from here on only (a still hold after the lift's transient), without
-        forgetting; the previous estimate is served meanwhile (:attr:`RESTART_SAMPLES`)."""
-        if not self.identification or not self.lifted:
+        forgetting; the controller's model goes from the previous estimate to the new one
+        through a low-pass (:attr:`SERVED_CUTOFF_HZ`, from :attr:`RESTART_SAMPLES` on)."""
+        est = self.estimate
+        if not self.identification or not self.lifted or est is None or not np.isfinite(est.mass):
             return
-        self._previous = self.estimate
+        self._served = (float(est.mass), est.com_grasp.copy())
         self.identifier.restart(forgetting=1.0)
 
     def _kinematics(self, r: SensorReadings) -> None:
@@ -225,12 +233,13 @@ class Estimator:
         if self.identification and self.identifying:
             self._kinematics(readings)
             if not self.frozen:
-                est = self.identifier.update(self._sample(readings))
-                if self._previous is not None and est.n_samples < self.RESTART_SAMPLES:
-                    est = self._previous
-                else:
-                    self._previous = None
-                self.estimate = est
+                self.estimate = self.identifier.update(self._sample(readings))
+            est = self.estimate
+            if (self._served is not None and est is not None and np.isfinite(est.mass)
+                    and est.n_samples >= self.RESTART_SAMPLES):  # fmt: skip
+                m, c = self._served
+                a = self._alpha_served
+                self._served = (m + a * (float(est.mass) - m), c + a * (est.com_grasp - c))
 
     def squeeze_force(self, side: str, palm_normal: np.ndarray) -> float:
         """Inward force of one hand [N]: the box pushes the palm back along ``-palm_normal``."""
@@ -263,7 +272,8 @@ class Estimator:
         if (self.identification and est is not None and est.lifted and np.isfinite(est.mass)
                 and self.grasp_pose is not None):  # fmt: skip
             o, R = self.grasp_pose
-            com = o + R @ est.com_grasp
+            mass, c = (float(est.mass), est.com_grasp) if self._served is None else self._served
+            com = o + R @ c
             if not est.vertical_observable:
                 com[2] = o[2]
             now = self.readings.time if self.readings is not None else 0.0
@@ -271,6 +281,6 @@ class Estimator:
                 self._identified_since = now
             w = ramp(now, self._identified_since, self.model_blend_s)
             if w < 1.0:
-                return m_load + w * (float(est.mass) - m_load), mid + w * (com - mid)
-            return float(est.mass), com
+                return m_load + w * (mass - m_load), mid + w * (com - mid)
+            return mass, com
         return m_load, mid

@@ -50,12 +50,16 @@ class Stand(Behaviour):
     The tilt turns both hands' wrist axes about the line through the grasp points (the
     grasp points stay): still for :attr:`SETTLE_S`, up over :attr:`TILT_UP` of the time
     left before the last :attr:`AFTER_S`, held, down over as long. The identification
-    restarts at the phase's start: the hold's samples alone, none of the lift's transient.
+    restarts at the phase's start (the hold's samples alone, none of the lift's transient)
+    and pauses while the box turns and :attr:`PAUSE_S` after (the box's angular and the
+    hands' accelerations are not modelled: fed those samples, carry_box's vertical CoG
+    erred by 5 mm, without them by 2 mm).
     """
 
     SETTLE_S = 0.5  # [s] still before the tilt
     AFTER_S = 1.0  # [s] still after it
-    TILT_UP = 0.35  # share of the tilt's time going up (as much coming back)
+    TILT_UP = 0.3  # share of the tilt's time going up (as much coming back)
+    PAUSE_S = 0.15  # [s] no identification samples after each turn of the box
 
     def start(self, c: CarryController) -> None:
         super().start(c)
@@ -81,11 +85,21 @@ class Stand(Behaviour):
         down = smooth((u - (1.0 - self.TILT_UP)) / self.TILT_UP)
         return self.targets.tilt * (up - down)
 
+    def turning(self, t: float) -> bool:
+        """Is the box turning at ``t`` [s] since the phase began (or :attr:`PAUSE_S` after)?"""
+        if not self.tilting or self.span <= 0.0:
+            return False
+        ramp = self.TILT_UP * self.span
+        up = self.SETTLE_S
+        down = self.SETTLE_S + self.span - ramp
+        return any(t0 <= t < t0 + ramp + self.PAUSE_S for t0 in (up, down))
+
     def update(self, c: CarryController, t: float) -> bool:
         if self.tilting:
             R = axis_rotation(self.axis, self.tilt_angle(t))
             for s in SIDES:
                 c.refs.wrist_axis[s] = R @ self.wrist0[s]
+            c.estimator.frozen = self.turning(t) and t < self.duration
         return t >= self.duration
 
 

@@ -84,8 +84,8 @@ class ObjectEstimate:
             z is the grasp-frame origin's height while not observable.
         com_std: standard deviations [m], shape (3,); inf for an unobservable component.
         com_grasp: CoG in the grasp frame [m], shape (3,).
-        com_grasp_std: its standard deviations [m], shape (3,) (grasp-frame axes; inf along
-            an unobservable direction: the grasp frame's z while it kept one orientation).
+        com_grasp_std: its standard deviations [m], shape (3,) (grasp-frame axes; inf on
+            the axis closest to gravity while the vertical is not observable).
         com_from_zmp: horizontal CoG from the ZMP [m], shape (2,) (nan if no ZMP samples).
         com_from_zmp_std: its standard deviation [m], shape (2,).
         vertical_observable: the samples span enough orientations for the vertical CoG.
@@ -323,10 +323,9 @@ class ObjectIdentifier:
         grasp_std = np.sqrt(np.clip(np.diag(cov_c), 0.0, None))
         if not observable:
             com_std[2] = np.inf
-            # the unobservable direction is gravity's in the grasp frame: inf on the axes
-            # it has a share of
-            g_grasp = R.T @ self.g_vec / np.linalg.norm(self.g_vec)
-            grasp_std[np.abs(g_grasp) > 0.1] = np.inf
+            # the unobservable direction is gravity's in the grasp frame: inf on the axis
+            # closest to it
+            grasp_std[int(np.argmax(np.abs(R.T @ self.g_vec)))] = np.inf
         zmp_com, zmp_std = self._zmp_estimate(mass)
         return ObjectEstimate(
             mass=mass,
