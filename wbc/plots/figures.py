@@ -26,11 +26,13 @@ import numpy as np
 def _phases(ax: plt.Axes, log: dict[str, np.ndarray], names: list[str]) -> None:
     """Shade alternate phases and label them at the top."""
     t, ph = log["time"], log["phase"].astype(int)
+    lo, hi = ax.get_xlim()
     for k in np.unique(ph):
         sel = t[ph == k]
         if k % 2 == 0 and len(sel):
             ax.axvspan(sel[0], sel[-1], color="0.92", zorder=0)
-        if len(sel) and 0 <= k < len(names):
+        # labelled only if in view: drawn outside the axes, a label lands on its neighbours
+        if len(sel) and 0 <= k < len(names) and lo <= 0.5 * (sel[0] + sel[-1]) <= hi:
             ax.text(0.5 * (sel[0] + sel[-1]), 1.0, names[k], transform=ax.get_xaxis_transform(),
                     ha="center", va="bottom", fontsize=6, rotation=30)  # fmt: skip
 
@@ -120,20 +122,11 @@ def _zoom(ax: plt.Axes, *curves: np.ndarray, pad: float) -> None:
         ax.set_ylim(lo - pad, hi + pad)
 
 
-def fig_identification(log: dict[str, np.ndarray], names: list[str], path: Path) -> None:
-    """Mass and CoG estimates over time, each with its 2-sigma band and the true value, in
-    the frame the estimate lives in: the CoG in the grasp frame (origin the grasp points'
-    midpoint, axes turning with the hands; the truth brought into it each tick). Only the
-    ticks where the box is held (the truth in the grasp frame finite) are drawn."""
+def _identification_column(
+    axes: Any, log: dict[str, np.ndarray], sel: np.ndarray, grasp: bool
+) -> None:
+    """One column of Fig. 10: the ticks ``sel`` of the mass and the CoG estimates."""
     t = log["time"]
-    grasp = "com_grasp_estimate" in log and "true_com_grasp" in log
-    rows = 5 if grasp else 2
-    fig, axes = plt.subplots(rows, 1, figsize=(8, 2.0 * rows + 1), sharex=True)
-    sel = np.isfinite(log["mass_estimate"])
-    if grasp:
-        sel &= np.isfinite(log["true_com_grasp"]).all(axis=1)
-    if not sel.any():
-        sel = np.ones_like(t, dtype=bool)
     ts = t[sel]
     m, m_std = log["mass_estimate"][sel], log.get("mass_std", np.full_like(t, np.nan))[sel]
     _band(axes[0], ts, m, m_std, "identified mass")
@@ -160,7 +153,29 @@ def fig_identification(log: dict[str, np.ndarray], names: list[str], path: Path)
             axes[4].set_ylabel("tilt [deg]")
     axes[-1].set_xlabel("time [s]")
     axes[-1].set_xlim(ts[0], ts[-1])
-    _finish(fig, axes, log, names, path)
+
+
+def fig_identification(log: dict[str, np.ndarray], names: list[str], path: Path) -> None:
+    """Mass and CoG estimates over time, each with its 2-sigma band and the true value, in
+    the frame the estimate lives in: the CoG in the grasp frame (origin the grasp points'
+    midpoint, axes turning with the hands; the truth brought into it each tick). Left:
+    every tick the box is held (the truth in the grasp frame finite); right: the same from
+    the lift to the end of the ``hold`` phase (where the estimate converges; frozen after)."""
+    t = log["time"]
+    grasp = "com_grasp_estimate" in log and "true_com_grasp" in log
+    rows = 5 if grasp else 2
+    fig, axes = plt.subplots(rows, 2, figsize=(14, 2.2 * rows + 1), sharex="col")
+    sel = np.isfinite(log["mass_estimate"])
+    if grasp:
+        sel &= np.isfinite(log["true_com_grasp"]).all(axis=1)
+    if not sel.any():
+        sel = np.ones_like(t, dtype=bool)
+    _identification_column(axes[:, 0], log, sel, grasp)
+    zoom = sel.copy()
+    if "hold" in names:
+        zoom &= log["phase"].astype(int) <= names.index("hold")
+    _identification_column(axes[:, 1], log, zoom if zoom.any() else sel, grasp)
+    _finish(fig, axes.ravel(), log, names, path)
 
 
 def make_figures(log_path: str | Path, out_dir: str | Path) -> list[Path]:
