@@ -148,7 +148,7 @@ class ArmImpedance:
             norm = float(np.linalg.norm(moment))
             if norm > g.max_moment:
                 moment *= g.max_moment / norm
-            out[side] = tau_all[idx] + Ja.T @ np.r_[force, moment]
+            out[side] = tau_all[idx] + Ja.T @ np.concatenate((force, moment))
             if f_push and push_offset is not None:
                 r = T.rotation @ push_offset[side]
                 J_push = Ja[:3] - pin.skew(r) @ Ja[3:]

@@ -287,7 +287,7 @@ class CarryController:
         where the identification refers its CoG: 7.9 cm behind the G1's palms, 1.9 cm behind
         Talos's, so the compensation put the box that much further ahead than it was.)"""
         mid = self.palm_midpoint
-        return np.r_[p_o[0] - mid[0], p_o[1] - mid[1], 0.0]
+        return np.array([p_o[0] - mid[0], p_o[1] - mid[1], 0.0])
 
     @property
     def palm_midpoint(self) -> np.ndarray:

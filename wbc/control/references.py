@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -13,7 +14,7 @@ PALM_NORMALS = {"left": np.array([0.0, -1.0, 0.0]), "right": np.array([0.0, 1.0,
 
 def rot_z(yaw: float) -> np.ndarray:
     """Rotation about the world z axis by ``yaw`` [rad], shape (3, 3)."""
-    c, s = np.cos(yaw), np.sin(yaw)
+    c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
@@ -96,8 +97,11 @@ class References:
     yaw: float = 0.0
 
     def normal(self, side: str) -> np.ndarray:
-        """Palm normal of one hand (world, unit, into the box) at the current heading."""
-        return rot_z(self.yaw) @ PALM_NORMALS[side]
+        """Palm normal of one hand (world, unit, into the box) at the current heading (a new
+        array; the phases and the squeeze ask for it many times a tick)."""
+        n = PALM_NORMALS[side]
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return np.array([c * n[0] - s * n[1], s * n[0] + c * n[1], n[2]])
 
     @property
     def normals(self) -> dict[str, np.ndarray]:

@@ -71,8 +71,14 @@ class Constraint(ABC):
         """Rows at this configuration for a step of ``dt`` [s]; None if inactive."""
 
     def row_names(self, rows: ConstraintRows) -> list[str]:
-        """Full names of the rows, e.g. ``contact[left_sole z]``."""
-        return [f"{self.name}[{label}]" for label in rows.labels]
+        """Full names of the rows, e.g. ``contact[left_sole z]`` (kept while a constraint
+        returns the same labels list: reports ask for them every tick)."""
+        cache = getattr(self, "_row_names", None)
+        if cache is not None and cache[0] is rows.labels and len(cache[1]) == len(rows.labels):
+            return cache[1]
+        names = [f"{self.name}[{label}]" for label in rows.labels]
+        self._row_names = (rows.labels, names)  # type: ignore[attr-defined]
+        return names
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(name={self.name!r})"

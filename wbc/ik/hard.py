@@ -107,10 +107,11 @@ class HardConstraints:
             lo, up = rows.lower > lb[idx], rows.upper < ub[idx]
             lb[idx] = np.where(lo, rows.lower, lb[idx])
             ub[idx] = np.where(up, rows.upper, ub[idx])
+            lower_names, upper_names = _bound_names(c, rows)
             for j in np.flatnonzero(lo):
-                lb_names[rows.indices[j]] = f"{c.name}[{rows.labels[j]} lower]"
+                lb_names[rows.indices[j]] = lower_names[j]
             for j in np.flatnonzero(up):
-                ub_names[rows.indices[j]] = f"{c.name}[{rows.labels[j]} upper]"
+                ub_names[rows.indices[j]] = upper_names[j]
         self.lb_names, self.ub_names = lb_names, ub_names
         self._sources = None
 
@@ -144,6 +145,18 @@ class HardConstraints:
         active = np.flatnonzero(G @ v >= h - tol * (1.0 + np.abs(h)))
         names = self.inequality_names()
         return [names[i] for i in active]
+
+
+def _bound_names(c: Constraint, rows: Bounds) -> tuple[list[str], list[str]]:
+    """``name[label lower]`` and ``name[label upper]`` of a constraint's bounds, kept while it
+    returns the same labels list (reports ask for them every tick)."""
+    cache = getattr(c, "_bound_names", None)
+    if cache is not None and cache[0] is rows.labels and len(cache[1]) == len(rows.labels):
+        return cache[1], cache[2]
+    lower = [f"{c.name}[{label} lower]" for label in rows.labels]
+    upper = [f"{c.name}[{label} upper]" for label in rows.labels]
+    c._bound_names = (rows.labels, lower, upper)  # type: ignore[attr-defined]
+    return lower, upper
 
 
 def _stack(parts: list[np.ndarray], empty: tuple[int, ...]) -> np.ndarray:

@@ -43,6 +43,7 @@ class GroundTruth:
     def __init__(self, mm: MujocoModel, data: mujoco.MjData) -> None:
         self.mm = mm
         self.data = data
+        self._feet: dict[tuple[str, ...], np.ndarray] = {}  # by sides: is a foot, per body
 
     def contacts(self) -> list[ContactForce]:
         """Every active contact, with its force in the world frame."""
@@ -87,21 +88,37 @@ class GroundTruth:
         """Centre of pressure [m], shape (3,), of the foot contacts of ``sides``; None if none.
 
         The ground is assumed flat at z = 0; the CoP is the point of the ground where the
-        contact forces' horizontal moment vanishes.
+        contact forces' horizontal moment vanishes. Only the feet's contacts are read (the
+        runner asks every tick: reading them all cost 0.2 ms a tick in the carry).
         """
-        pts, forces = [], []
-        contacts = self.contacts()
-        for side in sides:
-            for p, f in self._foot_contacts(side, contacts):
-                pts.append(p)
-                forces.append(f)
-        if not forces:
+        m, d = self.mm.model, self.data
+        n = d.ncon
+        if n == 0:
             return None
-        P, F = np.array(pts), np.array(forces)
-        fz = F[:, 2].sum()
+        feet = self._feet.get(sides)
+        if feet is None:
+            feet = self._feet[sides] = np.zeros(m.nbody, dtype=bool)
+            feet[[b for side in sides for b in self.mm.foot_bodies[side]]] = True
+        con = d.contact  # each field read once: MuJoCo builds its array at every access
+        b1 = m.geom_bodyid[con.geom1]
+        b2 = m.geom_bodyid[con.geom2]
+        frames, points = con.frame, con.pos
+        on1, on2 = feet[b1], feet[b2]
+        rows = np.flatnonzero((on1 | on2) & (con.efc_address >= 0))
+        if rows.size == 0:
+            return None
+        local = np.empty((rows.size, 3))
+        wrench = np.zeros(6)
+        for k, i in enumerate(rows.tolist()):
+            mujoco.mj_contactForce(m, d, i, wrench)
+            local[k] = wrench[:3]  # force of geom1 on geom2, in the contact frame
+        # to the world (frame rows: normal, tangents), and onto the foot
+        F = np.einsum("kij,ki->kj", frames[rows].reshape(-1, 3, 3), local)
+        F[~(on2[rows] & ~on1[rows])] *= -1.0
+        fz = float(F[:, 2].sum())
         if fz <= 1e-9:
             return None
-        torque = np.cross(P, F).sum(axis=0)  # about the world origin
+        torque = np.cross(points[rows], F).sum(axis=0)  # about the world origin
         # The moment about (x, y, 0) has zero x and y components.
         return np.array([-torque[1] / fz, torque[0] / fz, 0.0])
 

@@ -7,6 +7,7 @@ zero-order hold), and counted; the controller never sees a NaN.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections import Counter
 from typing import Annotated
 
@@ -36,7 +37,13 @@ class SensorGuardConfig(StrictModel):
 
 
 def _finite(*arrays: np.ndarray) -> bool:
-    return all(bool(np.all(np.isfinite(a))) for a in arrays)
+    """Every entry finite (a sum of finite numbers is finite unless it overflows, which a
+    sensor reading never does; NaN and Inf propagate into it): one reduction per array."""
+    for a in arrays:
+        total = float(np.sum(a))
+        if total != total or total in (math.inf, -math.inf):
+            return False
+    return True
 
 
 class SensorGuard:
