@@ -134,7 +134,9 @@ def test_the_assumed_load_rises_at_the_rate_and_falls_at_once():
 def test_the_compensated_object_blends_to_the_identified_one():
     from wbc.control.estimation import Estimator
 
-    est = SimpleNamespace(lifted=True, mass=15.0, com_grasp=np.array([0.04, 0.0, 0.0]))
+    est = SimpleNamespace(
+        lifted=True, mass=15.0, com_grasp=np.array([0.04, 0.0, 0.0]), vertical_observable=False
+    )
     e = SimpleNamespace(
         sensor_midpoint=np.array([0.5, 0.0, 0.6]),
         estimate=est,
@@ -143,6 +145,8 @@ def test_the_compensated_object_blends_to_the_identified_one():
         readings=SimpleNamespace(time=7.0),
         model_blend_s=1.5,
         _identified_since=None,
+        grasp_pose=(np.array([0.5, 0.0, 0.6]), np.eye(3)),  # the grasp frame at the midpoint
+        _served=None,  # the controller's model follows the estimate as it is
     )
     m0, p0 = Estimator.object_model(e)
     assert m0 == pytest.approx(12.0) and p0 == pytest.approx([0.5, 0.0, 0.6])
