@@ -227,7 +227,10 @@ class MetricsTracker:
             "com_xy_error_m": _finite(float(np.linalg.norm(self.ident[0][:2])))
             if self.ident
             else None,
-            "com_z_error_m": _finite(float(abs(self.ident[0][2]))) if self.ident else None,
+            # None while the vertical CoG is not observable (no tilt): nothing identified
+            "com_z_error_m": _finite(float(abs(self.ident[0][2])))
+            if self.ident and np.isfinite(self.ident[1][2])
+            else None,
             "com_error_grasp_m": [_finite(v) for v in self.ident[0]] if self.ident else None,
             "com_std_m": [_finite(v) for v in self.ident[1]] if self.ident else None,
             "mass_std_kg": _finite(self.ident[2]) if self.ident else None,
