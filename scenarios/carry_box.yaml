@@ -1,7 +1,7 @@
 # Talos squats, grasps a 10 kg box by squeezing it (friction only, no weld), lifts it while
 # identifying its mass and CoG from the wrist sensors, stands up, steps 0.5 m sideways
 # around the pick stand, walks 1.1 m forward, places it on a second stand, lets go and
-# stands back up. See docs/results.md, "Walking with the box".
+# stands back up. See docs/results.md, "The default mission".
 #   wbc run carry_box
 #   wbc run carry_box --set world.object.mass=15 --set world.object.com_offset=[0.04,0,0]
 #   wbc run carry_box --set controller.compensation=none
