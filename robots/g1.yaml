@@ -44,6 +44,8 @@ pd:
     "*_knee_*": {kp: 1000.0, kd: 20.0}
     "*_ankle_*": {kp: 600.0, kd: 12.0}
     "waist_*": {kp: 300.0, kd: 8.0}
+# The carry controller adds the gravity torques of the upper body to these joints' targets.
+gravity_feedforward_joints: ["left_shoulder*", "right_shoulder*", "left_elbow*", "right_elbow*", "left_wrist*", "right_wrist*", "waist_*"]
 hand_pad:
   # Four studs in a 6.5 x 9 cm rectangle on the palm side of each rubber hand (its convex hull
   # reaches y = -0.048 / +0.048), 1 cm proud of it: a squeezed box touches each hand at

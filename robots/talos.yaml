@@ -50,6 +50,9 @@ effort_limits:
   "arm_right_5_joint": 80.0
   "arm_right_6_joint": 80.0
   "arm_right_7_joint": 80.0
+# The carry controller adds the gravity torques of the upper body to these joints' targets
+# (the legs are loaded through the feet: their feed-forward is the inverse statics).
+gravity_feedforward_joints: ["arm_*", "torso_*", "head_*", "gripper_*"]
 hand_pad:
   # Four rubber studs in a 7 x 8 cm square on the flat side of each gripper, 5 mm proud of
   # it, on mirror-image sides (the right grasp frame is the left's mirror image with x

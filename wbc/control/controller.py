@@ -10,6 +10,7 @@ contact forces.
 
 from __future__ import annotations
 
+import fnmatch
 import time
 
 import numpy as np
@@ -36,11 +37,6 @@ from wbc.scenario.conditions import PhaseStatus, evaluate
 from wbc.scenario.model import Action, Scenario, SqueezeConfig
 from wbc.sim.command import JointCommand
 from wbc.sim.sensors import SensorReadings
-
-#: Joints whose targets get a gravity feed-forward (legs are loaded through the feet).
-_FF_PREFIXES = ("arm_", "torso_", "head_", "gripper_", "left_shoulder", "right_shoulder",
-                "left_elbow", "right_elbow", "left_wrist", "right_wrist", "waist_")  # fmt: skip
-
 
 #: phases that start by moving the references onto the measured feet (controller.reanchor)
 _REANCHOR_ACTIONS = (Action.WALK, Action.PLACE, Action.STEP_BACK)
@@ -165,7 +161,11 @@ class CarryController:
         #: Grasp z axis (fingers -> wrist) while holding: wrist behind and above the fingers,
         #: so the forearm stays clear of the box.
         self.wrist_axis = np.array([-np.cos(cfg.wrist_pitch), 0.0, np.sin(cfg.wrist_pitch)])
-        self._ff_mask = np.array([j.startswith(_FF_PREFIXES) for j in robot.joint_names])
+        # the joints whose targets get the gravity feed-forward: the robot file's patterns
+        patterns = robot.config.gravity_feedforward_joints
+        self._ff_mask = np.array(
+            [any(fnmatch.fnmatchcase(j, p) for p in patterns) for j in robot.joint_names]
+        )
         self._next_phase(0.0)
 
     # -- phases -------------------------------------------------------------

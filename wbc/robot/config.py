@@ -107,6 +107,9 @@ class RobotConfig(StrictModel):
     pd: PDConfig
     effort_limits: dict[str, Positive] = Field(default_factory=dict)  # [N m] overrides of the URDF
     locked_joints: list[str] = Field(default_factory=list)  # held at their nominal value
+    #: fnmatch patterns of the joints whose targets get the gravity feed-forward of the
+    #: carry controller (the upper body; the legs are loaded through the feet)
+    gravity_feedforward_joints: list[str] = Field(default_factory=list)
     hand_pad: HandPad | None = None  # collision pad on both hands (MuJoCo), e.g. for squeezing
     #: body -> number of slabs its collision mesh is cut into (MuJoCo; wbc.robot.mujoco_slices)
     collision_slices: dict[str, Annotated[int, Field(ge=1, le=16)]] = Field(default_factory=dict)
