@@ -1,7 +1,8 @@
 """Balance while walking on narrow soles: the legs' feed-forward of the gait's planned CoM
 acceleration (``controller.leg_feedforward_dynamics``), the DCM feedback measured against
 the support (``stabilizer.dcm_gain``) and faded out after a walk, and the IK's joint speed
-bounds (``controller.ik_joint_speed``)."""
+bounds (a stack's ``velocity_limits.limits``; the old ``controller.ik_joint_speed`` key is
+refused)."""
 
 from __future__ import annotations
 
