@@ -197,6 +197,8 @@ class CarryIK:
         palm_axis: per side, the palm normal in grasp-frame coordinates, shape (3,).
         solver: QP backend of wbc's cascade (``method: cascade`` stacks, conflict analysis).
         blend_s: [s] weights blend from the old stack's to the new at a switch (0: at once).
+        loaded: stacks already loaded for these choices (:func:`check_scenario_stacks`'s),
+            used instead of loading them again.
     """
 
     def __init__(
@@ -209,6 +211,7 @@ class CarryIK:
         palm_axis: dict[str, tuple[float, float, float]] | None = None,
         solver: str = "proxqp",
         blend_s: float = 0.0,
+        loaded: Mapping[StackChoice, Stack] | None = None,
     ) -> None:
         if engine not in ENGINES:
             raise ConfigError(f"unknown IK engine '{engine}'", key="engine", choices=ENGINES)
@@ -222,6 +225,7 @@ class CarryIK:
         self.frame_ids = {role: robot.frame_id(robot.frame(role)) for role in _FRAMES}
         self.data = robot.new_data()
         self._stacks: dict[StackChoice, tuple[Stack, Engine]] = {}
+        self._loaded = dict(loaded or {})
         self._role_levels: dict[StackChoice, np.ndarray] = {}
         #: each stack's weights as its file (and overrides) give them
         self._file_weights: dict[StackChoice, dict[str, float]] = {}
@@ -252,7 +256,7 @@ class CarryIK:
     def _get(self, choice: StackChoice) -> tuple[Stack, Engine]:
         cached = self._stacks.get(choice)
         if cached is None:
-            stack = load_carry_stack(self.robot, choice)
+            stack = self._loaded.pop(choice, None) or load_carry_stack(self.robot, choice)
             for side in SIDES:
                 palm = next((t for t in stack.tasks if t.name == f"{side}_palm"), None)
                 if palm is not None:
@@ -294,9 +298,9 @@ class CarryIK:
 
     def _weights(self) -> dict[str, float]:
         """The weight each task has now (a blend in progress included)."""
-        return {name: self._weight(name, t) for name, t in self.tasks.items()}
+        return {name: self._weight(name) for name in self.tasks}
 
-    def _weight(self, name: str, task: Task | None = None) -> float:
+    def _weight(self, name: str) -> float:
         w = self._file_weights[self.choice][name]
         if name in self._on and not self._on[name]:
             w = 0.0
@@ -311,7 +315,7 @@ class CarryIK:
 
     def _apply_weights(self) -> None:
         for name, task in self.tasks.items():
-            task.weight = self._weight(name, task)
+            task.weight = self._weight(name)
 
     # -- configuration ------------------------------------------------------
     @property
@@ -359,6 +363,24 @@ class CarryIK:
         by the waist shift; else the robot CoM is put at ``com``.
         """
         task: Any = self.tasks["com"]
+        task.target, task.offset = self._balance_target(task, com, offset)
+        task.mask = [axis in axes for axis in "xyz"]
+
+    def robot_com_target(self) -> np.ndarray:
+        """The robot CoM [m], shape (3,), that the balance task asks for now."""
+        task: Any = self.tasks["com"]
+        return self._robot_com(task, task.target, task.offset)
+
+    def robot_com_for(self, com: np.ndarray) -> np.ndarray:
+        """The robot CoM [m], shape (3,), that :meth:`set_com` with ``com`` and no offset
+        would ask for under the current compensation; nothing is set."""
+        task: Any = self.tasks["com"]
+        return self._robot_com(task, *self._balance_target(task, com, None))
+
+    def _balance_target(
+        self, task: Any, com: np.ndarray, offset: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The balance task's target and offset [m], shape (3,) each, for :meth:`set_com`."""
         target = np.array(com, dtype=float)
         feedback = np.zeros(3)
         if offset is not None:
@@ -370,19 +392,17 @@ class CarryIK:
             target[2] = (M * (target[2] + feedback[2]) + m * p[2]) / (M + m)
         else:
             target += feedback
-        task.target = target
-        task.offset = self._shift if getattr(task, "waist_shift", False) else np.zeros(3)
-        task.mask = [axis in axes for axis in "xyz"]
+        shift = self._shift if getattr(task, "waist_shift", False) else np.zeros(3)
+        return target, shift
 
-    def robot_com_target(self) -> np.ndarray:
-        """The robot CoM [m], shape (3,), that the balance task asks for now."""
-        task: Any = self.tasks["com"]
-        target = task.target + task.offset
+    def _robot_com(self, task: Any, target: np.ndarray, offset: np.ndarray) -> np.ndarray:
+        """The robot CoM [m], shape (3,), of the balance task's target and offset."""
+        aim = target + offset
         m, p = self._compensation_mass_point(task)
         if m <= 0.0:
-            return np.array(target, dtype=float)
+            return np.array(aim, dtype=float)
         M = self.robot.mass
-        return np.asarray(((M + m) * target - m * p) / M, dtype=float)
+        return np.asarray(((M + m) * aim - m * p) / M, dtype=float)
 
     def _compensation_mass_point(self, task: Any) -> tuple[float, np.ndarray]:
         """The payload the balance task augments its CoM with (0 if it does not)."""
@@ -592,8 +612,11 @@ def phase_stack(scenario: Any, index: int) -> StackChoice:
     return StackChoice.of(phase.stack, merged, scenario.controller.compensation.value)
 
 
-def check_scenario_stacks(scenario: Any, robot: Robot) -> list[StackChoice]:
-    """Every phase's stack, loaded once and checked for the roles its action needs.
+def check_scenario_stacks(
+    scenario: Any, robot: Robot
+) -> tuple[list[StackChoice], dict[StackChoice, Stack]]:
+    """Every phase's stack, loaded once and checked for the roles its action needs: the
+    phases' choices and the loaded stacks (for :class:`CarryIK`'s ``loaded``).
 
     Raises:
         ConfigError: a stack file or override is invalid, or a stack lacks a role: named
@@ -629,4 +652,4 @@ def check_scenario_stacks(scenario: Any, robot: Robot) -> list[StackChoice]:
                 key=key,
                 choices=exc.choices,
             ) from None
-    return choices
+    return choices, loaded

@@ -81,7 +81,7 @@ class CarryController:
             "right": cfg.hand.right_palm_axis or cfg.hand.palm_axis,
         }
         #: each phase's stack (file and overrides), checked for the roles its action needs
-        self.stacks = check_scenario_stacks(scenario, robot)
+        self.stacks, loaded = check_scenario_stacks(scenario, robot)
         self.ik = CarryIK(
             robot,
             self.dt,
@@ -90,6 +90,7 @@ class CarryController:
             palm_axis=palm_axes,
             solver=cfg.solver,
             blend_s=cfg.weight_blend_s,
+            loaded=loaded,
         )
         self.estimator = Estimator(robot, self.dt, cfg.ft.cutoff_hz, cfg.identification)
         self.estimator.model_blend_s = cfg.identified_blend_s
@@ -505,8 +506,7 @@ class CarryController:
             point = r.box_center + self._grasp_offset(p_o) + self._box_offset(now)
             shift = w * self.waist_offset
         self.ik.set_compensation(mass, point, shift)
-        self.ik.set_com(com)  # without feedback: the robot CoM the compensation asks for
-        robot_com = self.ik.robot_com_target()
+        robot_com = self.ik.robot_com_for(com)  # the robot CoM the compensation asks for
         # Slow integral on the measured CoM (encoders + base pose): removes the static error
         # the joint PD sag leaves between the reference model and the robot.
         if not r.walking:  # while walking the lag is dynamic, not a static offset: hold it

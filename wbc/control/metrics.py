@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wbc.control.carry_ik import LOGGED_ROLES
 from wbc.robot.model import Robot
 from wbc.scenario.model import Action, Scenario
 from wbc.sim.sensors import SensorReadings
@@ -28,6 +29,8 @@ ACTIVE_LOGGED = 8
 ACTIVE_CHARS = 64
 #: [m] an IK hand error above this in the place is reported as the place's target unreached
 UNREACHED = 0.01
+#: the hands' columns of the IK's role errors
+_HANDS = [LOGGED_ROLES.index("left_hand"), LOGGED_ROLES.index("right_hand")]
 
 
 def _finite(v: float | np.floating) -> float | None:
@@ -118,9 +121,8 @@ class MetricsTracker:
         diag = c.ik.diagnostics()
         active = (diag.active + [""] * ACTIVE_LOGGED)[:ACTIVE_LOGGED]
         if action is Action.PLACE:  # why a place falls short: the IK's hands and limits
-            hands = (
-                float(np.nanmax(diag.errors[1:3])) if np.isfinite(diag.errors[1:3]).any() else 0.0
-            )
+            e_hands = diag.errors[_HANDS]
+            hands = float(np.nanmax(e_hands)) if np.isfinite(e_hands).any() else 0.0
             if self.place_ik is None or hands >= self.place_ik[0]:
                 self.place_ik = (hands, list(diag.active))
         return dict(

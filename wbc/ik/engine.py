@@ -200,9 +200,8 @@ class TaskPrioritySolver:
         levels, dt = self._last_rows
         out: dict[str, float] = {}
         for tasks, level in zip(self.stack.levels, levels, strict=False):
-            by_name = {t.name: t for t in tasks}
-            for name, start, stop in level.tasks:
-                t = by_name[name]
+            # a level's spans list its tasks in order (_stack_level)
+            for t, (name, start, stop) in zip(tasks, level.tasks, strict=True):
                 scale = math.sqrt(t.weight) * t.gain
                 if scale > 0.0:
                     b = level.b[start:stop]

@@ -62,15 +62,6 @@ _SOLVED = (1, 2)
 ACTIVE_TOL = 1e-6
 
 
-def daqp_available() -> bool:
-    """DAQP >= 0.11 (the hierarchical call) is installed."""
-    try:
-        import daqp  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
 class HierarchicalQP:
     """Strict priority levels under hard constraints, solved in one DAQP call per tick.
 
@@ -95,8 +86,6 @@ class HierarchicalQP:
         self.solver = solver
         self.cost_level = cost_level
         self.rho_soft = rho_soft
-        self.recorder = None  # recordings go through the cascade (per-level QPs)
-        self.tags: dict[str, object] = {}
         self.iterations = 0
         self._cache: dict[tuple[int, int, int, tuple[int, ...]], _Buffers] = {}
 
