@@ -8,7 +8,7 @@ import pytest
 
 from wbc.config.loader import validate
 from wbc.errors import ConfigError, SimulationError
-from wbc.faults import (
+from wbc.sim.faults import (
     FaultHooks,
     FaultInjector,
     FaultsConfig,

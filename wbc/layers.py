@@ -14,8 +14,7 @@ loop applies (the ``faults:`` section, pushes, F/T faults, the joint velocity
 cap, the sensor guard and :class:`~wbc.sim.faults.hooks.FaultHooks`) lives in
 :mod:`wbc.sim.faults`, because it wraps the simulator, below the controller (the
 runner, :mod:`wbc.control.runner`, wires it). :mod:`wbc.faults` is the controller
-side (the QP failure policy) and re-exports the simulation side, so it sits in the control layer,
-above :mod:`wbc.sim`.
+side (the QP failure policy), so it sits in the control layer, above :mod:`wbc.sim`.
 """
 
 from __future__ import annotations

@@ -1,39 +1,10 @@
-"""Disturbances, sensor faults and runtime failure handling.
+"""Runtime failure handling of the controller: :class:`QPFailurePolicy`
+(:mod:`wbc.faults.recovery`) relaxes, holds and logs when a QP fails.
 
-- :class:`QPFailurePolicy` (:mod:`wbc.faults.recovery`): relax, hold, log when a QP fails.
-- Re-exported from :mod:`wbc.sim.faults`, where the simulation loop finds them
-  (:mod:`wbc.layers`): the ``faults:`` scenario section (:class:`FaultsConfig`),
-  :class:`PushSchedule` (external pushes through ``xfrc_applied``),
-  :class:`FaultInjector` (F/T noise, bias, dropout, NaN/Inf), :class:`SensorGuard`
-  (controller-side rejection of non-finite or absurd readings),
-  :class:`JointVelocitySaturation` (cap on commanded joint velocities) and
-  :class:`FaultHooks` (the calls a runner makes).
+The fault model the run loop applies around the simulator (the ``faults:`` scenario
+section, pushes, F/T faults, the velocity cap, the sensor guard) is :mod:`wbc.sim.faults`.
 """
 
 from wbc.faults.recovery import QPFailureConfig, QPFailureEvent, QPFailurePolicy
-from wbc.sim.faults import (
-    FaultHooks,
-    FaultInjector,
-    FaultsConfig,
-    FTFaultConfig,
-    JointVelocitySaturation,
-    PushConfig,
-    PushSchedule,
-    SensorGuard,
-    SensorGuardConfig,
-)
 
-__all__ = [
-    "FTFaultConfig",
-    "FaultHooks",
-    "FaultInjector",
-    "FaultsConfig",
-    "JointVelocitySaturation",
-    "PushConfig",
-    "PushSchedule",
-    "QPFailureConfig",
-    "QPFailureEvent",
-    "QPFailurePolicy",
-    "SensorGuard",
-    "SensorGuardConfig",
-]
+__all__ = ["QPFailureConfig", "QPFailureEvent", "QPFailurePolicy"]

@@ -16,12 +16,12 @@ from typing import Annotated, Any, Literal
 from pydantic import Field
 
 from wbc.config.loader import StrictModel
-from wbc.faults.config import FaultsConfig
-from wbc.faults.guard import SensorGuardConfig
 from wbc.models.compensation import Compensation
 from wbc.robot.config import PDGains, RobotConfig, load_robot_config
 from wbc.robot.world import WorldConfig
 from wbc.scenario.conditions import ExitCondition
+from wbc.sim.faults.config import FaultsConfig
+from wbc.sim.faults.guard import SensorGuardConfig
 from wbc.sim.sensors import SensorNoise
 
 Positive = Annotated[float, Field(gt=0.0)]
