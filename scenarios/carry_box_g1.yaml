@@ -56,7 +56,6 @@ controller:
   # DCM feedback while walking (measured against the support): without it the walk's ZMP
   # reaches the sole edges (min margin -1.5 cm); gain 0.6: 1.66 cm, 1.0: 1.95 cm, 1.3: 1.87 cm.
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02, com_integral_gain: 0.3, dcm_gain: 0.8}
-  ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
   wrist_pitch: 0.3   # [rad] forearm above horizontal
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls

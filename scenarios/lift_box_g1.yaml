@@ -21,7 +21,6 @@ controller:
   compensation: augmented_com    # none | waist_shift | augmented_com
   identification: true
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
-  ft: {cutoff_hz: 15.0, noise: {force_std: 0.0, torque_std: 0.0}}
   wrist_pitch: 0.3   # [rad] forearm above horizontal
   # The IK's weights and joint speeds are the G1 stacks' (tasks/carry_g1.yaml, the reasons
   # there); the rest of this block as scenarios/carry_box_g1.yaml, each reason commented

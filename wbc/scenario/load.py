@@ -14,7 +14,6 @@ from wbc.config.loader import load_yaml, validate
 from wbc.errors import ConfigError
 from wbc.paths import available, resolve
 from wbc.scenario.model import Scenario
-from wbc.sim.sensors import SensorNoise
 
 _INDEX = re.compile(r"^(?P<key>[^\[\]]*)(?P<idx>(\[\d+\])*)$")
 
@@ -239,14 +238,6 @@ def check_combinations(scenario: Scenario) -> None:
             f"controller.physics_dt = {cfg.physics_dt:g} s",
             file=src,
             key="controller.rate_hz",
-        )
-    if cfg.ft.noise != SensorNoise():  # the one sensor-fault model is faults.ft
-        raise ConfigError(
-            "simulated sensor noise is set in faults.ft (force_std, torque_std, force_bias, "
-            "torque_bias, dropout, nan_probability, inf_probability, latency, seeded by "
-            "faults.seed); controller.ft.noise may only be zero",
-            file=src,
-            key="controller.ft.noise",
         )
     actions = {p.action.value for p in scenario.phases}
     for i, phase in enumerate(scenario.phases):

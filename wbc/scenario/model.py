@@ -22,7 +22,6 @@ from wbc.robot.world import WorldConfig
 from wbc.scenario.conditions import ExitCondition
 from wbc.sim.faults.config import FaultsConfig
 from wbc.sim.faults.guard import SensorGuardConfig
-from wbc.sim.sensors import SensorNoise
 
 Positive = Annotated[float, Field(gt=0.0)]
 NonNegative = Annotated[float, Field(ge=0.0)]
@@ -66,10 +65,10 @@ class StabilizerConfig(StrictModel):
 
 
 class FTConfig(StrictModel):
-    """Wrist F/T processing: low-pass cut-off and simulated noise."""
+    """Wrist F/T processing: the low-pass cut-off (the simulated sensor faults, noise
+    included, are the scenario's ``faults.ft``)."""
 
     cutoff_hz: Positive = 15.0
-    noise: SensorNoise = Field(default_factory=SensorNoise)
 
 
 class SqueezeConfig(StrictModel):
