@@ -37,6 +37,8 @@ sole:
   length: 0.18
   width: 0.07
   center: [0.0, 0.0]
+gait:
+  zmp_inset: 0.005   # [m] the measured single-support ZMP ran 3 cm outwards of the reference
 pd:
   default: {kp: 200.0, kd: 5.0}   # arms: the squeeze torques bend softer arms up and back
   overrides:

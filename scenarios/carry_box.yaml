@@ -1,12 +1,12 @@
 # Talos squats, grasps a 10 kg box by squeezing it (friction only, no weld), lifts it while
 # identifying its mass and CoG from the wrist sensors, stands up, steps 0.5 m sideways
 # around the pick stand, walks 1.1 m forward, places it on a second stand, lets go and
-# stands back up. See docs/results.md, "The default mission".
+# steps 0.3 m back. Every walk is planned by wbc.gait. See docs/results.md, "The default mission".
 #   wbc run carry_box
 #   wbc run carry_box --set world.object.mass=15 --set world.object.com_offset=[0.04,0,0]
 #   wbc run carry_box --set controller.compensation=none
 name: carry_box
-description: squat, grasp by squeezing, lift with identification, side-step 0.5 m, walk 1.1 m, place, release
+description: squat, grasp by squeezing, lift with identification, side-step 0.5 m, walk 1.1 m, place, release, step back 0.3 m
 robot: talos
 robot_overrides:
   # The URDF's 78 N m at the torso joints cannot hold the upper body with the arms forward
@@ -124,9 +124,7 @@ phases:
   # came within 1.6 cm of the outer sole edge as each single support ended, at 1.5 s 3.2 cm.
   - name: side_step
     action: walk
-    # The single-support ZMP 1 cm inside the stance sole: the measured ZMP overshot outwards
-    # as each single support ended (min margin 0.4 -> 1.6 cm; 2 cm: 1.2 cm).
-    targets: {steps: 10, step_length: 0.0, step_lateral: 0.1, step_duration: 1.5, double_support_ratio: 0.4, step_height: 0.04, zmp_inset: 0.01}
+    targets: {goal: [0.0, 0.5, 0.0], step_duration: 1.5, double_support_ratio: 0.4, step_height: 0.04}
     exit: {done: true}
   # To the place stand: twelve steps that end with the feet 0.40 m behind the place position
   # (step length computed from the measured feet), then up to three to correct what the
@@ -162,9 +160,9 @@ phases:
     action: release
     duration: 2.0
     targets: {release_distance: 0.08}
-  # Back to standing in place (hands home, CoM up); steps backwards still fall (results.md).
+  # Hands home and CoM up, then three steps backwards (0.3 m), away from the place stand.
   - name: step_back
     action: step_back
     duration: 4.0
-    targets: {steps: 0}
+    targets: {goal: [-0.3, 0.0, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
 settle_time: 1.0

@@ -54,7 +54,8 @@ controller:
   reanchor: true
   # The ZMP stabilizer stays off: on (gain 0.1-1.0) the G1 falls in the squat or drops the box.
   # DCM feedback while walking (measured against the support): without it the walk's ZMP
-  # reaches the sole edges (min margin -1.5 cm); gain 0.6: 1.66 cm, 1.0: 1.95 cm, 1.3: 1.87 cm.
+  # reaches the sole edges (min margin -1.5 cm); gain 0.6: 1.66 cm, 1.0: 1.95 cm, 1.3: 1.87 cm
+  # (measured with the walking generator before wbc.gait).
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02, com_integral_gain: 0.3, dcm_gain: 0.8}
   wrist_pitch: 0.3   # [rad] forearm above horizontal
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
@@ -113,23 +114,22 @@ phases:
   # Still, with the box: the identification converges; it is frozen while walking.
   - {name: hold, action: stand, stack: carry_g1_upright, duration: 2.0}
   # Twenty steps that end with the feet 0.28 m behind the place position (step length from
-  # the measured feet: 6.2 cm), 0.7 s each with 25 % double support. The single-support ZMP
-  # 5 mm inside the sole's centre (zmp_inset: 0: 0.5 cm margin, 1 cm: 1.7 cm).
+  # the measured feet: 6.2 cm), 0.7 s each with 25 % double support.
   - name: walk
     action: walk
     stack: carry_g1_upright
-    targets: {steps: 20, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
+    targets: {steps: 20, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
     exit: {done: true}
   # Up to three steps to the goal, twice, when the measured steps fall short of the plan.
   - name: adjust
     action: walk
     stack: carry_g1_upright
-    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
+    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
     exit: {done: true}
   - name: adjust_again
     action: walk
     stack: carry_g1_upright
-    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03, zmp_inset: 0.005}
+    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
     exit: {done: true}
   # 2.0 s (tuned before the set-down filter): at 2.5 s the released arms' bounce let the
   # touch-down detection fire 1.5 cm above the stand and the box was dropped 5.6 cm off its
@@ -144,10 +144,12 @@ phases:
     stack: carry_g1_upright
     duration: 1.0
     targets: {release_distance: 0.06}
-  # Back to standing in place (hands home, CoM up), no steps.
+  # Hands home and CoM up, then four steps backwards (0.2 m), away from the place stand;
+  # slower than the walk's (1.0 s, 30 % double support; at 0.7 s the ZMP reached the outer
+  # sole edge in the first single support, min margin 0.0 cm, now 1.5 cm).
   - name: step_back
     action: step_back
     stack: carry_g1_upright
     duration: 3.0
-    targets: {steps: 0}
+    targets: {goal: [-0.2, 0.0, 0.0], steps: 4, step_duration: 1.0, double_support_ratio: 0.3, step_height: 0.03}
 settle_time: 1.0

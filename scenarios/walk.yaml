@@ -1,8 +1,8 @@
-# Talos walks 1.1 m forward (nine 15 cm steps, 0.9 s each) with no object: preview control
-# on the CoM, kinematic IK on the reference model, PD joints.
+# Talos walks 1.2 m forward (nine landings, 0.9 s each) with no object: the gait of wbc.gait
+# (analytic CoM, eqs. 16-20) with DCM feedback, kinematic IK on the reference model, PD joints.
 #   wbc run walk
 name: walk
-description: lower the CoM by 7 cm and walk nine 15 cm steps forward
+description: lower the CoM by 7 cm and walk 1.2 m forward in nine steps
 robot: talos
 world: {floor_friction: 1.0}
 # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk with a box).
@@ -12,6 +12,6 @@ phases:
   - {name: lower, action: squat, duration: 1.5, targets: {com_drop: 0.07}}
   - name: walk
     action: walk
-    targets: {steps: 9, step_length: 0.15, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
+    targets: {goal: [1.2, 0.0, 0.0], steps: 9, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
     exit: {done: true}
 settle_time: 1.0

@@ -1,5 +1,5 @@
-"""Small pieces of the carry controller: walking to a goal, moving the references rigidly,
-the DCM feedback's sign and bound."""
+"""Small pieces of the carry controller: moving the references rigidly, the DCM feedback's
+sign and bound."""
 
 from __future__ import annotations
 
@@ -8,23 +8,7 @@ import pinocchio as pin
 import pytest
 
 from wbc.control.dcm import DcmFeedback
-from wbc.control.phases import goal_steps
 from wbc.control.references import References, move_base, rot_z
-from wbc.control.walking import plan_walk
-
-
-@pytest.mark.parametrize("goal", [(1.2, 0.0), (0.8, 0.3), (0.3, -0.2), (-0.2, 0.0)])
-def test_goal_steps_bring_the_feet_centre_to_the_goal(goal):
-    feet = {"left": np.array([0.0, 0.085, 0.0]), "right": np.array([0.0, -0.085, 0.0])}
-    length, lateral, steps = goal_steps(np.zeros(2), np.array(goal), 9, 0.2, 0.01)
-    assert abs(length) <= 0.2 + 1e-12 and abs(lateral) <= 0.2 + 1e-12 and steps >= 9
-    plan = plan_walk(feet, np.zeros(2), 0.8, steps, length, 0.8, 0.3, 0.04, 0.01, lateral=lateral)
-    end = 0.5 * (plan.feet["left"][-1][:2] + plan.feet["right"][-1][:2])
-    assert np.allclose(end, goal, atol=1e-9)
-
-
-def test_goal_within_tolerance_takes_no_step():
-    assert goal_steps(np.zeros(2), np.array([0.005, -0.004]), 3, 0.2, 0.01) == (0.0, 0.0, 0)
 
 
 def test_move_base_is_the_same_rigid_motion_as_the_references():
@@ -57,15 +41,3 @@ def test_dcm_feedback_moves_the_com_against_the_error_and_is_bounded():
     assert np.linalg.norm(offset) == pytest.approx(0.03)
     fb.reset()
     assert np.allclose(fb.update(plan, plan), 0.0)
-
-
-def test_single_support_zmp_is_inset_and_set_back():
-    feet = {"left": np.array([0.0, 0.085, 0.0]), "right": np.array([0.0, -0.085, 0.0])}
-    args = (feet, np.zeros(2), 0.8, 4, 0.15, 0.8, 0.3, 0.04, 0.01)
-    plain, moved = plan_walk(*args), plan_walk(*args, zmp_inset=0.02, zmp_setback=0.03)
-    for k, side in enumerate(plain.support):
-        if side == "double":
-            continue
-        delta = moved.zmp[k] - plain.zmp[k]
-        inward = -0.02 if side == "left" else 0.02  # towards the other foot
-        assert delta == pytest.approx([-0.03, inward], abs=1e-12)

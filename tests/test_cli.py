@@ -67,6 +67,13 @@ def test_run_default_is_the_whole_carry_task(tmp_path):
     assert m["place_error_m"] < 0.05
     assert m["object_slip_m"] < 0.01
     assert m["phases_completed"][-1] == "step_back"
+    assert m["min_zmp_margin_m"] >= 0.025  # 3.0 cm measured (docs/results.md)
+    # the last phase steps back from the place stand (the measured soles, x)
+    log = np.load(runs[0] / "log.npz")
+    names = json.loads(str(log["_meta"]))["phases"]
+    back = log["phase"] == names.index("step_back")
+    feet_x = 0.5 * (log["left_foot"][:, 0] + log["right_foot"][:, 0])
+    assert feet_x[back][0] - feet_x[-1] >= 0.25
     for fig in ("fig6_wrist_forces", "fig7_zmp_support", "fig9_walk", "fig10_identification"):
         assert (runs[0] / "plots" / f"{fig}.png").is_file()
 

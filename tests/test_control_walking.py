@@ -1,46 +1,128 @@
-"""The carry controller's walking pattern (preview control on a piecewise-linear ZMP)."""
+"""The carry's walks: wbc.gait's footsteps to a goal pose, in every direction, sampled for
+the controller (wbc.control.walking)."""
 
 from __future__ import annotations
-
-import itertools
 
 import numpy as np
 import pytest
 
-from wbc.control.walking import plan_walk
+from wbc.control.walking import body_pose, plan_carry_walk
+from wbc.gait import Phase, Side, plan_footsteps_to, steps_needed
+from wbc.scenario.model import PhaseTargets
 
 G = 9.81
-FEET = {"left": np.array([0.0, 0.085, 0.0]), "right": np.array([0.0, -0.085, 0.0])}
+HALF = 0.085  # [m] half the distance of the soles
 
 
-@pytest.mark.parametrize("step_length", [0.1, 0.15, -0.15])
-@pytest.mark.parametrize("height", [0.8, 0.6])
-def test_plan_tracks_zmp_and_lands_feet(step_length, height):
-    dt, steps = 0.005, 6
-    plan = plan_walk(FEET, np.zeros(2), height, steps, step_length, 0.9, 0.3, 0.04, dt)
-    # The cart-table ZMP of the planned CoM follows the reference (after the first samples).
-    acc = np.gradient(np.gradient(plan.com, dt, axis=0), dt, axis=0)
-    zmp = plan.com - height / G * acc
-    err = np.linalg.norm(zmp - plan.zmp, axis=1)[40:-5]
-    assert err.max() < 0.01
-    # Feet end side by side, advanced by half a step plus (steps - 2) full steps.
-    advance = step_length / 2 + (steps - 2) * step_length
-    for side in FEET:
-        assert plan.feet[side][-1][0] == pytest.approx(FEET[side][0] + advance, abs=1e-9)
-        assert plan.feet[side][-1][2] == pytest.approx(0.0, abs=1e-12)
-    # The CoM ends over the feet and the swing apex is the step height.
-    assert np.linalg.norm(plan.com[-1] - np.array([advance, 0.0])) < 0.01
-    apex = max(plan.feet[s][:, 2].max() for s in FEET)
-    assert apex == pytest.approx(0.04, abs=1e-3)
+def _feet(yaw: float = 0.0) -> dict[str, np.ndarray]:
+    feet = {}
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        T = np.eye(4)
+        c, s = np.cos(yaw), np.sin(yaw)
+        T[:3, :3] = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+        T[:2, 3] = [-sign * HALF * s, sign * HALF * c]
+        feet[side] = T
+    return feet
 
 
-def test_support_alternates_and_stance_foot_stays():
-    plan = plan_walk(FEET, np.zeros(2), 0.8, 4, 0.15, 0.8, 0.25, 0.03, 0.005)
-    singles = [s for s in plan.support if s != "double"]
-    changes = [a for a, b in itertools.pairwise(singles) if a != b]
-    assert len(changes) == 3  # right swings first: stance left, right, left, right
-    assert singles[0] == "left"
-    for i, s in enumerate(plan.support):
-        if s != "double":  # the stance foot is on the ground while the other swings
-            assert plan.feet[s][i][2] == 0.0
-            assert np.allclose(plan.zmp[i], plan.feet[s][i][:2])
+GOALS = {
+    "forward": (0.6, 0.0, 0.0),
+    "backward": (-0.5, 0.0, 0.0),
+    "left": (0.0, 0.3, 0.0),
+    "right": (0.0, -0.3, 0.0),
+    "turn_left": (0.0, 0.0, np.pi / 2),
+    "turn_right": (0.0, 0.0, -np.pi / 2),
+    "diagonal": (0.3, 0.2, 0.4),
+}
+
+
+@pytest.mark.parametrize("name", list(GOALS))
+def test_a_walk_ends_side_by_side_at_its_goal_and_the_feet_never_cross(name):
+    goal = GOALS[name]
+    n = steps_needed((0.0, 0.0, 0.0), goal, 0.2, 0.2, 0.05, 0.3)
+    plan = plan_footsteps_to([0.0, HALF, 0.0], [0.0, -HALF, 0.0], goal, n)
+    left = plan.first_swing is Side.LEFT
+    pos, yaw = plan.positions, plan.yaws
+    last_l, last_r = (pos[-2], pos[-1]) if (plan.n_steps % 2 == 0) == left else (pos[-1], pos[-2])
+    mid = 0.5 * (last_l + last_r)
+    assert mid == pytest.approx(goal[:2], abs=1e-9)
+    assert yaw[-1] == pytest.approx(goal[2]) and yaw[-2] == pytest.approx(goal[2])
+    # in each foot's own frame the other one is on its side, never closer than the start
+    for k in range(2, len(pos)):
+        side = plan.side(k)
+        other = pos[k - 1]
+        c, s = np.cos(yaw[k]), np.sin(yaw[k])
+        across = -s * (other[0] - pos[k][0]) + c * (other[1] - pos[k][1])
+        sign = -1.0 if side is Side.LEFT else 1.0  # the right foot is to the left's right
+        assert sign * across >= 2 * HALF * np.cos(0.3) - 1e-9
+    # the steps stay within their bounds: a swing covers two advances at most
+    for k in range(2, len(pos)):
+        assert np.hypot(*(pos[k] - pos[k - 2])) <= 2 * 0.2 + 2 * 0.05 + 1e-9
+        assert abs(yaw[k] - yaw[k - 2]) <= 2 * 0.3 + 1e-9
+
+
+def test_a_sideways_walk_opens_with_the_leading_foot_and_closes_to_the_width():
+    plan = plan_footsteps_to([0.0, HALF, 0.0], [0.0, -HALF, 0.0], (0.0, 0.5, 0.0), 10)
+    assert plan.first_swing is Side.LEFT
+    y = plan.positions[:, 1]
+    width = [abs(y[k] - y[k - 1]) for k in range(2, len(y))]
+    assert min(width) == pytest.approx(2 * HALF)
+    assert max(width) == pytest.approx(2 * HALF + 2 * 0.05)  # the leading foot: two advances
+    assert plan.n_steps == 10
+
+
+def test_steps_needed_honours_every_bound():
+    assert steps_needed((0, 0, 0), (1.0, 0, 0), 0.2, 0.1, 0.05, 0.3) == 6
+    assert steps_needed((0, 0, 0), (-1.0, 0, 0), 0.2, 0.1, 0.05, 0.3) == 11
+    assert steps_needed((0, 0, 0), (0, 0.5, 0), 0.2, 0.1, 0.05, 0.3) == 11
+    assert steps_needed((0, 0, 0), (0, 0, np.pi / 2), 0.2, 0.1, 0.05, 0.3) == 7
+    # the bounds are in the start's body frame: facing +y, +y is forward
+    assert steps_needed((0, 0, np.pi / 2), (0, 1.0, np.pi / 2), 0.2, 0.1, 0.05, 0.3) == 6
+
+
+@pytest.mark.parametrize("name", ["forward", "backward", "left", "turn_left"])
+@pytest.mark.parametrize("yaw0", [0.0, 0.7])
+def test_the_sampled_walk_is_a_pendulum_on_its_zmp_inside_the_support(name, yaw0):
+    dt, height = 0.005, 0.8
+    feet = _feet(yaw0)
+    x0, y0, _ = body_pose(feet)
+    dx, dy, dyaw = GOALS[name]
+    c, s = np.cos(yaw0), np.sin(yaw0)
+    goal = (x0 + c * dx - s * dy, y0 + s * dx + c * dy, yaw0 + dyaw)
+    tg = PhaseTargets(step_duration=0.8, double_support_ratio=0.3, step_height=0.04)
+    walk = plan_carry_walk(feet, np.array([x0, y0]), height, goal, tg, dt, 90.0)
+    assert walk is not None
+    smp = walk.samples
+    # eq. 16 of the planned CoM is the ZMP reference, and the reference is in the support
+    acc = np.gradient(np.gradient(smp.com[:, :2], dt, axis=0), dt, axis=0)
+    zmp = smp.com[:, :2] - height / G * acc
+    assert np.abs(zmp - smp.zmp_ref[:, :2])[5:-5].max() < 2e-3
+    plan = walk.samples  # the stance foot is on the ground, the other one swings
+    single = smp.phase != Phase.DOUBLE
+    assert single.any()
+    stance_left = smp.phase == Phase.LEFT
+    assert np.allclose(smp.left_foot[stance_left, 2], 0.0)
+    assert smp.right_foot[stance_left, 2].max() == pytest.approx(0.04, abs=2e-3)
+    # it ends at rest at the goal, both feet down
+    mid, heading = walk.body(walk.n - 1)
+    assert mid == pytest.approx(goal[:2], abs=1e-9)
+    assert heading == pytest.approx(goal[2], abs=1e-9)
+    assert np.linalg.norm(plan.com[-1, :2] - mid) < 5e-3
+    assert plan.com_vel[-1, :2] == pytest.approx(0.0, abs=2e-2)
+
+
+def test_no_walk_within_the_goal_tolerance():
+    feet = _feet()
+    tg = PhaseTargets()
+    assert plan_carry_walk(feet, np.zeros(2), 0.8, (0.005, 0.0, 0.0), tg, 0.005, 90.0) is None
+
+
+def test_the_zmp_reference_stays_in_the_soles_of_the_plan():
+    feet = _feet()
+    tg = PhaseTargets(step_duration=0.8, double_support_ratio=0.3)
+    walk = plan_carry_walk(feet, np.zeros(2), 0.8, (0.0, 0.0, np.pi / 2), tg, 0.01, 90.0)
+    assert walk is not None
+    smp = walk.samples
+    margin = walk.plan.zmp_margin(smp.t, smp.zmp_ref)
+    assert margin.min() >= -1e-9
+    assert walk.n_steps == 7

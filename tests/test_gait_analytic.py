@@ -135,7 +135,7 @@ def test_robot_plus_object_zmp_equals_the_reference(walk: str) -> None:
 def test_turning_with_object_uses_the_rotating_offset() -> None:
     """Turning swings the object around the robot CoM: eq. 6/8 then differs from eq. 16 by
     the two-mass height term ``-sum_i m_i (z_i - z~)(x_i'' - x~'') / (sum_i m_i g)``, no more."""
-    plan = _plan("turning", "box")
+    plan = _plan("turning", "box", GaitTiming(transfer="smooth"))  # finite differences: C2
     dt = 1e-3
     s = plan.sample(dt)
     acc_o = np.gradient(np.gradient(s.object_com, dt, axis=0), dt, axis=0)

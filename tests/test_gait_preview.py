@@ -37,7 +37,7 @@ def test_filtered_loop_matches_direct_simulation(dt: float) -> None:
 
 def test_preview_tracks_the_zmp() -> None:
     ctrl = PreviewController(dt=0.005, height=0.8)
-    ref_poly = build_zmp_reference(plan_footsteps(6, 0.25), GaitTiming())
+    ref_poly = build_zmp_reference(plan_footsteps(6, 0.25), GaitTiming(transfer="smooth"))
     t = np.arange(0.0, ref_poly.duration, 0.005)
     ref = ref_poly.evaluate(t)
     com = ctrl.generate(ref, ref[0])

@@ -70,12 +70,19 @@ def test_reference_and_planned_zmp_stay_inside_the_support(walk: str, ratio: flo
         assert distance_outside(s.zmp_ref[k, :2], rectangle(foot, yaw, 0.2, 0.1)) < 1e-12
 
 
-def test_reference_is_continuous_with_continuous_velocity() -> None:
-    ref = build_zmp_reference(plan_footsteps(6, 0.2, turn=0.1), GaitTiming())
+@pytest.mark.parametrize("transfer", ["linear", "smooth"])
+def test_reference_is_continuous_and_smooth_has_continuous_velocity(transfer: str) -> None:
+    timing = GaitTiming(transfer=transfer)
+    ref = build_zmp_reference(plan_footsteps(6, 0.2, turn=0.1), timing)
     j = np.arange(len(ref.durations) - 1)
     from wbc.gait.zmp_reference import polyval
 
-    for derivative in (0, 1):
+    if transfer == "linear":  # constant speed in each transfer
+        double = ref.phase == 0
+        speed = np.linalg.norm(polyval(ref.coeffs, ref.durations / 2, 1), axis=1)
+        start = np.linalg.norm(polyval(ref.coeffs, np.zeros(len(ref.durations)), 1), axis=1)
+        np.testing.assert_allclose(speed[double], start[double], atol=1e-12)
+    for derivative in (0, 1) if transfer == "smooth" else (0,):
         left = polyval(ref.coeffs[j], ref.durations[j], derivative)
         right = polyval(ref.coeffs[j + 1], np.zeros(len(j)), derivative)
         np.testing.assert_allclose(left, right, atol=1e-12)
@@ -139,3 +146,21 @@ def test_property_planned_zmp_inside_support(
     plan = GaitPlanner(90.0, 0.85, timing=timing).plan(steps, [0.0, 0.0])
     t = np.arange(0.0, plan.duration, 5e-3)
     assert plan.zmp_margin(t, plan.zmp_of_com(t)).min() > -1e-9
+
+
+@pytest.mark.parametrize("walk", ["forward", "turning", "lateral_right"])
+def test_the_single_support_zmp_is_inset_towards_the_other_foot(walk: str) -> None:
+    fp = plan_footsteps(**WALKS[walk])
+    plain = build_zmp_reference(fp, GaitTiming())
+    inset = build_zmp_reference(fp, GaitTiming(), inset=0.02)
+    for j in np.flatnonzero(plain.phase != 0):
+        stance = int(plain.feet[j, 0])
+        yaw = fp.yaws[stance]
+        towards_right = np.array([np.sin(yaw), -np.cos(yaw)])  # the body's -y
+        sign = 1.0 if fp.side(stance) is Side.LEFT else -1.0
+        delta = inset.coeffs[j, 0] - plain.coeffs[j, 0]
+        np.testing.assert_allclose(delta, 0.02 * sign * towards_right, atol=1e-12)
+    # the holds at both ends stay between the feet
+    np.testing.assert_allclose(inset.coeffs[-1, 0], plain.coeffs[-1, 0], atol=1e-12)
+    with pytest.raises(ModelError):
+        build_zmp_reference(fp, GaitTiming(), inset=0.06)

@@ -83,27 +83,34 @@ def test_the_dcm_error_is_measured_against_the_support():
     assert o_world == pytest.approx([-0.02, 0.0], abs=1e-9)
 
 
-def _dcm_controller(time, fade, walking=False):
+def _dcm_controller(walking: bool, error: float):  # type: ignore[no-untyped-def]
+    """A stand-in controller whose robot CoM is ``error`` [m] ahead (x) of the asked one."""
     st = SimpleNamespace(dcm_gain=1.0, dcm_fade_s=1.0, dcm_cutoff_hz=8.0, dcm_max_offset=0.04)
     return SimpleNamespace(
         config=SimpleNamespace(controller=SimpleNamespace(stabilizer=st)),
         refs=SimpleNamespace(walking=walking),
-        readings=SimpleNamespace(time=time),
+        dt=0.01,
         dcm=None,
-        _dcm_fade=fade,
+        _dcm_weight=0.0,
+        walk_height=lambda: 0.8,
+        data=SimpleNamespace(com=[np.array([error, 0.0, 0.8])]),
+        _support_shift=lambda: np.zeros(2),
     )
 
 
-def test_the_dcm_offset_fades_out_after_the_walk():
-    last = np.array([0.02, -0.01])
-    c = _dcm_controller(10.0, (10.0, last))
-    assert CarryController._dcm_offset(c, np.zeros(2)) == pytest.approx(last)
-    c.readings.time = 10.5
-    assert CarryController._dcm_offset(c, np.zeros(2)) == pytest.approx(0.5 * last)
-    c.readings.time = 11.0
-    assert CarryController._dcm_offset(c, np.zeros(2)) == pytest.approx(np.zeros(2))
-    assert c._dcm_fade is None  # done: nothing left to fade
-    assert CarryController._dcm_offset(c, np.zeros(2)) == pytest.approx(np.zeros(2))
+def test_the_dcm_offset_fades_in_as_a_walk_starts_and_out_after_it():
+    """The weight moves by dt / dcm_fade_s per tick: no jump of the CoM target at a walk's
+    start or end, the full feedback (-gain * error) after dcm_fade_s of walking."""
+    c = _dcm_controller(walking=True, error=0.01)
+    offsets = [CarryController._dcm_offset(c, np.zeros(2))[0] for _ in range(150)]
+    assert offsets[0] == pytest.approx(-0.01 * 0.01)  # one tick of weight
+    assert np.all(np.abs(np.diff(offsets)) <= 0.01 * 0.01 + 1e-12)  # never a jump
+    assert offsets[-1] == pytest.approx(-0.01)  # the full feedback
+    c.refs.walking = False
+    after = [CarryController._dcm_offset(c, np.zeros(2))[0] for _ in range(120)]
+    assert after[0] == pytest.approx(-0.01 * 0.99)
+    assert after[-1] == pytest.approx(0.0)
+    assert np.all(np.abs(np.diff(after)) <= 0.01 * 0.01 + 1e-12)
 
 
 def test_held_position_controlled_arms_keep_their_joint_targets():
@@ -160,36 +167,13 @@ def test_the_ik_respects_the_joint_speed_bounds(g1, engine):
     assert first_step(StackChoice.of("carry")).max() > 5 * bound * dt  # without: much faster
 
 
-def test_the_swing_foot_lands_by_swing_end_and_stays_down():
-    from wbc.control.walking import plan_walk
+def test_step_width_sets_the_landings_symmetric_about_the_body():
+    from wbc.gait import plan_footsteps_to
 
-    feet = {"left": np.array([0.0, 0.1, 0.0]), "right": np.array([0.0, -0.1, 0.0])}
-    args = (feet, np.zeros(2), 0.6, 3, 0.1, 0.7, 0.25, 0.03, 0.005)
-    plain, early = plan_walk(*args), plan_walk(*args, swing_end=0.8)
-    assert np.allclose(plain.com, early.com) and np.allclose(plain.zmp, early.zmp)
-    support = np.array(early.support)
-    for side in ("left", "right"):
-        swinging = np.flatnonzero(support == ("right" if side == "left" else "left"))
-        runs = np.split(swinging, np.flatnonzero(np.diff(swinging) > 1) + 1)
-        for run in runs:
-            z, x = early.feet[side][run, 2], early.feet[side][run, 0]
-            n_swing = round(0.8 * len(run))
-            assert z[: n_swing - 1].max() > 0.02  # it lifts
-            assert np.allclose(z[n_swing - 1 :], 0.0, atol=1e-12)  # then holds on the ground
-            assert np.allclose(x[n_swing - 1 :], x[-1])  # where it landed
-            assert x[-1] == pytest.approx(plain.feet[side][run[-1], 0])  # the same landing
-            assert np.all(plain.feet[side][run[:-1], 2] > 0.0)  # the plain swing lands at the end
-
-
-def test_step_width_sets_the_landings_symmetric_about_the_start():
-    from wbc.control.walking import plan_walk
-
-    feet = {"left": np.array([0.0, 0.13, 0.0]), "right": np.array([0.0, -0.11, 0.0])}
-    args = (feet, np.zeros(2), 0.6, 5, 0.1, 0.7, 0.25, 0.03, 0.005)
-    kept = plan_walk(*args)
-    assert [round(float(p[1]), 6) for _, p in kept.footsteps] == [-0.11, 0.13, -0.11, 0.13, -0.11]
-    narrow = plan_walk(*args, step_width=0.2)
-    ys = [round(float(p[1]), 6) for _, p in narrow.footsteps]
+    kept = plan_footsteps_to([0.0, 0.13], [0.0, -0.11], (0.5, 0.01, 0.0), 5)
+    assert kept.positions[2:, 1].round(6).tolist() == [-0.11, 0.13, -0.11, 0.13, -0.11]
+    narrow = plan_footsteps_to([0.0, 0.13], [0.0, -0.11], (0.5, 0.01, 0.0), 5, step_width=0.2)
+    ys = narrow.positions[2:, 1].round(6).tolist()
     assert ys == [-0.09, 0.11, -0.09, 0.11, -0.09]  # 0.2 apart about the start midpoint 0.01
 
 
@@ -250,3 +234,20 @@ def test_joint_speeds_are_the_stacks_not_scenario_keys():
     data["controller"]["ik_joint_speed"] = {"*": 1.0}
     with pytest.raises(ValueError, match="ik_joint_speed"):
         Scenario.model_validate(data)
+
+
+def test_a_reanchored_plan_is_no_dcm_velocity():
+    """Feet and CoM 2 cm ahead of their plan (no DCM error, the support shift counted); the
+    reanchor moves the plan onto them: its 2 cm jump must not read as a velocity."""
+
+    def walked() -> DcmFeedback:
+        fb = DcmFeedback(1.0, 0.8, 0.005, max_offset=0.04)
+        for _ in range(20):
+            fb.update(np.zeros(2), np.array([0.02, 0.0]), support_shift=np.array([-0.02, 0.0]))
+        return fb
+
+    fb = walked()
+    fb.forget_plan()
+    assert fb.update(np.array([0.02, 0.0]), np.array([0.02, 0.0])) == pytest.approx([0.0, 0.0])
+    jumped = walked()
+    assert np.linalg.norm(jumped.update(np.array([0.02, 0.0]), np.array([0.02, 0.0]))) > 0.03

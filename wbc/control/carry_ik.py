@@ -49,7 +49,7 @@ from typing import Any, Protocol
 import numpy as np
 import pinocchio as pin
 
-from wbc.control.references import move_base
+from wbc.control.references import move_base, rot_z
 from wbc.errors import ConfigError, InfeasibleQP, QPError
 from wbc.ik import Stack, TaskPrioritySolver, load_stack
 from wbc.ik.constraints import Contact, HeldJoints, SupportPolygon
@@ -330,6 +330,16 @@ class CarryIK:
         the same way)."""
         self._q[:7] = move_base(self._q[:7], d, dyaw, pivot)
         self._dirty = True
+
+    def turn_upright(self, dyaw: float) -> None:
+        """Turn the ``torso`` and ``pelvis`` orientation targets by ``dyaw`` [rad] about the
+        world vertical (the body's heading when the robot turns; a stack's other tasks
+        carry the targets over)."""
+        R = rot_z(dyaw)
+        for role in ("torso", "pelvis"):
+            task: Any = self.tasks.get(role)
+            if task is not None and getattr(task, "target", None) is not None:
+                task.target = R @ task.target
 
     def _kinematics(self) -> pin.Data:
         if self._dirty:

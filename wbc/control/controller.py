@@ -26,7 +26,7 @@ from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
-from wbc.control.walking import WalkPlan
+from wbc.control.walking import CarryWalk
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import ModelError
@@ -124,7 +124,7 @@ class CarryController:
         self._f_load_time = float("nan")  # [s] the tick it was computed at
         #: the IK's hand targets [m] by side, rate-limited (None: restart from the references)
         self.ik_hand: dict[str, np.ndarray] | None = None
-        self.walk_plan: WalkPlan | None = None
+        self.walk_plan: CarryWalk | None = None
         self.phases = list(scenario.phases)
         self.index = -1
         self.behaviour: Behaviour | None = None
@@ -139,8 +139,8 @@ class CarryController:
         self.waist_offset = np.zeros(3)
         self.com_integral = np.zeros(2)
         self._compensating_since: float | None = None  # [s] when the compensation began
-        self.dcm: DcmFeedback | None = None  # while walking, with stabilizer.dcm_gain > 0
-        self._dcm_fade: tuple[float, np.ndarray] | None = None  # walk end [s], last offset [m]
+        self.dcm: DcmFeedback | None = None  # with stabilizer.dcm_gain > 0
+        self._dcm_weight = 0.0  # 0 -> 1 while walking (see _dcm_offset)
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
         self.f_squeeze = 0.0  # [N] commanded push per hand
@@ -216,10 +216,24 @@ class CarryController:
         d = 0.5 * (meas[0].translation[:2] + meas[1].translation[:2]) - pivot
         self.refs.move(d, dyaw, pivot)
         self.ik.shift_base(d, dyaw, pivot)
+        self._carry_extras(d, dyaw, pivot)
+        if self.dcm is not None:
+            self.dcm.forget_plan()
+        self.reanchor_shifts.append(np.r_[d, dyaw])
+
+    def carry_along(self, d: np.ndarray, dyaw: float, pivot: np.ndarray) -> None:
+        """Move the hands' references with the body as it walks: turned by ``dyaw`` [rad]
+        about the vertical through ``pivot`` [m], shape (2,), then translated by ``d`` [m],
+        shape (2,) (:meth:`References.carry_along`; the torso and pelvis turn with it)."""
+        self.refs.carry_along(d, dyaw, pivot)
+        self._carry_extras(d, dyaw, pivot)
+
+    def _carry_extras(self, d: np.ndarray, dyaw: float, pivot: np.ndarray) -> None:
         if self.ik_hand is not None:  # the rate-limited hand targets move with the references
             self.ik_hand = {s: move_point(p, d, dyaw, pivot) for s, p in self.ik_hand.items()}
-        self.wrist_axis = rot_z(dyaw) @ self.wrist_axis
-        self.reanchor_shifts.append(np.r_[d, dyaw])
+        if dyaw != 0.0:
+            self.wrist_axis = rot_z(dyaw) @ self.wrist_axis
+            self.ik.turn_upright(dyaw)
 
     def _phase_step(self, now: float) -> None:
         if self.finished or self.behaviour is None:
@@ -522,28 +536,29 @@ class CarryController:
         return com, feedback
 
     def _dcm_offset(self, com_xy: np.ndarray) -> np.ndarray:
-        """The DCM feedback's CoM offset [m], shape (2,), while walking (``stabilizer.dcm_gain``
-        > 0; :mod:`wbc.control.dcm`, measured against the support); after a walk, its last
-        value fading out over ``stabilizer.dcm_fade_s``: dropped at once, it rocked the G1
-        back and forth on its soles for a second after the walk."""
+        """The DCM feedback's CoM offset [m], shape (2,) (``stabilizer.dcm_gain``;
+        :mod:`wbc.control.dcm`, measured against the support), for the robot CoM the balance
+        task asks for, ``com_xy`` [m], shape (2,).
+
+        The feedback runs every tick (its filters stay warm) and acts while walking: its
+        weight rises from 0 to 1 as a walk starts and falls back after it, at most
+        ``1 / stabilizer.dcm_fade_s`` per second, so that no walk start or end makes the
+        CoM target jump (started at full gain from an empty filter, the carry's walk
+        started with the measured ZMP 0.7 cm outside the soles; dropped at once, the offset
+        rocked the G1 on its soles for a second after the walk)."""
         st = self.config.controller.stabilizer
-        now = self.readings.time if self.readings is not None else 0.0
-        if st.dcm_gain > 0.0 and self.refs.walking:
-            if self.dcm is None:
-                self.dcm = DcmFeedback(
-                    st.dcm_gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
-                )
-            offset = self.dcm.update(com_xy, self.data.com[0][:2], self._support_shift())
-            self._dcm_fade = (now, offset)
-            return offset
-        self.dcm = None  # restarts (filters empty) at the next walk
-        if self._dcm_fade is None:
+        if st.dcm_gain <= 0.0:
             return np.zeros(2)
-        t0, offset = self._dcm_fade
-        w = ramp(now, t0, st.dcm_fade_s)
-        if w >= 1.0:
-            self._dcm_fade = None
-        return (1.0 - w) * offset
+        if self.dcm is None:
+            self.dcm = DcmFeedback(
+                st.dcm_gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
+            )
+        self.dcm.set_height(self.walk_height())
+        target = 1.0 if self.refs.walking else 0.0
+        rate = self.dt / st.dcm_fade_s if st.dcm_fade_s > 0.0 else 1.0
+        self._dcm_weight += float(np.clip(target - self._dcm_weight, -rate, rate))
+        offset = self.dcm.update(com_xy, self.data.com[0][:2], self._support_shift())
+        return self._dcm_weight * offset
 
     def _measured_sole(self, side: str) -> pin.SE3:
         """Pose of one sole from the encoders and the base pose (this tick's kinematics)."""

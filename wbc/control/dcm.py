@@ -59,6 +59,16 @@ class DcmFeedback:
         self.error = np.zeros(2)  # [m] DCM error
         self.offset = np.zeros(2)  # [m]
 
+    def set_height(self, height: float) -> None:
+        """The pendulum's height [m] (it changes with the identified object)."""
+        self.omega = float(np.sqrt(G / height))
+
+    def forget_plan(self) -> None:
+        """The plan's frame moved (the references were reanchored): its next sample starts
+        a new velocity estimate instead of differencing across the move (a 2 cm reanchor is
+        4 m/s for one tick at 200 Hz)."""
+        self._c_plan = None
+
     def reset(self) -> None:
         self._c_plan = self._c_meas = None
         self.cd_meas[:] = 0.0

@@ -12,8 +12,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wbc.control.filters import Unload
-from wbc.control.references import SIDES, blend_axis, smooth
-from wbc.control.walking import WalkPlan, plan_walk
+from wbc.control.references import SIDES, blend_axis, rot_z, smooth
+from wbc.control.walking import CarryWalk, body_pose, plan_carry_walk, yaw_of
 from wbc.models._common import GRAVITY as G
 from wbc.scenario.model import Action, PhaseConfig
 
@@ -251,81 +251,81 @@ class StandUp(Behaviour):
         return t >= self.duration
 
 
-def goal_steps(
-    centre: np.ndarray, goal: np.ndarray, steps: int, max_step: float, tolerance: float
-) -> tuple[float, float, int]:
-    """Step length, sideways step and step count that bring the feet centre from ``centre``
-    to ``goal`` [m], shape (2,), in ``steps`` steps (see :func:`plan_walk`: the centre moves
-    ``(steps - 1.5) * length`` forward, ``lateral`` per leading step sideways).
-
-    Returns ``(0, 0, 0)`` when the goal is within ``tolerance``. More steps than asked are
-    taken when a step would exceed ``max_step``.
-    """
-    d = np.asarray(goal, float)[:2] - np.asarray(centre, float)[:2]
-    if float(np.abs(d).max()) <= tolerance:
-        return 0.0, 0.0, 0
-    steps = max(steps, 2)
-    while True:
-        length = float(d[0]) / (steps - 1.5)
-        lateral = float(d[1]) / ((steps - 1 + 1) // 2)  # leading steps among the first steps-1
-        if max(abs(length), abs(lateral)) <= max_step or steps >= 40:
-            return length, lateral, steps
-        steps += 1
-
-
 class Walk(Behaviour):
-    """Walk ``steps`` steps of ``step_length`` straight ahead, carrying what the hands hold."""
+    """Walk to a goal pose of the feet, carrying what the hands hold (:mod:`wbc.control.walking`):
+    ``goal`` ``(x, y, yaw)`` in the body frame at the start, or ``goal_from_place``, the feet
+    midpoint's ``(x, y)`` from the place position (world); at least ``steps`` landings.
+    The held box, the free hands, the wrist axes and the torso's heading follow the body
+    (the feet midpoint with the planned CoM's sway along the heading)."""
 
     def start(self, c: CarryController) -> None:
         super().start(c)
-        tg = self.targets
         if not c.config.controller.identify_while_walking:
             c.estimator.frozen = True
-        feet = {s: c.refs.feet[s][:3, 3].copy() for s in SIDES}
-        length, lateral, steps = tg.step_length, tg.step_lateral, tg.steps
-        if tg.goal_from_place is not None:
-            length, lateral, steps = goal_steps(
-                c.refs.support_centre(), np.asarray(c.place_position[:2]) + tg.goal_from_place,
-                steps, tg.max_step_length, tg.goal_tolerance,
-            )  # fmt: skip
-        self.goal_reached = steps == 0
-        if self.goal_reached:
+        self.walk = self.plan(c)
+        if self.walk is None:
             self.duration = 0.0
             return
         if c.config.controller.walk_arm_position_control:
             c.hold_arms()  # stiff arms while walking (see ControllerConfig)
-            self.box0 = c.refs.box_center.copy()  # hold_arms may put it on the IK's hands
-        self.walk: WalkPlan = plan_walk(
-            feet, c.refs.balance_xy, c.walk_height(), steps, length,
-            tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
-            lateral=lateral, zmp_inset=tg.zmp_inset, zmp_setback=tg.zmp_setback,
-            swing_end=tg.swing_end, step_width=tg.step_width,
-        )  # fmt: skip
         self.duration = self.walk.duration
-        self.box_rel = self.box0[:2] - self.balance0
-        self.centre0 = c.refs.support_centre().copy()
+        self.R0 = {s: c.refs.feet[s][:3, :3].copy() for s in SIDES}
+        self.yaw0 = {s: yaw_of(c.refs.feet[s]) for s in SIDES}
+        self.point, self.heading = self.carried_point(0)
         c.walk_plan = self.walk
         c.refs.walking = True
 
-    def update(self, c: CarryController, t: float) -> bool:
-        if self.goal_reached:
-            return True
-        i = min(round(t / c.dt), len(self.walk.com) - 1)
+    def goal(self, c: CarryController) -> tuple[float, float, float]:
+        """The walk's goal pose of the body ``(x [m], y [m], yaw [rad])``, world."""
+        tg = self.targets
+        x, y, yaw = body_pose(c.refs.feet)
+        if tg.goal_from_place is not None:
+            gx, gy = np.asarray(c.place_position[:2], dtype=float) + tg.goal_from_place
+            return float(gx), float(gy), yaw
+        dx, dy, dyaw = tg.goal
+        cy, sy = np.cos(yaw), np.sin(yaw)
+        return x + cy * dx - sy * dy, y + sy * dx + cy * dy, yaw + dyaw
+
+    def plan(self, c: CarryController) -> CarryWalk | None:
+        robot = c.robot.config
+        return plan_carry_walk(
+            c.refs.feet, c.refs.balance_xy, c.walk_height(), self.goal(c), self.targets,
+            c.dt, c.robot.mass, zmp_inset=robot.gait.zmp_inset,
+            sole=(robot.sole.length, robot.sole.width),
+        )  # fmt: skip
+
+    def carried_point(self, i: int) -> tuple[np.ndarray, float]:
+        """The point the held box moves with at sample ``i`` [m], shape (2,), and the body
+        heading [rad]: the planned CoM along the heading, the feet midpoint across it (no
+        sideways sway of the box)."""
+        assert self.walk is not None
+        mid, heading = self.walk.body(i)
+        u = np.array([np.cos(heading), np.sin(heading)])
+        com = self.walk.samples.com[i, :2]
+        return mid + float((com - mid) @ u) * u, heading
+
+    def follow(self, c: CarryController, t: float) -> bool:
+        """Set the feet, the balance point, the ZMP and the carried references at ``t`` [s];
+        True at the end of the walk."""
+        assert self.walk is not None
+        i = min(round(t / c.dt), self.walk.n - 1)
         r = c.refs
-        for s in SIDES:
-            r.feet[s][:3, 3] = self.walk.feet[s][i]
-        r.balance_xy = self.walk.com[i].copy()
-        r.zmp_override = self.walk.zmp[i].copy()
-        r.box_center[0] = self.walk.com[i][0] + self.box_rel[0]
-        # Sideways the box follows the feet midpoint, not the CoM: no lateral sway of the box.
-        r.box_center[1] = self.box0[1] + (r.support_centre()[1] - self.centre0[1])
-        for s in SIDES:
-            r.hand_free[s][:2] = self.free0[s][:2] + (self.walk.com[i] - self.balance0)
-        if i >= len(self.walk.com) - 1:
+        for side, (p, yaw) in self.walk.feet(i).items():
+            r.feet[side][:3, :3] = rot_z(yaw - self.yaw0[side]) @ self.R0[side]
+            r.feet[side][:3, 3] = p
+        r.balance_xy = self.walk.samples.com[i, :2].copy()
+        r.zmp_override = self.walk.samples.zmp_ref[i, :2].copy()
+        point, heading = self.carried_point(i)
+        c.carry_along(point - self.point, heading - self.heading, self.point)
+        self.point, self.heading = point, heading
+        if i >= self.walk.n - 1:
             r.walking = False
             r.zmp_override = None
             return True
         return False
+
+    def update(self, c: CarryController, t: float) -> bool:
+        return True if self.walk is None else self.follow(c, t)
 
 
 class Place(Behaviour):
@@ -412,13 +412,15 @@ class Release(Behaviour):
         return t >= self.duration
 
 
-class StepBack(Behaviour):
-    """Hands back to the nominal posture, CoM to nominal height, optional steps back."""
+class StepBack(Walk):
+    """Hands back to the nominal posture and CoM to the nominal height over :attr:`HOME_S`,
+    then a walk to ``goal`` (body frame; e.g. ``[-0.3, 0, 0]``: backwards, away from the
+    place stand), if any."""
 
     HOME_S = 2.0  # [s] hands home, CoM up, the set-down box's compensation faded out
 
     def start(self, c: CarryController) -> None:
-        super().start(c)
+        Behaviour.start(self, c)
         r = c.refs
         self.hand0 = {s: r.hand_target(s) for s in SIDES}
         # The arms stay under grasp impedance, now towards the hands' home: handed back to
@@ -429,36 +431,34 @@ class StepBack(Behaviour):
             c.unload.fade_out(c.readings.time, self.HOME_S)
         r.palm_axis = dict.fromkeys(SIDES)
         r.wrist_axis = dict.fromkeys(SIDES)
-        self.plan: WalkPlan | None = None
-        tg = self.targets
-        if tg.steps:
-            feet = {s: r.feet[s][:3, 3].copy() for s in SIDES}
-            self.plan = plan_walk(
-                feet, r.balance_xy, c.walk_height(), tg.steps, tg.step_length,
-                tg.step_duration, tg.double_support_ratio, tg.step_height, c.dt,
-            )  # fmt: skip
-            self.duration = max(self.duration, self.plan.duration)
+        self.walk = None
+        self.planned = False
+        self.duration = max(self.duration, self.HOME_S)
 
     def update(self, c: CarryController, t: float) -> bool:
         r = c.refs
-        if self.plan is not None:
-            i = min(round(t / c.dt), len(self.plan.com) - 1)
+        if t < self.HOME_S or not self.planned:
+            a = smooth(min(t / self.HOME_S, 1.0))
+            r.com_z = self.com_z0 + a * (c.com_nominal[2] - self.com_z0)
             for s in SIDES:
-                r.feet[s][:3, 3] = self.plan.feet[s][i]
-            r.balance_xy = self.plan.com[i].copy()
-            r.zmp_override = self.plan.zmp[i].copy()
-            r.walking = i < len(self.plan.com) - 1
-        a = smooth(min(t / self.HOME_S, 1.0))
-        r.com_z = self.com_z0 + a * (c.com_nominal[2] - self.com_z0)
-        for s in SIDES:
-            home = c.hand_nominal[s].copy()
-            home[:2] += r.support_centre() - c.support_nominal
-            r.hand_free[s] = self.hand0[s] + a * (home - self.hand0[s])
-        if t >= self.duration:
-            r.zmp_override = None
-            r.walking = False
-            return True
-        return False
+                home = c.hand_nominal[s].copy()
+                home[:2] += r.support_centre() - c.support_nominal
+                r.hand_free[s] = self.hand0[s] + a * (home - self.hand0[s])
+        if t < self.HOME_S:
+            return False
+        if not self.planned:  # from the standing posture the hands and CoM reached
+            self.planned = True
+            self.walk = self.plan(c)
+            if self.walk is not None:
+                self.R0 = {s: r.feet[s][:3, :3].copy() for s in SIDES}
+                self.yaw0 = {s: yaw_of(r.feet[s]) for s in SIDES}
+                self.point, self.heading = self.carried_point(0)
+                self.duration = max(self.duration, self.HOME_S + self.walk.duration)
+                c.walk_plan = self.walk
+                r.walking = True
+        if self.walk is not None and not self.follow(c, t - self.HOME_S):
+            return False
+        return t >= self.duration
 
 
 BEHAVIOURS: dict[Action, type[Behaviour]] = {

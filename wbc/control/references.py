@@ -141,23 +141,28 @@ class References:
         [m], shape (2,) (see :meth:`wbc.control.controller.CarryController.reanchor`)."""
         c = self.support_centre() if pivot is None else np.asarray(pivot, dtype=float)[:2]
         R = rot_z(dyaw)
-
-        def point(p: np.ndarray) -> np.ndarray:
-            return move_point(p, d, dyaw, c)
-
         for side in SIDES:
             T = self.feet[side]
             T[:3, :3] = R @ T[:3, :3]
-            T[:3, 3] = point(T[:3, 3])
+            T[:3, 3] = move_point(T[:3, 3], d, dyaw, c)
+        self.balance_xy = move_point(self.balance_xy, d, dyaw, c)
+        self.zmp_ref = move_point(self.zmp_ref, d, dyaw, c)
+        if self.zmp_override is not None:
+            self.zmp_override = move_point(self.zmp_override, d, dyaw, c)
+        self.carry_along(d, dyaw, c)
+
+    def carry_along(self, d: np.ndarray, dyaw: float, pivot: np.ndarray) -> None:
+        """Move what the hands hold or reach for rigidly with the body: the held point, the
+        free hand targets, the palm and wrist axes and the grasp's heading, turned by
+        ``dyaw`` [rad] about the vertical through ``pivot`` [m], shape (2,), then translated
+        by ``d`` [m], shape (2,); the feet and the balance point stay (a walk sets them)."""
+        R = rot_z(dyaw)
+        for side in SIDES:
             if side in self.hand_free:
-                self.hand_free[side] = point(self.hand_free[side])
+                self.hand_free[side] = move_point(self.hand_free[side], d, dyaw, pivot)
             for axes in (self.palm_axis, self.wrist_axis):
                 v = axes[side]
                 if v is not None:
                     axes[side] = R @ v
-        self.box_center = point(self.box_center)
-        self.balance_xy = point(self.balance_xy)
-        self.zmp_ref = point(self.zmp_ref)
-        if self.zmp_override is not None:
-            self.zmp_override = point(self.zmp_override)
+        self.box_center = move_point(self.box_center, d, dyaw, pivot)
         self.yaw += dyaw

@@ -5,7 +5,7 @@ Pure numpy/scipy: footsteps -> ZMP reference -> augmented-CoM trajectory
 """
 
 from wbc.gait.analytic import AnalyticCoM, particular_coeffs, solve_analytic_com
-from wbc.gait.footsteps import FootstepPlan, Side, plan_footsteps
+from wbc.gait.footsteps import FootstepPlan, Side, plan_footsteps, plan_footsteps_to, steps_needed
 from wbc.gait.plan import CarriedObject, GaitPlan, GaitPlanner, GaitSamples, Generator
 from wbc.gait.preview import PreviewCoM, PreviewController
 from wbc.gait.swing import FeetSamples, feet_trajectories
@@ -30,5 +30,7 @@ __all__ = [
     "feet_trajectories",
     "particular_coeffs",
     "plan_footsteps",
+    "plan_footsteps_to",
     "solve_analytic_com",
+    "steps_needed",
 ]

@@ -199,6 +199,8 @@ class GaitPlanner:
         step_height: swing apex [m].
         ground: ground height [m].
         g: gravity magnitude [m/s^2].
+        zmp_inset: single-support ZMP inside the stance sole's centre, towards the other
+            foot [m] (:func:`~wbc.gait.zmp_reference.build_zmp_reference`).
     """
 
     def __init__(
@@ -212,6 +214,7 @@ class GaitPlanner:
         step_height: float = 0.05,
         ground: float = 0.0,
         g: float = GRAVITY,
+        zmp_inset: float = 0.0,
     ) -> None:
         if robot_mass <= 0 or com_height <= 0:
             raise ModelError(
@@ -223,6 +226,7 @@ class GaitPlanner:
         self.carried = carried if carried is not None else CarriedObject()
         self.generator = Generator(generator)
         self.step_height, self.ground, self.g = step_height, ground, g
+        self.zmp_inset = zmp_inset
         mu = self.carried.mass / (robot_mass + self.carried.mass)
         self.height = com_height + mu * float(np.asarray(self.carried.offset)[2])
         self._preview = (
@@ -239,7 +243,7 @@ class GaitPlanner:
         rot = np.array([[np.cos(psi0), -np.sin(psi0)], [np.sin(psi0), np.cos(psi0)]])
         mu = self.carried.mass / (self.robot_mass + self.carried.mass)
         aug0 = x0 + mu * rot @ d[:2]  # static equilibrium: the ZMP starts under it
-        reference = build_zmp_reference(footsteps, self.timing, zmp_start=aug0)
+        reference = build_zmp_reference(footsteps, self.timing, aug0, self.zmp_inset)
         if signed_margin(aug0, reference.support_polygon(0)) < 0:
             raise ModelError(f"the augmented CoM {aug0} is outside the initial support polygon")
         trajectory: CoMTrajectory

@@ -3,11 +3,11 @@
 Segments, in order: a hold at the initial ZMP, a double-support shift to the
 first stance foot, then per landing a single support (ZMP held at the stance
 sole's centre) and a double support (ZMP moved along the segment joining the
-two sole centres, by a monotone smoothstep), and a final hold at the middle of
+two sole centres, at constant speed or by a monotone smoothstep), and a final hold at the middle of
 the feet. In double support that segment lies in the convex hull of both
 soles and in single support the centre lies in the sole, so the reference is
 inside the support polygon at every instant, switches included; the
-smoothstep makes its velocity continuous.
+smoothstep makes its velocity continuous too.
 """
 
 from __future__ import annotations
@@ -41,6 +41,11 @@ class GaitTiming:
         initial_shift: double support moving the ZMP onto the first stance foot [s].
         final_shift: double support moving the ZMP back between the feet [s].
         hold: time at rest at each end (lets the CoM boundary conditions settle) [s].
+        transfer: how the ZMP moves from one sole to the next in double support:
+            ``"linear"`` (constant speed) or ``"smooth"`` (smoothstep, its velocity
+            continuous). Linear by default: carrying the 10 kg box on Talos, the smoothstep's
+            1.5 times higher speed at mid-transfer put the measured ZMP on a sole edge at
+            each single support's start (walk margin 0.0 cm; 3.2 cm linear).
     """
 
     step_duration: float = 0.8
@@ -48,8 +53,11 @@ class GaitTiming:
     initial_shift: float = 0.8
     final_shift: float = 0.8
     hold: float = 1.5
+    transfer: str = "linear"
 
     def __post_init__(self) -> None:
+        if self.transfer not in ("linear", "smooth"):
+            raise ModelError(f"transfer must be 'linear' or 'smooth', got {self.transfer!r}")
         if not 0.0 < self.double_support_ratio < 1.0:
             raise ModelError(
                 f"double_support_ratio must be in (0, 1), got {self.double_support_ratio}"
@@ -123,7 +131,10 @@ def polyval(coeffs: FloatArray, tau: FloatArray, derivative: int = 0) -> FloatAr
 
 
 def build_zmp_reference(
-    plan: FootstepPlan, timing: GaitTiming, zmp_start: ArrayLike | None = None
+    plan: FootstepPlan,
+    timing: GaitTiming,
+    zmp_start: ArrayLike | None = None,
+    inset: float = 0.0,
 ) -> ZmpReference:
     """The ZMP reference of a footstep plan.
 
@@ -132,12 +143,21 @@ def build_zmp_reference(
         timing: durations.
         zmp_start: initial ZMP [m], shape (2,), inside the initial double-support
             polygon (the augmented CoM's ground projection at rest); the middle of the feet if None.
+        inset: the single-support ZMP this far from the stance sole's centre towards the
+            other foot [m], across the sole (less than half its width: the reference stays
+            in the support polygon).
     """
     n = plan.n_steps
-    pos = plan.positions
-    middle_start = 0.5 * (pos[0] + pos[1])
+    if not 0.0 <= inset < 0.5 * plan.foot_width:
+        raise ModelError(f"inset must be in [0, {0.5 * plan.foot_width}) m, got {inset}")
+    pos = plan.positions.copy()
+    if inset > 0.0:  # each sole's point of single support, moved towards the other foot
+        sides = np.array([1.0 if plan.side(i) is Side.LEFT else -1.0 for i in range(n + 2)])
+        yaw = plan.yaws
+        pos += inset * sides[:, None] * np.column_stack([np.sin(yaw), -np.cos(yaw)])
+    middle_start = 0.5 * (plan.positions[0] + plan.positions[1])
     z0 = middle_start if zmp_start is None else np.asarray(zmp_start, dtype=float)[:2]
-    middle_end = 0.5 * (pos[n] + pos[n + 1])
+    middle_end = 0.5 * (plan.positions[n] + plan.positions[n + 1])
     m = 2 * n + 3
     start = np.empty((m, 2))
     end = np.empty((m, 2))
@@ -173,11 +193,13 @@ def build_zmp_reference(
     start[-1], end[-1], durations[-1], phase[-1], feet[-1] = (
         middle_end, middle_end, timing.hold, Phase.DOUBLE, (n, n + 1)
     )  # fmt: skip
-    # Smoothstep s(u) = 3u^2 - 2u^3 from start to end: zero ZMP velocity at both ends.
     delta = end - start
     coeffs = np.zeros((m, 4, 2))
     coeffs[:, 0] = start
-    coeffs[:, 2] = 3.0 * delta / durations[:, None] ** 2
-    coeffs[:, 3] = -2.0 * delta / durations[:, None] ** 3
+    if timing.transfer == "smooth":  # s(u) = 3u^2 - 2u^3: zero ZMP velocity at both ends
+        coeffs[:, 2] = 3.0 * delta / durations[:, None] ** 2
+        coeffs[:, 3] = -2.0 * delta / durations[:, None] ** 3
+    else:  # at constant speed
+        coeffs[:, 1] = delta / durations[:, None]
     t_start = np.concatenate([[0.0], np.cumsum(durations[:-1])])
     return ZmpReference(t_start, durations, coeffs, phase, feet, plan)

@@ -93,6 +93,15 @@ class HandPad(StrictModel):
     radius: Positive = 0.008
 
 
+class GaitConfig(StrictModel):
+    """How the robot's walks are planned (:mod:`wbc.gait`), robot-specific values."""
+
+    #: [m] the single-support ZMP reference this far from the stance sole's centre towards
+    #: the other foot: in single support the measured ZMP of the G1 (7 cm soles) ran 3 cm
+    #: outwards of its reference (walk min margin 0.6 cm at 0, 1.3 cm at 5 mm)
+    zmp_inset: Annotated[float, Field(ge=0.0, le=0.02)] = 0.0
+
+
 class RobotConfig(StrictModel):
     """One robot file, ``robots/<name>.yaml``."""
 
@@ -104,6 +113,7 @@ class RobotConfig(StrictModel):
     extra_frames: dict[str, ExtraFrame] = Field(default_factory=dict)
     nominal_posture: NominalPosture = Field(default_factory=NominalPosture)
     sole: SoleConfig
+    gait: GaitConfig = Field(default_factory=GaitConfig)
     pd: PDConfig
     effort_limits: dict[str, Positive] = Field(default_factory=dict)  # [N m] overrides of the URDF
     locked_joints: list[str] = Field(default_factory=list)  # held at their nominal value

@@ -57,11 +57,12 @@ class StabilizerConfig(StrictModel):
     foot_damping_gain: NonNegative = 2.0  # [rad / (m s)]
     com_integral_gain: NonNegative = 1.0  # [1/s] on the measured-CoM error
     com_integral_max: NonNegative = 0.05  # [m]
-    #: [m/m] DCM feedback on the CoM reference while walking (wbc.control.dcm; 0: off)
-    dcm_gain: NonNegative = 0.0
+    #: [m/m] DCM feedback on the CoM reference while walking (wbc.control.dcm; 0: off):
+    #: on Talos with the 10 kg box it moved the side step's min ZMP margin 1.7 -> 3.6 cm
+    dcm_gain: NonNegative = 1.0
     dcm_cutoff_hz: Positive = 8.0  # low-pass of the measured CoM velocity [Hz]
     dcm_max_offset: NonNegative = 0.04  # [m]
-    dcm_fade_s: NonNegative = 1.0  # [s] the offset fades out after a walk (0: dropped at once)
+    dcm_fade_s: NonNegative = 1.0  # [s] the feedback fades in as a walk starts, out after it
 
 
 class FTConfig(StrictModel):
@@ -215,12 +216,13 @@ class PhaseTargets(StrictModel):
     lift_from_reference: bool = False
     carry_height: float | None = None  # [m] hand height while carrying (None: keep)
     carry_reach: float | None = None  # [m] box centre ahead of the CoM while carrying
+    #: walk: the fewest landings (more are taken when a step would exceed the bounds below)
     steps: Annotated[int, Field(ge=0)] = 0
-    step_length: float = 0.15  # [m]
-    #: [m] lateral distance of the sole centres while walking (None: the feet's at the start);
-    #: the first two steps bring the feet to it, symmetric about their start midpoint
+    #: walk: the feet midpoint's goal ``(x [m], y [m], yaw [rad])`` in the body frame at
+    #: the walk's start (x forward, y to the left); ``[-0.3, 0, 0]`` steps back 0.3 m
+    goal: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: [m] lateral distance of the sole centres while walking (None: the feet's at the start)
     step_width: Positive | None = None
-    step_lateral: float = 0.0  # [m] sideways move of each leading swing foot (+y: left)
     step_duration: Positive = 0.8  # [s] one step (single + double support)
     double_support_ratio: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.3
     step_height: NonNegative = 0.04  # [m] swing-foot apex
@@ -236,16 +238,13 @@ class PhaseTargets(StrictModel):
     #: [m/s] place: after the touch-down the held point keeps going down at this speed, by
     #: 1 cm at most, while the hands carry more than 10 % of the box (0: it stays)
     sink_speed: NonNegative = 0.0
-    #: walk to a goal: the feet centre ends at the place position plus this offset [m] (x, y);
-    #: ``step_length`` and ``step_lateral`` are then computed for ``steps`` steps
+    #: walk to the place: the feet midpoint ends at the place position plus this offset
+    #: [m] (x, y, world), the heading kept; replaces ``goal``
     goal_from_place: tuple[float, float] | None = None
-    max_step_length: Positive = 0.2  # [m] bound of a computed step (forward and sideways)
-    goal_tolerance: NonNegative = 0.01  # [m] closer than this to the goal: no step at all
-    zmp_inset: NonNegative = 0.0  # [m] single-support ZMP inside the stance sole, towards the other
-    zmp_setback: float = 0.0  # [m] single-support ZMP behind the stance ankle (world -x)
-    #: fraction of single support by which the swing foot has landed (it holds on the ground
-    #: for the rest): the joint servos' lag landed it late, the ZMP reference had moved on
-    swing_end: Annotated[float, Field(gt=0.0, le=1.0)] = 1.0
+    max_step_length: Positive = 0.2  # [m] bound of a step's advance, forward or backward
+    max_step_lateral: Positive = 0.05  # [m] bound of a step's sideways advance
+    max_step_turn: Positive = 0.3  # [rad] bound of a step's turn
+    goal_tolerance: NonNegative = 0.01  # [m] and [rad]: closer to the goal, no step at all
     #: [rad] stand (a hold with the box): the held box is pitched by this about the grasp
     #: axis (the line through both grasp points) and back, smoothly, during the phase, so
     #: that its vertical CoG shows in the wrist torques and is identified; 0: no tilt

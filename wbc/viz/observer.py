@@ -209,11 +209,8 @@ def _controller_fields(frame: VizFrame, c: Any, robot: Robot) -> None:
     frame.ik = ik_diagnostics(getattr(c, "ik", None))
     plan = getattr(c, "walk_plan", None)
     for step in getattr(plan, "footsteps", None) or getattr(c, "footsteps", None) or []:
-        if isinstance(step, tuple):  # (side, position) of wbc.control.walking.WalkPlan
-            frame.footsteps.append(Footstep(str(step[0]), np.asarray(step[1], dtype=float)))
-        else:
-            position = np.asarray(step.position, dtype=float)
-            frame.footsteps.append(Footstep(str(step.side), position, float(step.yaw)))
+        position = np.asarray(step.position, dtype=float)
+        frame.footsteps.append(Footstep(str(step.side), position, float(step.yaw)))
 
 
 def ik_diagnostics(ik: Any) -> IKDiagnostics | None:
