@@ -53,3 +53,9 @@ hand_pad:
   points: [[0.035, -0.05, 0.045], [-0.03, -0.05, 0.045], [0.035, -0.05, -0.045], [-0.03, -0.05, -0.045]]
   right_points: [[0.035, 0.05, 0.045], [-0.03, 0.05, 0.045], [0.035, 0.05, -0.045], [-0.03, 0.05, -0.045]]
   radius: 0.008
+palm:
+  # The face that squeezes a box: the studs' tips on the palm side (their centres 5 cm from
+  # the grasp point, radius 8 mm), left -y, right +y of the grasp frames.
+  left_axis: [0.0, -1.0, 0.0]
+  right_axis: [0.0, 1.0, 0.0]
+  depth: 0.058

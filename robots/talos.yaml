@@ -60,6 +60,12 @@ hand_pad:
   points: [[-0.058, 0.035, 0.06], [-0.058, -0.035, 0.06], [-0.058, 0.035, -0.02], [-0.058, -0.035, -0.02]]
   right_points: [[0.058, 0.035, 0.06], [0.058, -0.035, 0.06], [0.058, 0.035, -0.02], [0.058, -0.035, -0.02]]
   radius: 0.008
+palm:
+  # The face that squeezes a box: the flat side of each gripper, about at the studs' tips
+  # (centres 5.8 cm from the grasp point, radius 8 mm); left -x, right +x of the grasp frames.
+  left_axis: [-1.0, 0.0, 0.0]
+  right_axis: [1.0, 0.0, 0.0]
+  depth: 0.065
 # The thigh mesh's convex hull is 0.28 m wide down to the knee (the hip actuator at its top):
 # cut into slabs, each with its own hull, the legs clear stands and a held box as the real
 # legs do (wbc.robot.mujoco_slices).

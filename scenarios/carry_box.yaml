@@ -82,7 +82,6 @@ controller:
   # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
   # between the palms in the hold and the robot fell.
   arm_impedance: {d_linear: 150.0}
-  hand: {palm_axis: [-1.0, 0.0, 0.0], right_palm_axis: [1.0, 0.0, 0.0], palm_depth: 0.065}   # the pad on the gripper side (robots/talos.yaml)
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat

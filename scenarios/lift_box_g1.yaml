@@ -35,7 +35,6 @@ controller:
   leg_feedforward: true
   weight_blend_s: 1.5
   squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, compliance: 0.0, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
-  hand: {palm_axis: [0.0, -1.0, 0.0], right_palm_axis: [0.0, 1.0, 0.0], palm_depth: 0.058}   # the studs of robots/g1.yaml hand_pad
 phases:
   - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat

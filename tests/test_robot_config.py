@@ -83,3 +83,54 @@ def test_unknown_key_lists_valid_keys(tmp_path):
         load_robot(_write(tmp_path, data))
     assert info.value.key == "sole.lenght"
     assert {"length", "width", "center"} <= set(info.value.choices or [])
+
+
+@pytest.mark.parametrize("name", ["talos", "g1"])
+def test_palm_face_is_where_the_hand_pads_touch(name):
+    """The squeezing face of each hand (``palm``) is the plane of its pad studs' tips."""
+    import numpy as np
+
+    config = load_robot(name).config
+    assert config.palm is not None and config.hand_pad is not None
+    pad = config.hand_pad
+    for axis, points in (
+        (config.palm.left_axis, pad.points),
+        (config.palm.right_axis, pad.right_points or pad.points),
+    ):
+        reach = np.asarray(points) @ np.asarray(axis) + pad.radius  # [m] stud tips
+        assert np.all(np.abs(reach - config.palm.depth) < 2e-3), reach
+
+
+@pytest.mark.parametrize(
+    ("palm", "key", "words"),
+    [
+        ({"left_axis": [0.5, 0.0, 0.0]}, "palm.left_axis", "unit vector"),
+        ({"depth": -0.01}, "palm.depth", "greater than or equal"),
+        ({"normal": [1.0, 0.0, 0.0]}, "palm.normal", "unknown key"),
+    ],
+)
+def test_bad_palm_names_file_and_key(tmp_path, palm, key, words):
+    data = _talos()
+    data["palm"].update(palm)
+    path = _write(tmp_path, data)
+    with pytest.raises(ConfigError) as info:
+        load_robot(path)
+    assert info.value.key == key and str(path) in str(info.value) and words in str(info.value)
+    if words == "unknown key":
+        assert sorted(info.value.choices or []) == ["depth", "left_axis", "right_axis"]
+
+
+def test_grasp_phases_need_the_robots_palm(tmp_path):
+    """A robot file without ``palm`` stands and walks, but a scenario that grasps is
+    refused, naming the robot file and the key."""
+    from wbc.control.runner import load_scenario_robot
+    from wbc.scenario.load import load_scenario
+
+    data = _talos()
+    del data["palm"]
+    path = _write(tmp_path, data)
+    assert load_scenario_robot(load_scenario("stand", [f"robot={path}"])).config.palm is None
+    with pytest.raises(ConfigError) as info:
+        load_scenario_robot(load_scenario("lift_box", [f"robot={path}"]))
+    assert info.value.key == "palm" and str(path) in str(info.value)
+    assert "approach, squeeze, lift" in str(info.value)

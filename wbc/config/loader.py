@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import typing
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -56,6 +57,18 @@ def _dotted(loc: tuple[Any, ...]) -> str:
     return out
 
 
+def _model_in(annotation: Any) -> Any:
+    """The model class an annotation holds: itself, or the model of an ``X | None``, a
+    ``list[X]`` or a ``dict[str, X]`` (None when there is none)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _model_in(arg)
+        if found is not None:
+            return found
+    return None
+
+
 def validate(
     model: type[M],
     data: Any,
@@ -103,11 +116,13 @@ def validate(
         if err.get("type") == "extra_forbidden":
             sub: Any = model
             for part in loc[:-1]:
+                if isinstance(part, int):  # a list item: the model of the list's items
+                    continue
                 fields = getattr(sub, "model_fields", None)
-                if fields is None or not isinstance(part, str) or part not in fields:
+                if fields is None or part not in fields:
                     sub = None
                     break
-                sub = fields[part].annotation
+                sub = _model_in(fields[part].annotation)
             fields = getattr(sub, "model_fields", None) if sub is not None else None
             if fields is not None:
                 choices = list(fields)

@@ -76,10 +76,10 @@ class CarryController:
         self.robot = robot
         self.config = scenario
         self.dt = 1.0 / cfg.rate_hz
-        palm_axes = {
-            "left": cfg.hand.palm_axis,
-            "right": cfg.hand.right_palm_axis or cfg.hand.palm_axis,
-        }
+        palm = robot.config.palm  # the hands' squeezing faces (robots/<robot>.yaml)
+        palm_axes = {"left": palm.left_axis, "right": palm.right_axis} if palm else None
+        #: [m] of the squeezing face from the grasp point along its normal
+        self.palm_depth = palm.depth if palm is not None else 0.0
         #: each phase's stack (file and overrides), checked for the roles its action needs
         self.stacks, loaded = check_scenario_stacks(scenario, robot)
         self.ik = CarryIK(
@@ -416,9 +416,7 @@ class CarryController:
                 (self.ik.palm_axis_local[s], r.normal(s) if palm is None else palm),
                 (np.array([0.0, 0.0, 1.0]), self.wrist_axis if wrist is None else wrist),
             ]
-        push_offset = {
-            s: self.ik.palm_axis_local[s] * self.config.controller.hand.palm_depth for s in SIDES
-        }
+        push_offset = {s: self.ik.palm_axis_local[s] * self.palm_depth for s in SIDES}
         if self.impedance.n_torque_joints == 0:  # position-controlled arms, pushed by torques
             push = self.impedance.push_torques(readings.q, r.normals, self.f_squeeze, push_offset)
             for s in SIDES:

@@ -121,7 +121,7 @@ class Squat(Behaviour):
         box, size = c.perceived_box
         gx, _, gz = self.targets.grasp_offset
         self.box_target = box + np.array([gx, 0.0, gz])
-        self.half_width = 0.5 * size[1] + c.config.controller.hand.palm_depth
+        self.half_width = 0.5 * size[1] + c.palm_depth
         self.pregrasp = {
             s: self.box_target - (self.half_width + self.targets.hand_clearance) * c.refs.normal(s)
             for s in SIDES

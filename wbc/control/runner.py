@@ -126,16 +126,30 @@ def _perception(scenario: Scenario) -> tuple[tuple[np.ndarray, np.ndarray] | Non
     return box, place if place is not None else np.zeros(3)
 
 
+#: actions that press the palms on the box: they need the robot file's ``palm``
+_GRASP_ACTIONS = ("approach", "squeeze", "lift")
+
+
 def load_scenario_robot(scenario: Scenario) -> Any:
-    """The scenario's robot; a robot name that does not load is reported on ``robot``."""
+    """The scenario's robot; a robot name that does not load is reported on ``robot``, a
+    robot without ``palm`` that the scenario's grasp phases need on the robot file."""
     try:
-        return load_robot(scenario_robot_config(scenario))
+        robot = load_robot(scenario_robot_config(scenario))
     except ConfigError as exc:
         if exc.file is not None:  # the robot file itself is at fault: it is named
             raise
         raise ConfigError(
             exc.reason, file=scenario.source, key="robot", choices=exc.choices
         ) from None
+    grasps = [p.name for p in scenario.phases if p.action.value in _GRASP_ACTIONS]
+    if grasps and robot.config.palm is None:
+        raise ConfigError(
+            f"the grasp phases of {scenario.source} ({', '.join(grasps)}) need the hands' "
+            "squeezing faces: palm: {left_axis: [x, y, z], right_axis: [x, y, z], depth: m}",
+            file=robot.config.source,
+            key="palm",
+        )
+    return robot
 
 
 def _sensed_forces(readings: Any) -> dict[str, np.ndarray]:

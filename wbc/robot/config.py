@@ -8,10 +8,11 @@ effort limits. Names of frames and joints are checked against the model in
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from wbc.config.loader import StrictModel, load_yaml, validate
 from wbc.paths import resolve
@@ -93,6 +94,29 @@ class HandPad(StrictModel):
     radius: Positive = 0.008
 
 
+class PalmConfig(StrictModel):
+    """The face of each hand that presses on a box when the carry controller squeezes it.
+
+    Attributes:
+        left_axis: unit normal of the left hand's face in the left grasp frame (out of the
+            hand, into the box), shape (3,).
+        right_axis: the same for the right hand, in the right grasp frame, shape (3,).
+        depth: distance of the face from the grasp point along its normal [m].
+    """
+
+    left_axis: Vec3
+    right_axis: Vec3
+    depth: NonNegative
+
+    @field_validator("left_axis", "right_axis")
+    @classmethod
+    def _unit(cls, axis: Vec3) -> Vec3:
+        norm = math.sqrt(sum(c * c for c in axis))
+        if abs(norm - 1.0) > 1e-6:
+            raise ValueError(f"must be a unit vector [x, y, z], its norm is {norm:g}")
+        return axis
+
+
 class RobotConfig(StrictModel):
     """One robot file, ``robots/<name>.yaml``."""
 
@@ -111,6 +135,9 @@ class RobotConfig(StrictModel):
     #: carry controller (the upper body; the legs are loaded through the feet)
     gravity_feedforward_joints: list[str] = Field(default_factory=list)
     hand_pad: HandPad | None = None  # collision pad on both hands (MuJoCo), e.g. for squeezing
+    #: the hands' faces that squeeze a box (None: the robot grasps nothing; a scenario with
+    #: grasp phases is refused)
+    palm: PalmConfig | None = None
     #: body -> number of slabs its collision mesh is cut into (MuJoCo; wbc.robot.mujoco_slices)
     collision_slices: dict[str, Annotated[int, Field(ge=1, le=16)]] = Field(default_factory=dict)
     source: str | None = Field(default=None, exclude=True)  # file the config came from

@@ -109,21 +109,6 @@ class ArmImpedanceConfig(StrictModel):
     max_moment: Positive = 80.0  # [N m]
 
 
-class HandConfig(StrictModel):
-    """Which face of the hand presses on the box.
-
-    ``palm_axis`` is the unit normal of that face in the grasp frame (pointing out of the
-    hand, into the box); ``palm_depth`` its distance from the grasp point [m].
-    Talos: the pads on the flat sides of the grippers (``hand_pad`` in robots/talos.yaml),
-    6.5 cm from the grasp point, below the wrist F/T sensors; left -x, right +x (the
-    right grasp frame is the left's mirror image with x flipped).
-    """
-
-    palm_axis: Vec3 = (-1.0, 0.0, 0.0)  # left hand
-    right_palm_axis: Vec3 | None = (1.0, 0.0, 0.0)  # right hand (None: palm_axis)
-    palm_depth: NonNegative = 0.065
-
-
 class ControllerConfig(StrictModel):
     """How the robot is controlled."""
 
@@ -158,7 +143,6 @@ class ControllerConfig(StrictModel):
     stabilizer: StabilizerConfig = Field(default_factory=StabilizerConfig)
     ft: FTConfig = Field(default_factory=FTConfig)
     squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
-    hand: HandConfig = Field(default_factory=HandConfig)
     arm_impedance: ArmImpedanceConfig = Field(default_factory=ArmImpedanceConfig)
     #: while walking, hold the box with position-controlled arms (the squeeze as a torque
     #: feed-forward) rather than the grasp impedance, whose compliant arms sway the box.
