@@ -78,7 +78,7 @@ controller:
   # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
   # at most 190 N: at 240 N the shoulders saturated and the arms dropped a 15 kg box.
   # Ramped up from the contact force: started at 150 N the palms jolted the body.
-  squeeze: {force: 150.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0, safety: 1.5, max_force: 190.0, ramp_from_contact: true}
+  squeeze: {force: 150.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, safety: 1.5, max_force: 190.0, ramp_from_contact: true}
   # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
   # between the palms in the hold and the robot fell.
   arm_impedance: {d_linear: 150.0}

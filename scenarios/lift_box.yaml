@@ -30,7 +30,7 @@ controller:
   identification: true
   stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
   wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
-  squeeze: {force: 110.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, compliance: 0.0}
+  squeeze: {force: 110.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat

@@ -80,7 +80,6 @@ class SqueezeConfig(StrictModel):
     preload: NonNegative = 0.005  # [m] palm target inside the measured palm position
     approach_speed: Positive = 0.08  # inward speed before contact [m/s]
     max_offset: Positive = 0.12  # bound of the inward hand offset [m]
-    compliance: NonNegative = 0.0  # [m / (N s)] x, z admittance of the held point while grasping
     #: squeeze at least ``safety * m g (1 + |d| / pad_radius) / (2 friction)`` per hand once
     #: the box's mass m and CoG offset d (horizontal, from the grasp midpoint) are identified
     #: (0: ``force`` only); ``friction`` is the controller's assumption, not the truth
