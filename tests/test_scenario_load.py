@@ -65,6 +65,38 @@ def test_bad_values_name_file_key_and_choices(override, key, choice):
         assert choice in msg
 
 
+@pytest.mark.parametrize(
+    ("override", "key", "choices"),
+    [
+        ("phases.squat.targets.release_distance=0.1", "phases[1].targets.release_distance",
+         ["com_drop", "com_shift", "hand_clearance", "grasp_offset"]),
+        ("phases.squeeze.targets.com_drop=0.1", "phases[3].targets.com_drop", None),
+        ("phases.release.targets.steps=2", "phases[11].targets.steps", ["release_distance"]),
+    ],
+)  # fmt: skip
+def test_a_target_the_action_does_not_read_is_refused(override, key, choices):
+    """A target changes nothing on an action that does not read it: refused, naming the
+    phase's key and the targets the action reads (``ACTION_TARGETS``)."""
+    with pytest.raises(ConfigError) as err:
+        load_scenario("carry_box", [override])
+    assert err.value.key == key and "does not read this target" in str(err.value)
+    assert (sorted(err.value.choices) if err.value.choices else None) == (
+        sorted(choices) if choices else None
+    )
+
+
+def test_a_resolved_scenario_loads_again(tmp_path):
+    """``DIR/scenario.yaml`` writes every target of every phase, the unread ones at their
+    defaults: it loads as the scenario it came from."""
+    import yaml
+
+    scenario = load_scenario("carry_box")
+    path = tmp_path / "scenario.yaml"
+    path.write_text(yaml.safe_dump(scenario.model_dump(mode="json"), sort_keys=False))
+    again = load_scenario(path)
+    assert again.model_dump(exclude={"name"}) == scenario.model_dump(exclude={"name"})
+
+
 def test_bad_override_syntax_and_missing_phase_name():
     with pytest.raises(ConfigError, match="key=value"):
         load_scenario("carry_box", ["controller.compensation"])

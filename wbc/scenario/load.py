@@ -13,7 +13,7 @@ import yaml
 from wbc.config.loader import load_yaml, validate
 from wbc.errors import ConfigError
 from wbc.paths import available, resolve
-from wbc.scenario.model import Scenario
+from wbc.scenario.model import ACTION_TARGETS, PhaseConfig, Scenario
 
 _INDEX = re.compile(r"^(?P<key>[^\[\]]*)(?P<idx>(\[\d+\])*)$")
 
@@ -174,6 +174,17 @@ def check_output_dir(out: str | Path, *, overwrite: bool = False) -> Path:
     return out
 
 
+def _unread_targets(phase: PhaseConfig) -> list[str]:
+    """The targets of ``phase`` set away from their defaults that its action does not read
+    (a resolved scenario, ``DIR/scenario.yaml``, writes every target of every phase: those
+    at their defaults are not refused)."""
+    read = ACTION_TARGETS[phase.action]
+    fields = type(phase.targets).model_fields
+    return [name for name, field in fields.items()
+            if name not in read and getattr(phase.targets, name) != field.get_default(
+                call_default_factory=True)]  # fmt: skip
+
+
 def check_references(scenario: Scenario) -> None:
     """Names a scenario refers to (robot file, task stacks, QP solver) exist; the stacks'
     content (their roles, the overrides) is checked when the controller loads them
@@ -200,6 +211,14 @@ def check_references(scenario: Scenario) -> None:
         if stacks and phase.stack not in stacks and not Path(phase.stack).is_file():
             raise ConfigError(f"unknown task stack '{phase.stack}'", file=scenario.source,
                               key=f"phases[{i}].stack", choices=stacks)  # fmt: skip
+        unread = _unread_targets(phase)
+        if unread:
+            read = ACTION_TARGETS[phase.action]
+            none = "" if read else " (it reads no targets)"
+            raise ConfigError(f"an action '{phase.action.value}' phase does not read this "
+                              f"target{none}", file=scenario.source,
+                              key=f"phases[{i}].targets.{unread[0]}",
+                              choices=list(read) or None)  # fmt: skip
         if phase.duration is None and phase.exit is None:
             raise ConfigError("a phase needs a duration or an exit condition",
                               file=scenario.source, key=f"phases[{i}]")  # fmt: skip

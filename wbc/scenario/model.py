@@ -235,6 +235,35 @@ class PhaseTargets(StrictModel):
     tilt: Annotated[float, Field(ge=-0.35, le=0.35)] = 0.0
 
 
+#: the targets of a walk (wbc.control.phases.Walk and its footsteps)
+_WALK_TARGETS = (
+    "steps", "step_length", "step_width", "step_lateral", "step_duration",
+    "double_support_ratio", "step_height", "goal_from_place", "max_step_length",
+    "goal_tolerance", "zmp_inset", "zmp_setback", "swing_end",
+)  # fmt: skip
+
+#: The targets each action reads (its behaviour in wbc.control.phases); a phase that sets
+#: another is refused (:func:`wbc.scenario.load.check_references`): it would change nothing.
+ACTION_TARGETS: dict[Action, tuple[str, ...]] = {
+    Action.STAND: ("tilt",),
+    Action.SQUAT: ("com_drop", "com_shift", "hand_clearance", "grasp_offset"),
+    Action.APPROACH: ("contact_force",),
+    Action.SQUEEZE: (),
+    Action.LIFT: ("lift_height", "lift_from_reference"),
+    Action.STAND_UP: ("com_drop", "com_shift", "carry_height", "carry_reach"),
+    Action.WALK: _WALK_TARGETS,
+    Action.PLACE: ("com_drop", "place_depth", "unload_time", "sink_speed"),
+    Action.RELEASE: ("release_distance",),
+    Action.STEP_BACK: (
+        "steps",
+        "step_length",
+        "step_duration",
+        "double_support_ratio",
+        "step_height",
+    ),
+}
+
+
 class PhaseConfig(StrictModel):
     """One phase: a name, an action, its task stack and targets, how it ends."""
 
