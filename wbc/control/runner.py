@@ -199,7 +199,8 @@ def run_scenario(
     fall = FallDetector(float(robot.q_nominal[2]), FallConfig(), tilt_body="torso")
     torso_body = int(sim.model.site_bodyid[sim.mm.frame_sites["torso"]])
     tracker = MetricsTracker(scenario, robot, sim, place)
-    log = LogWriter(meta={"robot": robot.name, "scenario": scenario.name, "dt": dt,
+    log = LogWriter(meta={"robot": robot.name, "scenario": scenario.name,
+                          "description": scenario.description, "dt": dt,
                           "joint_names": robot.joint_names,
                           "phases": [p.name for p in scenario.phases],
                           "sole": [robot.config.sole.length, robot.config.sole.width]})  # fmt: skip
