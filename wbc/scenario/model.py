@@ -81,7 +81,6 @@ class SqueezeConfig(StrictModel):
     preload: NonNegative = 0.005  # [m] palm target inside the measured palm position
     approach_speed: Positive = 0.08  # inward speed before contact [m/s]
     max_offset: Positive = 0.12  # bound of the inward hand offset [m]
-    compliance: NonNegative = 0.0  # [m / (N s)] x, z admittance of the held point while grasping
     #: squeeze at least ``safety * m g (1 + |d| / pad_radius) / (2 friction)`` per hand once
     #: the box's mass m and CoG offset d (horizontal, from the grasp midpoint) are identified
     #: (0: ``force`` only); ``friction`` is the controller's assumption, not the truth
@@ -108,21 +107,6 @@ class ArmImpedanceConfig(StrictModel):
     d_rot: NonNegative = 6.0  # [N m s/rad]
     max_force: Positive = 250.0  # [N] bound of the impedance force (squeeze and load apart)
     max_moment: Positive = 80.0  # [N m]
-
-
-class HandConfig(StrictModel):
-    """Which face of the hand presses on the box.
-
-    ``palm_axis`` is the unit normal of that face in the grasp frame (pointing out of the
-    hand, into the box); ``palm_depth`` its distance from the grasp point [m].
-    Talos: the pads on the flat sides of the grippers (``hand_pad`` in robots/talos.yaml),
-    6.5 cm from the grasp point, below the wrist F/T sensors; left -x, right +x (the
-    right grasp frame is the left's mirror image with x flipped).
-    """
-
-    palm_axis: Vec3 = (-1.0, 0.0, 0.0)  # left hand
-    right_palm_axis: Vec3 | None = (1.0, 0.0, 0.0)  # right hand (None: palm_axis)
-    palm_depth: NonNegative = 0.065
 
 
 class ControllerConfig(StrictModel):
@@ -159,7 +143,6 @@ class ControllerConfig(StrictModel):
     stabilizer: StabilizerConfig = Field(default_factory=StabilizerConfig)
     ft: FTConfig = Field(default_factory=FTConfig)
     squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
-    hand: HandConfig = Field(default_factory=HandConfig)
     arm_impedance: ArmImpedanceConfig = Field(default_factory=ArmImpedanceConfig)
     #: while walking, hold the box with position-controlled arms (the squeeze as a torque
     #: feed-forward) rather than the grasp impedance, whose compliant arms sway the box.
@@ -249,6 +232,29 @@ class PhaseTargets(StrictModel):
     #: axis (the line through both grasp points) and back, smoothly, during the phase, so
     #: that its vertical CoG shows in the wrist torques and is identified; 0: no tilt
     tilt: Annotated[float, Field(ge=-0.35, le=0.35)] = 0.0
+
+
+#: the targets of a walk (wbc.control.phases.Walk and its footsteps)
+_WALK_TARGETS = (
+    "steps", "goal", "goal_from_place", "step_width", "step_duration",
+    "double_support_ratio", "step_height", "max_step_length", "max_step_lateral",
+    "max_step_turn", "goal_tolerance",
+)  # fmt: skip
+
+#: The targets each action reads (its behaviour in wbc.control.phases); a phase that sets
+#: another is refused (:func:`wbc.scenario.load.check_references`): it would change nothing.
+ACTION_TARGETS: dict[Action, tuple[str, ...]] = {
+    Action.STAND: ("tilt",),
+    Action.SQUAT: ("com_drop", "com_shift", "hand_clearance", "grasp_offset"),
+    Action.APPROACH: ("contact_force",),
+    Action.SQUEEZE: (),
+    Action.LIFT: ("lift_height", "lift_from_reference"),
+    Action.STAND_UP: ("com_drop", "com_shift", "carry_height", "carry_reach"),
+    Action.WALK: _WALK_TARGETS,
+    Action.PLACE: ("com_drop", "place_depth", "unload_time", "sink_speed"),
+    Action.RELEASE: ("release_distance",),
+    Action.STEP_BACK: _WALK_TARGETS,
+}
 
 
 class PhaseConfig(StrictModel):
