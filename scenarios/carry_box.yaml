@@ -7,7 +7,6 @@
 #   wbc run carry_box --set controller.compensation=none
 name: carry_box
 description: squat, grasp by squeezing, lift with identification, side-step 0.5 m, walk 1.1 m, place, release, step back 0.3 m
-robot: talos
 robot_overrides:
   # The URDF's 78 N m at the torso joints cannot hold the upper body with the arms forward
   # (45-57 N m measured without a box) and the 10 kg box (111-146 N m): the torso rested on
@@ -19,7 +18,6 @@ robot_overrides:
   # 5000 the ZMP spent 42 % of it within 2 cm of a sole edge, at 8000 12 %.
   pd: {"leg_*": {kp: 8000.0, kd: 250.0}}
 world:
-  floor_friction: 1.0
   stands:
     # 0.15 m deep: a box with its CoG 5 cm off its centre still rests on it
     - {name: pick, size: [0.15, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}
@@ -27,17 +25,12 @@ world:
     - {name: place, size: [0.15, 0.3, 0.45], position: [1.55, 0.5, 0.225]}
   object:                      # the truth: hidden from the controller
     size: [0.15, 0.35, 0.25]   # [m] x (depth; 0.25 touched the thighs), y (between the palms), z
-    mass: 10.0                 # [kg]
-    com_offset: [0.0, 0.0, 0.0]
-    friction: 1.0
     position: [0.45, 0.0, 0.5]  # [m] centre, resting on the pick stand
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
   place_position: [1.55, 0.5, 0.58]   # [m] box centre on the place stand (top at 0.45)
 controller:
-  rate_hz: 200.0
-  physics_dt: 0.001
   # While the arms are held at their encoders (grasp impedance, stiff while walking) only the
   # body can move the IK's hands: their targets are followed at 0.1 m/s, not in one tick
   # (a reset target jolted the body, the ankles' load fell to 300 N). Walk: 11 % of the time
@@ -63,22 +56,20 @@ controller:
   # pivoting on its toe turned the robot by 12 degrees): each walk and the place start from
   # the measured feet, so the place stand (a world target) is met where the robot stands.
   reanchor: true
-  compensation: augmented_com    # none | waist_shift | augmented_com
   # Faded in over 1 s as the lift starts: switched on at once the CoM target jumped 3 cm back
   # and the ZMP hit the toes (the lift spent 28 % of its time within 2 cm of an edge, now 7 %).
   compensation_ramp_s: 1.0
-  identification: true
   # com_integral_gain 0.3 (default 1.0): with the legs' feed-forward there is little static
   # sag left, and at 1.0 the integral rocked the robot toe-to-heel after the release (5 kg
   # and 10 kg; at 0 the 5 kg box was released off the stand).
-  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02, com_integral_gain: 0.3}
+  stabilizer: {enabled: false, com_integral_gain: 0.3}
   wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
   # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
   # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
   # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
   # at most 190 N: at 240 N the shoulders saturated and the arms dropped a 15 kg box.
   # Ramped up from the contact force: started at 150 N the palms jolted the body.
-  squeeze: {force: 150.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05, safety: 1.5, max_force: 190.0, ramp_from_contact: true}
+  squeeze: {force: 150.0, integral_limit: 0.5, max_offset: 0.05, safety: 1.5, max_force: 190.0, ramp_from_contact: true}
   # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
   # between the palms in the hold and the robot fell.
   arm_impedance: {d_linear: 150.0}
@@ -87,10 +78,9 @@ phases:
   - name: squat
     action: squat
     duration: 3.0
-    targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.0, 0.0, 0.0]}
+    targets: {com_drop: 0.18, com_shift: -0.02}
   - name: approach
     action: approach
-    targets: {contact_force: 15.0}
     exit: {done: true}
     max_duration: 3.0
   - name: squeeze
@@ -123,18 +113,18 @@ phases:
   # came within 1.6 cm of the outer sole edge as each single support ended, at 1.5 s 3.2 cm.
   - name: side_step
     action: walk
-    targets: {goal: [0.0, 0.5, 0.0], step_duration: 1.5, double_support_ratio: 0.4, step_height: 0.04}
+    targets: {goal: [0.0, 0.5, 0.0], step_duration: 1.5, double_support_ratio: 0.4}
     exit: {done: true}
   # To the place stand: twelve steps that end with the feet 0.40 m behind the place position
   # (step length computed from the measured feet), then up to three to correct what the
   # walk missed.
   - name: walk
     action: walk
-    targets: {steps: 12, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
+    targets: {steps: 12, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
     exit: {done: true}
   - name: adjust
     action: walk
-    targets: {steps: 3, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4, step_height: 0.04}
+    targets: {steps: 3, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
     exit: {done: true}
   - name: place
     action: place
@@ -158,7 +148,6 @@ phases:
   - name: release
     action: release
     duration: 2.0
-    targets: {release_distance: 0.08}
   # Hands home and CoM up, then three steps backwards (0.3 m), away from the place stand.
   - name: step_back
     action: step_back

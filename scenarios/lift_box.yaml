@@ -4,42 +4,32 @@
 #   wbc run lift_box --set world.object.mass=15 --set controller.compensation=none
 name: lift_box
 description: squat, grasp by squeezing, lift with identification, stand up and hold (no walk)
-robot: talos
 world:
-  floor_friction: 1.0
   stands:
     - {name: pick, size: [0.2, 0.25, 0.375], position: [0.45, 0.0, 0.1875]}
     - {name: place, size: [0.2, 0.25, 0.55], position: [1.5, 0.0, 0.275]}
   object:                      # the truth: hidden from the controller
     size: [0.25, 0.35, 0.25]   # [m] x (depth), y (width, between the palms), z
-    mass: 10.0                 # [kg]
-    com_offset: [0.0, 0.0, 0.0]
-    friction: 1.0
     position: [0.45, 0.0, 0.5]  # [m] centre, resting on the pick stand
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
   place_position: [1.5, 0.0, 0.68]   # [m] box centre above the place stand (top at 0.55)
 controller:
-  rate_hz: 200.0
-  physics_dt: 0.001
   # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk): this
   # scenario's lift and its load check (eq. 11) were measured with it free.
   stack_override: {pelvis: {weight: 0.0}}
-  compensation: augmented_com    # none | waist_shift | augmented_com
-  identification: true
-  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
+  stabilizer: {enabled: false}
   wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
-  squeeze: {force: 110.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.08, max_offset: 0.05}
+  squeeze: {force: 110.0, integral_limit: 0.5, max_offset: 0.05}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat
     action: squat
     duration: 3.0
-    targets: {com_drop: 0.18, com_shift: -0.02, hand_clearance: 0.08, grasp_offset: [0.0, 0.0, 0.04]}
+    targets: {com_drop: 0.18, com_shift: -0.02, grasp_offset: [0.0, 0.0, 0.04]}
   - name: approach
     action: approach
-    targets: {contact_force: 15.0}
     exit: {done: true}
     max_duration: 3.0
   - name: squeeze
@@ -58,4 +48,3 @@ phases:
     duration: 3.0
     targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.38}
   - {name: hold, action: stand, duration: 2.0}
-settle_time: 0.5

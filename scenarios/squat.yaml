@@ -2,21 +2,14 @@
 #   wbc run squat
 name: squat
 description: lower the CoM by 18 cm, hold, stand up (ZMP regulated on the support centre)
-robot: talos
-world:
-  floor_friction: 1.0
 controller:
-  rate_hz: 200.0
-  physics_dt: 0.001
-  # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk): this
-  # scenario's lift and its load check (eq. 11) were measured with it free.
+  # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk).
   stack_override: {pelvis: {weight: 0.0}}
-  compensation: augmented_com
   identification: false
   stabilizer: {enabled: false}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - {name: squat, action: squat, duration: 3.0, targets: {com_drop: 0.18, com_shift: -0.02}}
   - {name: hold, action: stand, duration: 1.0}
-  - {name: stand_up, action: stand_up, duration: 3.0, targets: {com_drop: 0.0}}
+  - {name: stand_up, action: stand_up, duration: 3.0}
 settle_time: 1.0

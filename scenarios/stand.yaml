@@ -5,7 +5,6 @@
 #   wbc run stand --set robot=g1      (G1: success, min ZMP margin 8.60 cm)
 name: stand
 description: hold the nominal posture on flat ground; the ankle sensors give the ZMP
-robot: talos
 controller:
   identification: false
   gravity_feedforward: false

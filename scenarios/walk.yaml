@@ -3,15 +3,13 @@
 #   wbc run walk
 name: walk
 description: lower the CoM by 7 cm and walk 1.2 m forward in nine steps
-robot: talos
-world: {floor_friction: 1.0}
 # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk with a box).
-controller: {rate_hz: 200.0, physics_dt: 0.001, compensation: augmented_com, identification: false, stabilizer: {enabled: false, foot_damping: false}, stack_override: {pelvis: {weight: 0.0}}}
+controller: {identification: false, stabilizer: {enabled: false}, stack_override: {pelvis: {weight: 0.0}}}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - {name: lower, action: squat, duration: 1.5, targets: {com_drop: 0.07}}
   - name: walk
     action: walk
-    targets: {goal: [1.2, 0.0, 0.0], steps: 9, step_duration: 0.9, double_support_ratio: 0.3, step_height: 0.04}
+    targets: {goal: [1.2, 0.0, 0.0], steps: 9, step_duration: 0.9}
     exit: {done: true}
 settle_time: 1.0
