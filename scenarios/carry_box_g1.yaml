@@ -12,7 +12,6 @@ name: carry_box_g1
 description: G1 squats, grasps a 2 kg box by squeezing, lifts with identification, walks 1.1 m, places, releases
 robot: g1
 world:
-  floor_friction: 1.0
   stands:
     # A 5 cm wide post: the robot walks on over it after the lift (the legs' collision hulls
     # start 6.4 cm either side of the middle), so no side step is needed before the walk.
@@ -24,7 +23,6 @@ world:
   object:                      # the truth: hidden from the controller
     size: [0.18, 0.22, 0.18]   # [m] x (depth), y (width, between the palms), z
     mass: 2.0                  # [kg]
-    com_offset: [0.0, 0.0, 0.0]
     friction: 1.2
     position: [0.3, 0.0, 0.39]  # [m] centre, resting on the pick post
 perception:
@@ -32,13 +30,6 @@ perception:
   # planner's perception input); never its mass or CoG.
   place_position: [1.45, 0.0, 0.495]   # [m] box centre on the place stand (top at 0.40)
 controller:
-  rate_hz: 200.0
-  physics_dt: 0.001
-  compensation: augmented_com    # none | waist_shift | augmented_com
-  # The filtered set-down (as carry_box): with the load as measured, the arms' bounce at the
-  # place's start passed for a touch-down (load 0 with the box 3 cm above the stand).
-  set_down_filter: true
-  identification: true
   # Inverse statics on the soles as the legs' feed-forward (as carry_box).
   leg_feedforward: true
   # The arm joints frozen in the IK while walking (as carry_box), at their joint targets
@@ -56,8 +47,7 @@ controller:
   # DCM feedback while walking (measured against the support): without it the walk's ZMP
   # reaches the sole edges (min margin -1.5 cm); gain 0.6: 1.66 cm, 1.0: 1.95 cm, 1.3: 1.87 cm
   # (measured with the walking generator before wbc.gait).
-  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02, com_integral_gain: 0.3, dcm_gain: 0.8}
-  wrist_pitch: 0.3   # [rad] forearm above horizontal
+  stabilizer: {enabled: false, com_integral_gain: 0.3, dcm_gain: 0.8}
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
   arm_torque_joints: 0
@@ -74,14 +64,14 @@ controller:
   # is identified (safety 2, the controller's friction 0.8, the studs' 3 cm lever, at most
   # 60 N): a CoG 3 cm forward of the grasp tipped the box 10 degrees in the hands as it
   # was lowered and it was set down 6-9 cm off target.
-  squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
+  squeeze: {force: 40.0, integral_limit: 0.5, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
 phases:
   - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat
     action: squat
     stack: carry_g1
     duration: 3.0
-    targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05, grasp_offset: [0.0, 0.0, 0.0]}
+    targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05}
   - name: approach
     action: approach
     stack: carry_g1
@@ -99,7 +89,7 @@ phases:
     stack: carry_g1
     duration: 1.5
     # From the held point's reference height (as carry_box), not from the palms'.
-    targets: {lift_height: 0.05, lift_from_reference: true}
+    targets: {lift_from_reference: true}
     exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}
     max_duration: 4.0
   # The pelvis upright (weight 1) from here on: without it the G1 stood up bent over (pelvis
@@ -132,7 +122,9 @@ phases:
     exit: {done: true}
   # 2.0 s (tuned before the set-down filter): at 2.5 s the released arms' bounce let the
   # touch-down detection fire 1.5 cm above the stand and the box was dropped 5.6 cm off its
-  # target (3.5 s: 10 cm).
+  # target (3.5 s: 10 cm). The set-down filter (controller.set_down_filter, on by default)
+  # is needed here: with the load as measured, the arms' bounce at the place's start passed
+  # for a touch-down (load 0 with the box 3 cm above the stand).
   - name: place
     action: place
     stack: carry_g1_upright
@@ -144,11 +136,11 @@ phases:
     duration: 1.0
     targets: {release_distance: 0.06}
   # Hands home and CoM up, then four steps backwards (0.2 m), away from the place stand;
-  # slower than the walk's (1.0 s, 30 % double support; at 0.7 s the ZMP reached the outer
-  # sole edge in the first single support, min margin 0.0 cm, now 1.5 cm).
+  # slower than the walk's (1.0 s, the default 30 % double support; at 0.7 s the ZMP reached
+  # the outer sole edge in the first single support, min margin 0.0 cm, now 1.5 cm).
   - name: step_back
     action: step_back
     stack: carry_g1_upright
     duration: 3.0
-    targets: {goal: [-0.2, 0.0, 0.0], steps: 4, step_duration: 1.0, double_support_ratio: 0.3, step_height: 0.03}
+    targets: {goal: [-0.2, 0.0, 0.0], steps: 4, step_duration: 1.0, step_height: 0.03}
 settle_time: 1.0

@@ -6,22 +6,15 @@ name: lift_box_g1
 description: G1 squats, grasps a 2 kg box by squeezing, lifts with identification, stands up and holds
 robot: g1
 world:
-  floor_friction: 1.0
   stands:
     - {name: pick, size: [0.16, 0.18, 0.3], position: [0.3, 0.0, 0.15]}
   object:                      # the truth: hidden from the controller
     size: [0.18, 0.22, 0.18]   # [m] x (depth), y (width, between the palms), z
     mass: 2.0                  # [kg]
-    com_offset: [0.0, 0.0, 0.0]
     friction: 1.2
     position: [0.3, 0.0, 0.39]  # [m] centre, resting on the pick stand
 controller:
-  rate_hz: 200.0
-  physics_dt: 0.001
-  compensation: augmented_com    # none | waist_shift | augmented_com
-  identification: true
-  stabilizer: {enabled: false, foot_damping: false, zmp_gain: 0.3, cutoff_hz: 4.0, max_offset: 0.02}
-  wrist_pitch: 0.3   # [rad] forearm above horizontal
+  stabilizer: {enabled: false}
   # The IK's weights and joint speeds are the G1 stacks' (tasks/carry_g1.yaml, the reasons
   # there); the rest of this block as scenarios/carry_box_g1.yaml, each reason commented
   # there. Before (a stiffer posture alone, 30 N): the squeeze and lift rocked toe to heel
@@ -34,14 +27,14 @@ controller:
   identified_blend_s: 1.5
   leg_feedforward: true
   weight_blend_s: 1.5
-  squeeze: {force: 40.0, gain: 2.0, integral_limit: 0.5, preload: 0.005, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
+  squeeze: {force: 40.0, integral_limit: 0.5, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
 phases:
   - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat
     action: squat
     stack: carry_g1
     duration: 3.0
-    targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05, grasp_offset: [0.0, 0.0, 0.0]}
+    targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05}
   - name: approach
     action: approach
     stack: carry_g1
@@ -58,7 +51,7 @@ phases:
     action: lift
     stack: carry_g1
     duration: 1.5
-    targets: {lift_height: 0.05, lift_from_reference: true}
+    targets: {lift_from_reference: true}
     exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}
     max_duration: 4.0
   # The pelvis upright from the stand-up on (as carry_box_g1).
@@ -68,4 +61,3 @@ phases:
     duration: 3.0
     targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
   - {name: hold, action: stand, stack: carry_g1_upright, duration: 2.0}
-settle_time: 0.5
