@@ -510,7 +510,8 @@ def _defaults_written(node: Any, model: type[BaseModel], value: BaseModel, key: 
         here, sub = getattr(value, name), _models(field.annotation)
         where = f"{key}.{name}" if key else name
         if sub and isinstance(raw, dict) and isinstance(here, BaseModel):
-            found += _defaults_written(raw, type(here), here, where)
+            # an empty section (``stabilizer: {}``) is the defaults written out, too
+            found += _defaults_written(raw, type(here), here, where) if raw else [where]
         elif sub and isinstance(raw, list) and all(isinstance(x, BaseModel) for x in here):
             for i, (r, h) in enumerate(zip(raw, here, strict=True)):
                 if isinstance(r, dict):
@@ -523,10 +524,10 @@ def _defaults_written(node: Any, model: type[BaseModel], value: BaseModel, key: 
 SHIPPED = sorted(p.stem for p in data_dir("scenarios").glob("*.yaml"))
 
 
-@pytest.mark.xfail(strict=True, reason="the shipped scenarios still restate defaults (to do)")
 @pytest.mark.parametrize("name", SHIPPED)
 def test_shipped_scenarios_write_no_default(name):
-    """A shipped scenario writes only what differs from the schema's defaults."""
+    """A shipped scenario writes only what differs from the schema's defaults (no empty
+    section either: a section left out is its defaults)."""
     raw = yaml.safe_load((data_dir("scenarios") / f"{name}.yaml").read_text())
     written = _defaults_written(raw, Scenario, load_scenario(name), "")
     assert not written, f"{name}.yaml restates defaults: {written}"
