@@ -101,6 +101,24 @@ def test_the_runner_writes_metrics_when_the_loop_fails(tmp_path: Path) -> None:
     assert metrics["faults"]["ft_faults_injected"]["nan"] >= 5
 
 
+def test_a_run_stopped_at_its_first_tick_exits_1_and_says_why(tmp_path: Path) -> None:
+    """The sensor guard stops the run before any tick is logged (the ankles carry far more
+    than 100 N): metrics.json, with no tick to summarise, still says why, and wbc run exits
+    with 1 (it once raised an IndexError on the empty log)."""
+    from wbc.cli.main import main
+
+    guard = ("sensor_guard.max_consecutive=1", "sensor_guard.max_force=100")
+    argv = ["run", "stand", *(a for o in guard for a in ("--set", o)), "--out", str(tmp_path)]
+    assert main([*argv, "--quiet"]) == 1
+    metrics = _outputs(tmp_path)
+    assert not metrics["success"] and metrics["ticks"] == 0 and metrics["sim_time_s"] == 0.0
+    assert "SimulationError" in metrics["error"] and "1 bad readings in a row" in metrics["error"]
+    assert metrics["error"] in metrics["failure_reason"]
+    assert metrics["failed_phase"] == "stand" and metrics["phases_completed"] == []
+    assert metrics["solve_time_us"] == {"median": None, "p99": None}
+    assert metrics["min_zmp_margin_m"] is None
+
+
 def test_sensor_latency_is_applied_logged_and_seeded(tmp_path: Path) -> None:
     """faults.ft: 20 ms latency plus noise; the delivered forces are logged, and the same
     faults.seed gives the same run."""

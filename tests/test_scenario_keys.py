@@ -233,6 +233,10 @@ PROBES: dict[str, Probe] = {
     ),
     "sensor_guard.max_force": _p("sensor_guard.max_force=100.0", scenario=S, base=STAB),
     "sensor_guard.max_torque": _p("sensor_guard.max_torque=0.01", scenario=S, base=GUARD),
+    # the ankles carry more than 100 N from the first tick: held forever, or a stop there
+    "sensor_guard.max_consecutive": _p(
+        "sensor_guard.max_consecutive=1", scenario=S, base=("sensor_guard.max_force=100.0",)
+    ),
 }
 
 LATER_WALK = "a walk target: shapes the plan made at the walk's start (its first ticks hold still)"
@@ -266,10 +270,6 @@ READ_LATER: dict[str, tuple[str, tuple[str, ...]]] = {
     "phases[].stack": (
         "the phase's stack file (probe to do: the other stacks pose no augmented_com)",
         ("wbc/control/carry_ik.py",),
-    ),
-    "sensor_guard.max_consecutive": (
-        "stops the run; a stop at the first tick breaks the metrics (IndexError, to fix)",
-        ("wbc/sim/faults/guard.py",),
     ),
     "phases[].exit.task_error.task": (
         "which task error the condition reads",

@@ -171,7 +171,11 @@ class MetricsTracker:
             true_com=truth.robot_com(),
         )
 
-    def finish(self, c: CarryController, fell: bool, wall: float) -> dict[str, Any]:
+    def finish(
+        self, c: CarryController, fell: bool, wall: float, error: str | None = None
+    ) -> dict[str, Any]:
+        """The run's metrics; ``error``: the :class:`~wbc.errors.WbcError` that stopped the
+        loop (``"SimulationError: ..."``), if any: the run failed, and that is why."""
         truth = self.sim.ground_truth
         true_mass = truth.object_mass if self.scenario.world.object is not None else None
         if self.scenario.world.object is not None and self.scenario.world.object.mass == 0.0:
@@ -200,8 +204,9 @@ class MetricsTracker:
         )
         lifted = not lifts or self.max_rise >= MIN_LIFT_RISE
         placed = place_err is None or place_err <= self.scenario.place_tolerance
-        success = (not fell and not self.object_dropped and c.failed is None and lifted
-                   and placed and len(completed) == len(self.scenario.phases))  # fmt: skip
+        success = (error is None and not fell and not self.object_dropped
+                   and c.failed is None and lifted and placed
+                   and len(completed) == len(self.scenario.phases))  # fmt: skip
         margin = float(np.min(self.margins)) if self.margins else None
         return {
             "success": bool(success),
@@ -247,7 +252,11 @@ class MetricsTracker:
             "reanchor_shifts": [[float(v) for v in d] for d in c.reanchor_shifts],
             "squeeze_force_n": float(np.median(self.squeeze)) if self.squeeze else None,
             "object_slip_m": self.slip_max if self.slip_ref is not None else None,
-            "solve_time_us": {"median": float(np.median(st)), "p99": float(np.percentile(st, 99))},
+            # None when no tick was solved (a run stopped at its first tick)
+            "solve_time_us": {
+                "median": float(np.median(st)) if len(st) else None,
+                "p99": float(np.percentile(st, 99)) if len(st) else None,
+            },
             "realtime_factor": self.sim.time / wall if wall > 0 else None,
             "sim_time_s": self.sim.time,
             "wall_time_s": wall,
@@ -256,12 +265,21 @@ class MetricsTracker:
             "final_feet_center": feet,
             # the first failed IK solve (stack, message, conflicting rows, levels before)
             "ik_first_failure": c.ik.first_failure,
-            "failure_reason": None if success else self._reason(fell, placed, place_err, c),
+            "failure_reason": None if success else self._reason(fell, placed, place_err, c, error),
         }
 
-    def _reason(self, fell: bool, placed: bool, place_err: float | None, c: CarryController) -> str:
+    def _reason(
+        self,
+        fell: bool,
+        placed: bool,
+        place_err: float | None,
+        c: CarryController,
+        error: str | None = None,
+    ) -> str:
         """One line on why the run failed, with what the IK saw where it explains it."""
-        if fell:
+        if error is not None:
+            text = f"stopped by {error}"
+        elif fell:
             text = "fell"
         elif self.object_dropped:
             text = "the box was dropped"

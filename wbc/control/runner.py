@@ -259,7 +259,7 @@ def run_scenario(
         print(file=sys.stderr)
     if not ctrl.finished and ctrl.failed is None:
         ctrl.failed = ctrl.phase_name or "timeout"
-    metrics = tracker.finish(ctrl, fall.fell, wall)
+    metrics = tracker.finish(ctrl, fall.fell, wall, error)
     metrics.update(
         scenario=scenario.name,
         robot=robot.name,
@@ -275,8 +275,6 @@ def run_scenario(
         sensor_rejections=dict(guard.rejections),
         **ctrl.qp_policy.summary(),
     )
-    if error is not None:
-        metrics["success"] = False
     if observers is not None:
         metrics.update(observers.on_close(wall))
     result = RunResult(metrics=metrics, out_dir=None, log=log.arrays())

@@ -179,10 +179,13 @@ def fig_identification(log: dict[str, np.ndarray], names: list[str], path: Path)
 
 
 def make_figures(log_path: str | Path, out_dir: str | Path) -> list[Path]:
-    """Write the four figures of a run into ``out_dir``; returns their paths."""
+    """Write the four figures of a run into ``out_dir``; returns their paths (none for a
+    log without a tick: a run stopped at its first tick has nothing to plot)."""
     data = np.load(log_path, allow_pickle=False)
     meta = json.loads(str(data["_meta"]))
     log = {k: data[k] for k in data.files if k != "_meta"}
+    if "time" not in log or not len(log["time"]):
+        return []
     names = list(meta.get("phases", []))
     sole = tuple(meta.get("sole", (0.2, 0.12)))
     out = Path(out_dir)
