@@ -126,3 +126,18 @@ def test_the_zmp_reference_stays_in_the_soles_of_the_plan():
     margin = walk.plan.zmp_margin(smp.t, smp.zmp_ref)
     assert margin.min() >= -1e-9
     assert walk.n_steps == 7
+
+
+def test_the_preview_generator_plans_the_same_walk_closely():
+    """``controller.gait_generator: preview``: Kajita's preview control on the same
+    reference; its CoM stays within a few millimetres of the analytic one."""
+    from wbc.gait import Generator
+
+    feet = _feet()
+    tg = PhaseTargets(step_duration=0.8, double_support_ratio=0.3)
+    args = (feet, np.zeros(2), 0.8, (0.6, 0.0, 0.0), tg, 0.005, 90.0)
+    analytic = plan_carry_walk(*args)
+    preview = plan_carry_walk(*args, Generator.PREVIEW)
+    assert analytic is not None and preview is not None
+    gap = np.linalg.norm(analytic.samples.com[:, :2] - preview.samples.com[:, :2], axis=1)
+    assert 0.0 < gap.max() < 0.01

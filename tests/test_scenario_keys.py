@@ -295,6 +295,7 @@ READ_LATER: dict[str, tuple[str, tuple[str, ...]]] = {
         ("wbc/control/phases.py",),
     ),
     "controller.stabilizer.dcm_fade_s": ("as a walk starts and after it", CONTROL),
+    "controller.gait_generator": (LATER_WALK, ("wbc/control/phases.py",)),
     "controller.squeeze.safety": ("once the box is identified (adaptive squeeze)", CONTROL),
     "controller.squeeze.friction": ("once the box is identified (adaptive squeeze)", CONTROL),
     "controller.squeeze.pad_radius": ("once the box is identified (adaptive squeeze)", CONTROL),

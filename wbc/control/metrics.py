@@ -71,6 +71,17 @@ class MetricsTracker:
             d.site_xpos[mm.frame_sites["left_hand"]] + d.site_xpos[mm.frame_sites["right_hand"]]
         )
 
+    def _in_grasp(self, p: np.ndarray) -> np.ndarray:
+        """A world point [m], shape (3,), relative to the hands' midpoint, in axes that turn
+        with the grasp about the vertical (x: the heading, across the right -> left hand
+        axis): a box turned with the robot has not slipped."""
+        d, mm = self.sim.data, self.sim.mm
+        axis = d.site_xpos[mm.frame_sites["left_hand"]] - d.site_xpos[mm.frame_sites["right_hand"]]
+        psi = float(np.arctan2(axis[1], axis[0])) - 0.5 * np.pi
+        rel = np.asarray(p, dtype=float) - self._hands_mid()
+        c, s = np.cos(psi), np.sin(psi)
+        return np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1], rel[2]])
+
     def update(self, c: CarryController, r: SensorReadings, solve_time: float) -> dict[str, Any]:
         est, refs = c.estimator, c.refs
         truth = self.sim.ground_truth
@@ -89,7 +100,7 @@ class MetricsTracker:
         if obj is not None and self.obj_z0 is not None and holding:
             self.max_rise = max(self.max_rise, float(obj_pos[2] - self.obj_z0))
         if obj is not None and holding and action is not Action.LIFT:
-            rel = obj_pos - self._hands_mid()
+            rel = self._in_grasp(obj_pos)
             if self.slip_ref is None:
                 self.slip_ref = rel
             self.slip_max = max(self.slip_max, float(np.linalg.norm(rel - self.slip_ref)))

@@ -12,8 +12,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from wbc.control.filters import Unload
-from wbc.control.references import SIDES, blend_axis, rot_z, smooth
+from wbc.control.references import SIDES, blend_axis, move_point, rot_z, smooth
 from wbc.control.walking import CarryWalk, body_pose, plan_carry_walk, yaw_of
+from wbc.gait import Generator
 from wbc.models._common import GRAVITY as G
 from wbc.scenario.model import Action, PhaseConfig
 
@@ -290,7 +291,8 @@ class Walk(Behaviour):
         robot = c.robot.config
         return plan_carry_walk(
             c.refs.feet, c.refs.balance_xy, c.walk_height(), self.goal(c), self.targets,
-            c.dt, c.robot.mass, zmp_inset=robot.gait.zmp_inset,
+            c.dt, c.robot.mass, Generator(c.config.controller.gait_generator),
+            zmp_inset=robot.gait.zmp_inset,
             sole=(robot.sole.length, robot.sole.width),
         )  # fmt: skip
 
@@ -440,9 +442,11 @@ class StepBack(Walk):
         if t < self.HOME_S or not self.planned:
             a = smooth(min(t / self.HOME_S, 1.0))
             r.com_z = self.com_z0 + a * (c.com_nominal[2] - self.com_z0)
-            for s in SIDES:
-                home = c.hand_nominal[s].copy()
-                home[:2] += r.support_centre() - c.support_nominal
+            for s in SIDES:  # the nominal hands, turned and moved with the feet
+                home = move_point(
+                    c.hand_nominal[s], r.support_centre() - c.support_nominal, r.yaw,
+                    c.support_nominal,
+                )  # fmt: skip
                 r.hand_free[s] = self.hand0[s] + a * (home - self.hand0[s])
         if t < self.HOME_S:
             return False

@@ -153,6 +153,9 @@ class ControllerConfig(StrictModel):
     reanchor: bool = False
     #: keep identifying the object while walking (the walk's accelerations bias the estimate)
     identify_while_walking: bool = False
+    #: the walks' CoM generator (wbc.gait): the analytic solution of eqs. 16-20 or Kajita's
+    #: preview control, both on the augmented CoM
+    gait_generator: Literal["analytic", "preview"] = "analytic"
     arm_torque_joints: Annotated[int, Field(ge=0, le=7)] = 7  # per arm, from the shoulder,
     # under grasp impedance (torque) control while holding; 0: position control + push
     wrist_pitch: float = 0.3  # [rad] of the forearm above horizontal while holding

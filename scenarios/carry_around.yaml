@@ -1,0 +1,150 @@
+# Talos lifts the 10 kg box as in carry_box, then walks backwards 0.5 m away from the pick
+# stand, turns 90 degrees left on the spot, walks 0.95 m forward to a stand on its former
+# left, places the box there, lets go and steps back. Every walk is planned by wbc.gait
+# (footsteps to a goal pose, analytic augmented CoM) with the default DCM feedback.
+#   wbc run carry_around
+name: carry_around
+description: lift the box, walk backwards 0.5 m, turn 90 deg on the spot, walk 0.95 m, place, release, step back
+robot_overrides:
+  # The URDF's 78 N m at the torso joints cannot hold the upper body with the arms forward
+  # (45-57 N m measured without a box) and the 10 kg box (111-146 N m): the torso rested on
+  # its joint stop, the pelvis pitched 45 deg back, and walking drove the hip yaw joints into
+  # their limits. 200 N m, as robots/talos.yaml raises the arms' (PAL: 6 kg per
+  # outstretched arm, which needs more than 78 N m at the torso too).
+  effort_limits: {torso_1_joint: 200.0, torso_2_joint: 200.0}
+  # Stiffer leg servos: with the pelvis upright, at kp 3000 the walk with the box fell, at
+  # 5000 the ZMP spent 42 % of it within 2 cm of a sole edge, at 8000 12 %.
+  pd: {"leg_*": {kp: 8000.0, kd: 250.0}}
+world:
+  stands:
+    - {name: pick, size: [0.15, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}
+    # on the robot's left once it has stepped back and turned: 0.3 m wide across its path
+    - {name: place, size: [0.3, 0.15, 0.45], position: [-0.5, 1.35, 0.225]}
+  object:                      # the truth: hidden from the controller (10 kg, CoG centred)
+    size: [0.15, 0.35, 0.25]
+    position: [0.45, 0.0, 0.5]
+perception:
+  place_position: [-0.5, 1.35, 0.58]
+controller:
+  # While the arms are held at their encoders (grasp impedance, stiff while walking) only the
+  # body can move the IK's hands: their targets are followed at 0.1 m/s, not in one tick
+  # (a reset target jolted the body, the ankles' load fell to 300 N). Walk: 11 % of the time
+  # within 2 cm of a sole edge -> 0 %; at 0.05 m/s the box slipped 12 cm and the robot fell.
+  ik_hand_speed: 0.1
+  # The arms go back to grasp impedance at the place: the compensation's box moves from its
+  # old reference to the palms (5 cm) over 1 s, not in one tick (the CoM target jumped 5 mm,
+  # the ZMP 8 cm towards the toes: place margin 1.7 -> 4.1 cm).
+  box_reference_blend_s: 1.0
+  # The lift as a gradual hand-over too: the hands' load in the feed-forward and the arms'
+  # impedance is none before the lift and rises at most 60 N/s (followed as measured it is a
+  # positive feedback through the stretched arms: the 15 kg box jumped onto the hands in
+  # 0.15 s, before the compensation could follow), and the compensation goes from the
+  # measured load to the identified box over 1.5 s (it jumped 3 cm at the lift-off).
+  load_rise_rate: 60.0
+  identified_blend_s: 1.5
+  # Inverse statics on the soles as the legs' feed-forward: without it the stance hip sags
+  # (kp 3000) and the swing foot touches down early; the 10 kg side step fell every time.
+  leg_feedforward: true
+  # Stiff (position-controlled) arms while walking: the grasp impedance let the box twist.
+  walk_arm_position_control: true
+  # The feet land ~1 cm per step off the IK's reference (short, sideways, and a stance foot
+  # pivoting on its toe turned the robot by 12 degrees): each walk and the place start from
+  # the measured feet, so the place stand (a world target) is met where the robot stands.
+  reanchor: true
+  # Faded in over 1 s as the lift starts: switched on at once the CoM target jumped 3 cm back
+  # and the ZMP hit the toes (the lift spent 28 % of its time within 2 cm of an edge, now 7 %).
+  compensation_ramp_s: 1.0
+  # com_integral_gain 0.3 (default 1.0): with the legs' feed-forward there is little static
+  # sag left, and at 1.0 the integral rocked the robot toe-to-heel after the release (5 kg
+  # and 10 kg; at 0 the 5 kg box was released off the stand).
+  stabilizer: {enabled: false, com_integral_gain: 0.3}
+  wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
+  # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
+  # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
+  # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
+  # at most 190 N: at 240 N the shoulders saturated and the arms dropped a 15 kg box.
+  # Ramped up from the contact force: started at 150 N the palms jolted the body.
+  squeeze: {force: 150.0, integral_limit: 0.5, max_offset: 0.05, safety: 1.5, max_force: 190.0, ramp_from_contact: true}
+  # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
+  # between the palms in the hold and the robot fell.
+  arm_impedance: {d_linear: 150.0}
+phases:
+  - {name: stand, action: stand, duration: 0.5}
+  - name: squat
+    action: squat
+    duration: 3.0
+    targets: {com_drop: 0.18, com_shift: -0.02}
+  - name: approach
+    action: approach
+    exit: {done: true}
+    max_duration: 3.0
+  - name: squeeze
+    action: squeeze
+    duration: 1.0
+    # The squeeze ramps up from the contact force at squeeze.rate (60 N/s): the lift starts
+    # once it is near its target.
+    exit: {all: [{timeout: 1.0}, {force_above: 135.0}]}
+    max_duration: 4.0
+  - name: lift
+    action: lift
+    duration: 1.5
+    # from the reference's height, not the palms' (docs/results.md, item 22)
+    targets: {lift_height: 0.06, lift_from_reference: true}
+    exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}   # an empty box never lifts off
+    max_duration: 4.0
+  - name: stand_up
+    action: stand_up
+    duration: 3.0
+    targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.34}
+  # Still, with the box: the identification restarts (the lift's transient biased it by 6 %)
+  # and converges; it is frozen while walking (controller.identify_while_walking). The box is
+  # pitched 0.2 rad (11 deg) about the grasp axis and back (tilt, wbc.control.phases.Stand):
+  # from a single orientation its CoG height does not show in the wrist torques.
+  - {name: hold, action: stand, duration: 5.0, targets: {tilt: 0.2}}
+  # Backwards, away from the pick stand: four steps of 0.125 m.
+  - name: back
+    action: walk
+    targets: {goal: [-0.5, 0.0, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
+    exit: {done: true}
+  # On the spot, a quarter turn to the left in six steps of 0.3 rad at most.
+  - name: turn
+    action: walk
+    targets: {goal: [0.0, 0.0, 1.5708], step_duration: 1.2, double_support_ratio: 0.4}
+    exit: {done: true}
+  # Forward (now +y) to 0.40 m before the place position, then up to three correcting steps.
+  - name: walk
+    action: walk
+    targets: {steps: 8, goal_from_place: [0.0, -0.40], step_duration: 1.2, double_support_ratio: 0.4}
+    exit: {done: true}
+  - name: adjust
+    action: walk
+    targets: {steps: 3, goal_from_place: [0.0, -0.40], step_duration: 1.2, double_support_ratio: 0.4}
+    exit: {done: true}
+  - name: place
+    action: place
+    # 4 s rather than 2.5: the body lands the box more slowly (15 kg: place margin 0.9 ->
+    # 5.1 cm at 3.5 s; 15 kg with its CoG 4 cm forward 1.9 -> 2.1 cm at 4 s)
+    duration: 4.0
+    # 2 cm below the perceived place height, stopped at the touch-down: aimed at it, the box
+    # stayed a few mm above the stand, the release dropped it from the hands (their load
+    # 97 -> 0 N in 0.15 s) and the robot rocked heel to toe (release margin 0.3 -> 2.0 cm).
+    # From the touch-down the hands' load is ramped to 0 over 1 s (unload_time) and the box
+    # compensation is kept until the hands have let go: the stretched arms are struts
+    # between the stiff legs and a box on its stand, and following the measured load the
+    # body settled on the box, the CoM target moved 5 cm forward through the held box and
+    # the ZMP sat at the heels (place margin 0.3 -> 4.1 cm; results.md).
+    # After the touch-down the held point keeps going down at 1 cm/s (1 cm at most) while the
+    # hands carry more than 10 % of the box: the 15 kg box with its CoG 4 cm forward was
+    # still 32 N on the hands at the release, which dropped it (release 1.6 -> 2.9 cm).
+    targets: {com_drop: 0.13, place_depth: 0.02, unload_time: 1.0, sink_speed: 0.01}
+  # Slowly (2 s, 4 s): at 1 s and 3 s the measured ZMP spent 60 % and 14 % of these phases
+  # within 2 cm of a sole edge while the robot re-balanced without the box; now 28 % and 1 %.
+  - name: release
+    action: release
+    duration: 2.0
+  # Hands home and CoM up, then three steps backwards (0.3 m), away from the place stand.
+  - name: step_back
+    action: step_back
+    duration: 4.0
+    targets: {goal: [-0.3, 0.0, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
+settle_time: 1.0
