@@ -37,7 +37,12 @@ sole:
   length: 0.18
   width: 0.07
   center: [0.0, 0.0]
-gait:
+gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
+  step_duration: 0.7         # [s]
+  double_support_ratio: 0.25
+  step_height: 0.03          # [m]
+  max_step_length: 0.06      # [m] forward or backward (carry_box_g1's walk: 20 steps of 6 cm)
+  max_step_turn: 0.2         # [rad]
   zmp_inset: 0.005   # [m] the measured single-support ZMP ran 3 cm outwards of the reference
 pd:
   default: {kp: 200.0, kd: 5.0}   # arms: the squeeze torques bend softer arms up and back

@@ -25,6 +25,11 @@ sole:
   length: 0.205
   width: 0.124
   center: [-0.0058, 0.0]
+gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
+  step_duration: 1.2         # [s] (with the 10 kg box: at 0.9 s the weight transfer overshot)
+  double_support_ratio: 0.4
+  step_height: 0.04          # [m]
+  max_step_length: 0.1       # [m] forward or backward
 pd:
   default: {kp: 300.0, kd: 10.0}
   overrides:

@@ -101,24 +101,24 @@ phases:
   # pitched 0.2 rad (11 deg) about the grasp axis and back (tilt, wbc.control.phases.Stand):
   # from a single orientation its CoG height does not show in the wrist torques.
   - {name: hold, action: stand, duration: 5.0, targets: {tilt: 0.2}}
-  # Backwards, away from the pick stand: four steps of 0.125 m.
+  # Backwards, away from the pick stand: six steps (10 cm at most).
   - name: back
     action: walk
-    targets: {goal: [-0.5, 0.0, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
+    targets: {goal: [-0.5, 0.0, 0.0]}
     exit: {done: true}
-  # On the spot, a quarter turn to the left in six steps of 0.3 rad at most.
+  # On the spot, a quarter turn to the left in seven steps (0.3 rad at most).
   - name: turn
     action: walk
-    targets: {goal: [0.0, 0.0, 1.5708], step_duration: 1.2, double_support_ratio: 0.4}
+    targets: {goal: [0.0, 0.0, 1.5708]}
     exit: {done: true}
-  # Forward (now +y) to 0.40 m before the place position, then up to three correcting steps.
+  # Forward (now +y) to 0.40 m before the place position, then correcting steps.
   - name: walk
     action: walk
-    targets: {steps: 8, goal_from_place: [0.0, -0.40], step_duration: 1.2, double_support_ratio: 0.4}
+    targets: {goal_from_place: [0.0, -0.40]}
     exit: {done: true}
   - name: adjust
     action: walk
-    targets: {steps: 3, goal_from_place: [0.0, -0.40], step_duration: 1.2, double_support_ratio: 0.4}
+    targets: {goal_from_place: [0.0, -0.40]}
     exit: {done: true}
   - name: place
     action: place
@@ -142,9 +142,9 @@ phases:
   - name: release
     action: release
     duration: 2.0
-  # Hands home and CoM up, then three steps backwards (0.3 m), away from the place stand.
+  # Hands home and CoM up, then four steps backwards (0.3 m), away from the place stand.
   - name: step_back
     action: step_back
     duration: 4.0
-    targets: {goal: [-0.3, 0.0, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
+    targets: {goal: [-0.3, 0.0, 0.0]}
 settle_time: 1.0

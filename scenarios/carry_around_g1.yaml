@@ -95,23 +95,23 @@ phases:
   - name: back
     action: walk
     stack: carry_g1_upright
-    targets: {goal: [-0.3, 0.0, 0.0], steps: 6, step_duration: 1.0, step_height: 0.03}
+    targets: {goal: [-0.3, 0.0, 0.0], step_duration: 1.0, double_support_ratio: 0.3}
     exit: {done: true}
-  # On the spot, a quarter turn to the left in eight steps.
+  # On the spot, a quarter turn to the left in nine steps (0.2 rad at most).
   - name: turn
     action: walk
     stack: carry_g1_upright
-    targets: {goal: [0.0, 0.0, 1.5708], steps: 8, step_duration: 1.0, step_height: 0.03}
+    targets: {goal: [0.0, 0.0, 1.5708], step_duration: 1.0, double_support_ratio: 0.3}
     exit: {done: true}
   - name: walk
     action: walk
     stack: carry_g1_upright
-    targets: {steps: 14, goal_from_place: [0.0, -0.28], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
+    targets: {goal_from_place: [0.0, -0.28]}
     exit: {done: true}
   - name: adjust
     action: walk
     stack: carry_g1_upright
-    targets: {steps: 3, goal_from_place: [0.0, -0.28], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
+    targets: {goal_from_place: [0.0, -0.28]}
     exit: {done: true}
   # 2.0 s (tuned before the set-down filter): at 2.5 s the released arms' bounce let the
   # touch-down detection fire 1.5 cm above the stand and the box was dropped 5.6 cm off its
@@ -128,12 +128,12 @@ phases:
     stack: carry_g1_upright
     duration: 1.0
     targets: {release_distance: 0.06}
-  # Hands home and CoM up, then four steps backwards (0.2 m), away from the place stand;
+  # Hands home and CoM up, then five steps backwards (0.2 m), away from the place stand;
   # slower than the walk's (1.0 s, the default 30 % double support; at 0.7 s the ZMP reached
   # the outer sole edge in the first single support, min margin 0.0 cm, now 1.5 cm).
   - name: step_back
     action: step_back
     stack: carry_g1_upright
     duration: 3.0
-    targets: {goal: [-0.2, 0.0, 0.0], steps: 4, step_duration: 1.0, step_height: 0.03}
+    targets: {goal: [-0.2, 0.0, 0.0], step_duration: 1.0, double_support_ratio: 0.3}
 settle_time: 1.0

@@ -108,23 +108,23 @@ phases:
   - {name: hold, action: stand, duration: 5.0, targets: {tilt: 0.2}}
   # Sideways first: walking straight ahead from the grasp, the knees hit the pick stand
   # (the bent knees are 0.19-0.22 m ahead of the ankles and 0.37 m high).
-  # Slow steps (1.5 s, 40 % double support): at 0.9 s the lateral weight transfer with the box
+  # Slow steps (1.5 s; Talos's 40 % double support): at 0.9 s the lateral weight transfer with the box
   # overshot and the robot fell (in the previous, pitched posture); at 1.2 s the measured ZMP
   # came within 1.6 cm of the outer sole edge as each single support ended, at 1.5 s 3.2 cm.
   - name: side_step
     action: walk
-    targets: {goal: [0.0, 0.5, 0.0], step_duration: 1.5, double_support_ratio: 0.4}
+    targets: {goal: [0.0, 0.5, 0.0], step_duration: 1.5}
     exit: {done: true}
-  # To the place stand: twelve steps that end with the feet 0.40 m behind the place position
-  # (step length computed from the measured feet), then up to three to correct what the
-  # walk missed.
+  # To the place stand: steps of 10 cm at most (robots/talos.yaml, gait) that end with the
+  # feet 0.40 m behind the place position (from the measured feet), then a walk to correct
+  # what the first one missed.
   - name: walk
     action: walk
-    targets: {steps: 12, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
+    targets: {goal_from_place: [-0.40, 0.0]}
     exit: {done: true}
   - name: adjust
     action: walk
-    targets: {steps: 3, goal_from_place: [-0.40, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
+    targets: {goal_from_place: [-0.40, 0.0]}
     exit: {done: true}
   - name: place
     action: place
@@ -148,9 +148,9 @@ phases:
   - name: release
     action: release
     duration: 2.0
-  # Hands home and CoM up, then three steps backwards (0.3 m), away from the place stand.
+  # Hands home and CoM up, then four steps backwards (0.3 m), away from the place stand.
   - name: step_back
     action: step_back
     duration: 4.0
-    targets: {goal: [-0.3, 0.0, 0.0], step_duration: 1.2, double_support_ratio: 0.4}
+    targets: {goal: [-0.3, 0.0, 0.0]}
 settle_time: 1.0

@@ -102,23 +102,23 @@ phases:
     targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
   # Still, with the box: the identification converges; it is frozen while walking.
   - {name: hold, action: stand, stack: carry_g1_upright, duration: 2.0}
-  # Twenty steps that end with the feet 0.28 m behind the place position (step length from
-  # the measured feet: 6.2 cm), 0.7 s each with 25 % double support.
+  # Steps of 6 cm at most, 0.7 s each with 25 % double support (robots/g1.yaml, gait), that
+  # end with the feet 0.28 m behind the place position (from the measured feet).
   - name: walk
     action: walk
     stack: carry_g1_upright
-    targets: {steps: 20, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
+    targets: {goal_from_place: [-0.28, 0.0]}
     exit: {done: true}
-  # Up to three steps to the goal, twice, when the measured steps fall short of the plan.
+  # Steps to the goal, twice, when the measured steps fall short of the plan.
   - name: adjust
     action: walk
     stack: carry_g1_upright
-    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
+    targets: {goal_from_place: [-0.28, 0.0]}
     exit: {done: true}
   - name: adjust_again
     action: walk
     stack: carry_g1_upright
-    targets: {steps: 3, goal_from_place: [-0.28, 0.0], step_duration: 0.7, double_support_ratio: 0.25, step_height: 0.03}
+    targets: {goal_from_place: [-0.28, 0.0]}
     exit: {done: true}
   # 2.0 s (tuned before the set-down filter): at 2.5 s the released arms' bounce let the
   # touch-down detection fire 1.5 cm above the stand and the box was dropped 5.6 cm off its
@@ -135,12 +135,12 @@ phases:
     stack: carry_g1_upright
     duration: 1.0
     targets: {release_distance: 0.06}
-  # Hands home and CoM up, then four steps backwards (0.2 m), away from the place stand;
+  # Hands home and CoM up, then five steps backwards (0.2 m), away from the place stand;
   # slower than the walk's (1.0 s, the default 30 % double support; at 0.7 s the ZMP reached
   # the outer sole edge in the first single support, min margin 0.0 cm, now 1.5 cm).
   - name: step_back
     action: step_back
     stack: carry_g1_upright
     duration: 3.0
-    targets: {goal: [-0.2, 0.0, 0.0], steps: 4, step_duration: 1.0, step_height: 0.03}
+    targets: {goal: [-0.2, 0.0, 0.0], step_duration: 1.0, double_support_ratio: 0.3}
 settle_time: 1.0

@@ -10,6 +10,6 @@ phases:
   - {name: lower, action: squat, duration: 1.5, targets: {com_drop: 0.07}}
   - name: walk
     action: walk
-    targets: {goal: [1.2, 0.0, 0.0], steps: 9, step_duration: 0.9}
+    targets: {goal: [1.2, 0.0, 0.0], steps: 9, step_duration: 0.9, double_support_ratio: 0.3}
     exit: {done: true}
 settle_time: 1.0

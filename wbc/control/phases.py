@@ -291,8 +291,7 @@ class Walk(Behaviour):
         robot = c.robot.config
         return plan_carry_walk(
             c.refs.feet, c.refs.balance_xy, c.walk_height(), self.goal(c), self.targets,
-            c.dt, c.robot.mass, Generator(c.config.controller.gait_generator),
-            zmp_inset=robot.gait.zmp_inset,
+            c.dt, c.robot.mass, Generator(c.config.controller.gait_generator), robot.gait,
             sole=(robot.sole.length, robot.sole.width),
         )  # fmt: skip
 

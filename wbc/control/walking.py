@@ -30,6 +30,7 @@ from wbc.gait import (
     steps_needed,
 )
 from wbc.models._common import FloatArray
+from wbc.robot.config import GaitConfig
 from wbc.scenario.model import PhaseTargets
 
 SIDES = ("left", "right")
@@ -120,7 +121,7 @@ def plan_carry_walk(
     dt: float,
     robot_mass: float,
     generator: Generator = Generator.ANALYTIC,
-    zmp_inset: float = 0.0,
+    gait: GaitConfig | None = None,
     sole: tuple[float, float] = (0.2, 0.1),
 ) -> CarryWalk | None:
     """Plan a walk of the balance point from the sole poses ``feet`` (homogeneous (4, 4) by
@@ -131,14 +132,15 @@ def plan_carry_walk(
         balance_xy: the balance model's CoM at the start [m], shape (2,), at rest.
         height: the balance model's CoM height above the soles [m].
         goal: where the feet midpoint and heading end.
-        targets: the phase's targets: ``steps`` (the fewest landings), the step bounds
-            ``max_step_length``, ``max_step_lateral``, ``max_step_turn``, ``step_width``,
-            ``step_duration``, ``double_support_ratio``, ``step_height``, ``goal_tolerance``.
+        targets: the phase's targets: ``steps`` (the fewest landings), ``step_width``,
+            ``goal_tolerance``, and the step bounds ``max_step_length``,
+            ``max_step_lateral``, ``max_step_turn`` and ``step_duration``,
+            ``double_support_ratio``, ``step_height`` where they are set (else ``gait``'s).
         dt: sample period [s].
         robot_mass: the robot's mass [kg] (the LIPM's; the plan is of one point mass).
         generator: the gait's CoM generator.
-        zmp_inset: the single-support ZMP inside the stance sole [m] (the robot file's
-            ``gait.zmp_inset``).
+        gait: the robot file's walking values (None: the defaults): the ZMP inset and
+            what the targets leave unset.
         sole: the soles' length and width [m] (the support polygons of the plan).
 
     Returns:
@@ -150,20 +152,29 @@ def plan_carry_walk(
     if lin <= targets.goal_tolerance and turn <= targets.goal_tolerance:
         return None
     tg = targets
+    g = gait if gait is not None else GaitConfig()
+
+    def pick(value: float | None, robot: float) -> float:  # the phase's, else the robot's
+        return float(robot if value is None else value)
+
+    length = pick(tg.max_step_length, g.max_step_length)
+    lateral = pick(tg.max_step_lateral, g.max_step_lateral)
     n = max(
         int(tg.steps),
-        steps_needed(start, goal, tg.max_step_length, tg.max_step_length,
-                     tg.max_step_lateral, tg.max_step_turn),
+        steps_needed(start, goal, length, length, lateral,
+                     pick(tg.max_step_turn, g.max_step_turn)),
     )  # fmt: skip
     left = np.r_[feet["left"][:2, 3], yaw_of(feet["left"])]
     right = np.r_[feet["right"][:2, 3], yaw_of(feet["right"])]
     steps = plan_footsteps_to(
         left, right, goal, n, step_width=tg.step_width, foot_length=sole[0], foot_width=sole[1]
     )
-    ds = tg.step_duration * tg.double_support_ratio
+    duration = pick(tg.step_duration, g.step_duration)
+    ratio = pick(tg.double_support_ratio, g.double_support_ratio)
+    ds = duration * ratio
     timing = GaitTiming(
-        step_duration=tg.step_duration,
-        double_support_ratio=tg.double_support_ratio,
+        step_duration=duration,
+        double_support_ratio=ratio,
         initial_shift=max(ds, HOLD_S),
         final_shift=max(ds, HOLD_S),
         hold=HOLD_S,
@@ -171,7 +182,7 @@ def plan_carry_walk(
     ground = float(np.mean([feet[s][2, 3] for s in SIDES]))
     planner = GaitPlanner(
         robot_mass, height, timing, generator=generator, preview_dt=dt,
-        step_height=tg.step_height, ground=ground, zmp_inset=zmp_inset,
+        step_height=pick(tg.step_height, g.step_height), ground=ground, zmp_inset=g.zmp_inset,
     )  # fmt: skip
     plan = planner.plan(steps, balance_xy)
     return CarryWalk(plan, plan.sample(dt), dt)

@@ -95,7 +95,15 @@ class HandPad(StrictModel):
 
 
 class GaitConfig(StrictModel):
-    """How the robot's walks are planned (:mod:`wbc.gait`), robot-specific values."""
+    """How the robot's walks are planned (:mod:`wbc.gait`): the robot's values, which a
+    walk phase's targets of the same names override."""
+
+    step_duration: Positive = 1.2  # [s] one step (single + double support)
+    double_support_ratio: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.4
+    step_height: NonNegative = 0.04  # [m] swing-foot apex
+    max_step_length: Positive = 0.1  # [m] bound of a step's advance, forward or backward
+    max_step_lateral: Positive = 0.05  # [m] bound of a step's sideways advance
+    max_step_turn: Positive = 0.3  # [rad] bound of a step's turn
 
     #: [m] the single-support ZMP reference this far from the stance sole's centre towards
     #: the other foot: in single support the measured ZMP of the G1 (7 cm soles) ran 3 cm

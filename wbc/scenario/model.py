@@ -209,9 +209,10 @@ class PhaseTargets(StrictModel):
     goal: tuple[float, float, float] = (0.0, 0.0, 0.0)
     #: [m] lateral distance of the sole centres while walking (None: the feet's at the start)
     step_width: Positive | None = None
-    step_duration: Positive = 0.8  # [s] one step (single + double support)
-    double_support_ratio: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.3
-    step_height: NonNegative = 0.04  # [m] swing-foot apex
+    #: walk: the step's timing and swing; None: the robot file's (``gait`` in robots/*.yaml)
+    step_duration: Positive | None = None  # [s] one step (single + double support)
+    double_support_ratio: Annotated[float, Field(gt=0.0, lt=1.0)] | None = None
+    step_height: NonNegative | None = None  # [m] swing-foot apex
     release_distance: NonNegative = 0.08  # [m] hands open outwards
     #: [m] place: the descent aims this far below the place position and stops at the
     #: touch-down (the wrist load falling below 30 %), so the stand, not the release, takes
@@ -227,9 +228,10 @@ class PhaseTargets(StrictModel):
     #: walk to the place: the feet midpoint ends at the place position plus this offset
     #: [m] (x, y, world), the heading kept; replaces ``goal``
     goal_from_place: tuple[float, float] | None = None
-    max_step_length: Positive = 0.2  # [m] bound of a step's advance, forward or backward
-    max_step_lateral: Positive = 0.05  # [m] bound of a step's sideways advance
-    max_step_turn: Positive = 0.3  # [rad] bound of a step's turn
+    #: walk: bounds of a step's advance; None: the robot file's (``gait``)
+    max_step_length: Positive | None = None  # [m] forward or backward
+    max_step_lateral: Positive | None = None  # [m] sideways
+    max_step_turn: Positive | None = None  # [rad]
     goal_tolerance: NonNegative = 0.01  # [m] and [rad]: closer to the goal, no step at all
     #: [rad] stand (a hold with the box): the held box is pitched by this about the grasp
     #: axis (the line through both grasp points) and back, smoothly, during the phase, so
