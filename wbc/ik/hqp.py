@@ -88,6 +88,9 @@ class HierarchicalQP:
         self.rho_soft = rho_soft
         self.iterations = 0
         self._cache: dict[tuple[int, int, int, tuple[int, ...]], _Buffers] = {}
+        #: the cost's rows (a copy), its ``H`` and metric: the posture and damping rows change
+        #: only when their weights do, so ``H`` and its metric are reused while they stay
+        self._cost: tuple[np.ndarray, np.ndarray, _Metric] | None = None
 
     def _buffers(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> _Buffers:
         key = (nv, m_eq, m_in, sizes)
@@ -97,6 +100,20 @@ class HierarchicalQP:
                 self._cache.clear()
             buf = self._cache[key] = _Buffers(nv, m_eq, m_in, sizes)
         return buf
+
+    def _cost_matrix(self, A: np.ndarray) -> tuple[np.ndarray, _Metric]:
+        """``H = COST_SCALE A^T A + EPS I`` (shape (nv, nv)) of the cost level's rows ``A``
+        and its metric, recomputed only when ``A`` changed since the last tick."""
+        cost = self._cost
+        if cost is not None and cost[0].shape == A.shape and np.array_equal(cost[0], A):
+            return cost[1], cost[2]
+        H = (COST_SCALE * A.T) @ A
+        H.flat[:: A.shape[1] + 1] += EPS
+        # DAQP takes H as a writable buffer but leaves it unchanged (checked): one H serves
+        # every tick until A changes
+        metric = _Metric(H)
+        self._cost = (A.copy(), H, metric)
+        return H, metric
 
     def solve(
         self, levels: Sequence[Level], hard: HardConstraints, tick: int = -1
@@ -114,12 +131,11 @@ class HierarchicalQP:
         if self.cost_level and levels and levels[-1].A.shape[0] >= nv:
             n_soft -= 1
             last = levels[-1]
-            H = (COST_SCALE * last.A.T) @ last.A
-            H.flat[:: nv + 1] += EPS
+            H, metric = self._cost_matrix(last.A)
             f = -COST_SCALE * (last.A.T @ last.b)
         else:
             H = EPS * np.eye(nv)
-        metric = _Metric(H)
+            metric = _Metric(H)
         soft = [_equal_rows(lv.A, lv.b, metric) for lv in levels[:n_soft]]
         m_eq, m_in = hard.A.shape[0], hard.G.shape[0]
         buf = self._buffers(nv, m_eq, m_in, tuple(A_k.shape[0] for A_k, _ in soft))
