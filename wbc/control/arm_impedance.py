@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from wbc.models._common import cross3
 from wbc.robot.model import Robot
 from wbc.scenario.model import ArmImpedanceConfig
 
@@ -142,8 +143,8 @@ class ArmImpedance:
                 force *= g.max_force / norm
             force += f_load[side] + (0.0 if push_offset is not None else f_push) * n
             (palm_local, palm_des), (wrist_local, wrist_des) = axes[side]
-            e_tilt = np.cross(T.rotation @ palm_local, palm_des)
-            e_twist = float(np.cross(T.rotation @ wrist_local, wrist_des) @ n) * n
+            e_tilt = cross3(T.rotation @ palm_local, palm_des)
+            e_twist = float(cross3(T.rotation @ wrist_local, wrist_des) @ n) * n
             moment = g.k_tilt * e_tilt + g.k_twist * e_twist - g.d_rot * twist[3:]
             norm = float(np.linalg.norm(moment))
             if norm > g.max_moment:

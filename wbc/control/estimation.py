@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from wbc.control.references import ramp
 from wbc.models._common import GRAVITY as G
-from wbc.models._common import lowpass_alpha
+from wbc.models._common import cross3, lowpass_alpha
 from wbc.models.identification import HandModel, ObjectEstimate, ObjectIdentifier, WristSample
 from wbc.models.lift_off import LiftOffDetector
 from wbc.robot.model import Robot
@@ -85,9 +85,9 @@ def _grasp_axes(p_left: np.ndarray, p_right: np.ndarray) -> np.ndarray:
     x horizontal and perpendicular to it (forward), z = x cross y."""
     y = p_left - p_right
     y /= np.linalg.norm(y)
-    x = np.cross(y, [0.0, 0.0, 1.0])
+    x = cross3(y, (0.0, 0.0, 1.0))
     x /= np.linalg.norm(x)
-    return np.column_stack([x, y, np.cross(x, y)])
+    return np.column_stack([x, y, cross3(x, y)])
 
 
 @dataclass

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -19,6 +21,27 @@ class ShapeError(WbcError, ValueError):
 
 class ModelError(WbcError):
     """A model cannot be evaluated for this input (e.g. no vertical ground force)."""
+
+
+def cross3(a: FloatArray | Sequence[float], b: FloatArray | Sequence[float]) -> FloatArray:
+    """``a x b`` of two 3-vectors, shape (3,): the products and differences of
+    ``np.cross``, in the same order (so the same bits), without its axis handling, which
+    costs ten times the arithmetic on 3-vectors."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
+def cross_rows(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise ``a x b`` of (k, 3) arrays, shape (k, 3) (``np.cross``'s arithmetic)."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
 
 
 def vector(value: ArrayLike, size: int, name: str) -> FloatArray:

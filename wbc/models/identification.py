@@ -29,7 +29,16 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from wbc.models._common import GRAVITY, FloatArray, ModelError, points, skew, vector
+from wbc.models._common import (
+    GRAVITY,
+    FloatArray,
+    ModelError,
+    cross3,
+    cross_rows,
+    points,
+    skew,
+    vector,
+)
 from wbc.models.lift_off import LiftOffDetector
 
 
@@ -134,18 +143,6 @@ class _Accumulator:
 _EYE3 = np.eye(3)
 
 
-def _cross_rows(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Row-wise cross product of (k, 3) arrays (np.cross is slow on tiny arrays)."""
-    return np.stack(
-        [
-            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-        ],
-        axis=1,
-    )
-
-
 def com_from_wrist_moments(
     p_hands: ArrayLike, f_hands: ArrayLike, tau_hands: ArrayLike, mass: float, g: float = GRAVITY
 ) -> FloatArray:
@@ -157,9 +154,9 @@ def com_from_wrist_moments(
     p_H = points(p_hands, "p_hands")
     f_H = points(f_hands, "f_hands", len(p_H))
     tau_H = points(tau_hands, "tau_hands", len(p_H))
-    moment = (np.cross(p_H, f_H) + tau_H).sum(axis=0)
+    moment = (cross_rows(p_H, f_H) + tau_H).sum(axis=0)
     g_vec = np.array([0.0, 0.0, -g])
-    return np.cross(g_vec, moment) / (mass * (g_vec @ g_vec))
+    return cross3(g_vec, moment) / (mass * (g_vec @ g_vec))
 
 
 class ObjectIdentifier:
@@ -234,7 +231,7 @@ class ObjectIdentifier:
         for j, hand in enumerate(self.hand_models):
             weight = hand.mass * self.g_vec
             wrench[j, :3] -= weight
-            wrench[j, 3:] -= np.cross(R_h[j] @ np.asarray(hand.com, dtype=float), weight)
+            wrench[j, 3:] -= cross3(R_h[j] @ np.asarray(hand.com, dtype=float), weight)
         return wrench
 
     def restart(self, forgetting: float | None = None) -> None:
@@ -292,7 +289,7 @@ class ObjectIdentifier:
         acc = np.zeros(3) if s.object_acc is None else vector(s.object_acc, 3, "object_acc")
         g_eff = self.g_vec - acc
         self._mass.add(g_eff[:, None], f_H.sum(axis=0), self.forgetting)
-        moment = (_cross_rows(p_H - o, f_H) + tau_H).sum(axis=0)
+        moment = (cross_rows(p_H - o, f_H) + tau_H).sum(axis=0)
         self._moment.add(-skew(R.T @ g_eff), R.T @ moment, self.forgetting)
         if s.zmp is not None and s.com is not None and self.robot_mass is not None:
             z = np.asarray(s.zmp, dtype=float)[:2]

@@ -18,6 +18,7 @@ from wbc.models._common import (
     GRAVITY,
     FloatArray,
     ModelError,
+    cross_rows,
     optional_points,
     points,
     vector,
@@ -259,13 +260,13 @@ def cop_from_foot_wrenches(
     f_F = points(f_feet, "f_feet", len(p_F))
     tau_F = points(tau_feet, "tau_feet", len(p_F))
     force = f_F.sum(axis=0)
-    torque = (np.cross(p_F, f_F) + tau_F).sum(axis=0)  # about the world origin
+    torque = (cross_rows(p_F, f_F) + tau_F).sum(axis=0)  # about the world origin
     if foot_masses is not None:
         masses = np.asarray(foot_masses, dtype=float).reshape(len(p_F))
         coms = points(foot_coms if foot_coms is not None else p_F, "foot_coms", len(p_F))
         weights = masses[:, None] * np.array([0.0, 0.0, -g])
         force = force - weights.sum(axis=0)  # the ground also carries the feet
-        torque = torque - np.cross(coms, weights).sum(axis=0)
+        torque = torque - cross_rows(coms, weights).sum(axis=0)
     if force[2] < min_force:
         raise ModelError(
             f"total vertical foot force {force[2]:.3g} N < {min_force} N: no ground contact"

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from wbc.models._common import cross_rows
 from wbc.robot.mujoco_model import MujocoModel
 
 
@@ -118,7 +119,7 @@ class GroundTruth:
         fz = float(F[:, 2].sum())
         if fz <= 1e-9:
             return None
-        torque = np.cross(points[rows], F).sum(axis=0)  # about the world origin
+        torque = cross_rows(points[rows], F).sum(axis=0)  # about the world origin
         # The moment about (x, y, 0) has zero x and y components.
         return np.array([-torque[1] / fz, torque[0] / fz, 0.0])
 
