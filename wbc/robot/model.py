@@ -59,16 +59,26 @@ class Robot:
     def new_data(self) -> pin.Data:
         return self.model.createData()
 
+    @cached_property
+    def _frame_ids(self) -> dict[str, int]:
+        """Frame index by name, the first frame of a name as ``getFrameId`` finds it (the
+        controller asks every tick; Pinocchio searches the frames by name each time)."""
+        ids: dict[str, int] = {}
+        for i, frame in enumerate(self.model.frames):
+            ids.setdefault(frame.name, i)
+        return ids
+
     def frame_id(self, name: str, *, key: str | None = None) -> int:
         """Index of a frame; :class:`FrameNotFound` lists the frames that exist."""
-        if not self.model.existFrame(name):
+        fid = self._frame_ids.get(name)
+        if fid is None:
             raise FrameNotFound(
                 f"unknown frame '{name}'",
                 file=self.config.source,
                 key=key,
                 choices=self.frame_names,
             )
-        return int(self.model.getFrameId(name))
+        return fid
 
     def joint_index(self, name: str, *, key: str | None = None) -> int:
         """Index of an actuated joint in ``q[7:]`` and ``v[6:]``."""
