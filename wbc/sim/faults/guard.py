@@ -84,12 +84,12 @@ class SensorGuard:
 
     def wrench_ok(self, w: Wrench) -> bool:
         """Finite, and force and torque norms within the limits."""
-        if not _finite(w.force, w.torque, w.point):
+        if not _finite(w.point):
             return False
-        c = self.config
-        return bool(
-            np.linalg.norm(w.force) <= c.max_force and np.linalg.norm(w.torque) <= c.max_torque
-        )
+        # a NaN or an infinite entry makes its norm NaN or inf, which fails the limit: the
+        # norms check finiteness too (np.linalg.norm of a vector is this sqrt of its dot)
+        c, f, tau = self.config, w.force, w.torque
+        return math.sqrt(f.dot(f)) <= c.max_force and math.sqrt(tau.dot(tau)) <= c.max_torque
 
     def filter(self, readings: SensorReadings) -> SensorReadings:
         """Readings with every bad value replaced by the last good one.
