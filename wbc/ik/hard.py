@@ -137,6 +137,30 @@ class HardConstraints:
             return names
         return self._rows[2]
 
+    def inequality_names_at(self, rows: np.ndarray) -> list[str]:
+        """Names of some rows of :meth:`inequality_rows` (indices, shape (k,)), the same as
+        ``[inequality_names()[i] for i in rows]`` but building only those: the log asks
+        for the few active rows every tick, and all the names cost more than the solve."""
+        if self._sources is None or (self._rows is not None and self._rows[2] is not None):
+            names = self.inequality_names()
+            return [names[i] for i in rows]
+        _, in_src, bound_src = self._sources
+        m_in = self.G.shape[0]
+        up = np.flatnonzero(np.isfinite(self.ub))
+        lo = np.flatnonzero(np.isfinite(self.lb))
+        in_names: list[str] | None = None
+        out = []
+        for i in np.asarray(rows).tolist():
+            if i < m_in:
+                if in_names is None:
+                    in_names = [n for c, r in in_src for n in c.row_names(r)]
+                out.append(in_names[i])
+            elif i < m_in + up.size:
+                out.append(_tightest_name(bound_src, int(up[i - m_in]), upper=True))
+            else:
+                out.append(_tightest_name(bound_src, int(lo[i - m_in - up.size]), upper=False))
+        return out
+
     def active_rows(self, v: np.ndarray, tol: float) -> list[str]:
         """Names of the inequality rows (bounds included) active at ``v`` [shape (nv,)]."""
         G, h = self.inequality_rows()
@@ -145,6 +169,24 @@ class HardConstraints:
         active = np.flatnonzero(G @ v >= h - tol * (1.0 + np.abs(h)))
         names = self.inequality_names()
         return [names[i] for i in active]
+
+
+def _tightest_name(bound_src: list[tuple[Constraint, Bounds]], j: int, *, upper: bool) -> str:
+    """Name of the bound row that sets ``v[j]``'s upper (lower) bound: the replay of
+    :meth:`HardConstraints.ensure_names` for one velocity index."""
+    value, name = (np.inf, "") if upper else (-np.inf, "")
+    for c, rows in bound_src:
+        positions = np.flatnonzero(rows.indices == j)
+        if positions.size == 0:
+            continue
+        bounds = rows.upper if upper else rows.lower
+        before = value  # every duplicate index compares with the bound before this constraint
+        for p in positions.tolist():
+            tighter = bounds[p] < before if upper else bounds[p] > before
+            if tighter:
+                name = _bound_names(c, rows)[1 if upper else 0][p]
+            value = bounds[p] if tighter else before
+    return name
 
 
 def _bound_names(c: Constraint, rows: Bounds) -> tuple[list[str], list[str]]:

@@ -102,8 +102,7 @@ class LevelResult:
         rows = self.active_rows
         if self.hard is None or rows.size == 0:
             return []
-        names = self.hard.inequality_names()
-        return [names[i] for i in rows]
+        return self.hard.inequality_names_at(rows)
 
     def __repr__(self) -> str:
         return (
