@@ -39,8 +39,8 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve
-from scipy.linalg.lapack import dsyevd
+from scipy.linalg import LinAlgError
+from scipy.linalg.lapack import dpotrf, dpotrs, dsyevd
 
 from wbc.errors import InfeasibleQP, QPError
 from wbc.ik.hard import HardConstraints, find_conflicts
@@ -202,7 +202,8 @@ class _Buffers:
 
 class _Metric:
     """``H^-1`` applied to row vectors: a diagonal ``H`` (posture and damping) directly,
-    else through its Cholesky factor."""
+    else through its Cholesky factor (LAPACK's potrf and potrs called directly: what
+    scipy's cho_factor and cho_solve call, without their checks, which cost as much)."""
 
     def __init__(self, H: np.ndarray) -> None:
         d = np.diag(H)
@@ -211,14 +212,20 @@ class _Metric:
             self.factor = None
         else:
             self.inv_diag = None
-            self.factor = cho_factor(H, lower=False, check_finite=False)
+            factor, info = dpotrf(H, lower=0, clean=0)
+            if info != 0:
+                raise LinAlgError(f"Cholesky factorisation of the cost failed (LAPACK info {info})")
+            self.factor = factor
 
     def gram(self, A: np.ndarray) -> np.ndarray:
         """``A H^-1 A^T``, shape (m, m)."""
         if self.inv_diag is not None:
             return (A * self.inv_diag) @ A.T
         assert self.factor is not None
-        return A @ cho_solve(self.factor, A.T, check_finite=False)
+        x, info = dpotrs(self.factor, A.T, lower=0)
+        if info != 0:
+            raise LinAlgError(f"Cholesky solve with the cost failed (LAPACK info {info})")
+        return A @ x
 
 
 def _equal_rows(A: np.ndarray, b: np.ndarray, metric: _Metric) -> tuple[np.ndarray, np.ndarray]:
