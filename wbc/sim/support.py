@@ -22,14 +22,19 @@ from wbc.sim.sensors import SensorReadings
 SIDES = ("left", "right")
 
 
-def sole_corners(robot: Robot, data: pin.Data) -> dict[str, np.ndarray]:
-    """Sole rectangle corners in the world [m], shape (4, 3), by side; needs frame placements."""
+def _sole_local(robot: Robot) -> np.ndarray:
+    """Sole rectangle corners in the sole frame [m], shape (4, 3)."""
     sole = robot.config.sole
     cx, cy = sole.center
     hl, hw = 0.5 * sole.length, 0.5 * sole.width
-    local = np.array(
+    return np.array(
         [[cx + hl, cy + hw, 0], [cx - hl, cy + hw, 0], [cx - hl, cy - hw, 0], [cx + hl, cy - hw, 0]]
     )
+
+
+def sole_corners(robot: Robot, data: pin.Data) -> dict[str, np.ndarray]:
+    """Sole rectangle corners in the world [m], shape (4, 3), by side; needs frame placements."""
+    local = _sole_local(robot)
     out = {}
     for side in SIDES:
         T = data.oMf[robot.frame_id(robot.frame(f"{side}_sole"))]
@@ -74,6 +79,14 @@ class SupportMonitor:
                     key=f"frames.{role}",
                 )
             self._foot_joints.append(joint)
+        # constant per tick: each foot's CoG lever in its joint frame and weight [N]
+        # (model.inertias[j] builds a new Inertia at every access), the soles' corners
+        self._foot_weights = [
+            (j, robot.model.inertias[j].lever.copy(), robot.model.inertias[j].mass * GRAVITY)
+            for j in self._foot_joints
+        ]
+        self._sole_local = _sole_local(robot)
+        self._sole_ids = {s: robot.frame_id(robot.frame(f"{s}_sole")) for s in SIDES}
 
     def _kinematics(self, q: np.ndarray) -> None:
         """Joint and frame placements at ``q`` in :attr:`data` (once per configuration)."""
@@ -103,12 +116,10 @@ class SupportMonitor:
         torques = [w.torque for w in wrenches]
         if self.foot_gravity:
             # Ground on foot = reading - gravity on foot: the foot weight acts at its CoG.
-            model = self.robot.model
             self._kinematics(readings.q)
-            for j in self._foot_joints:
-                inertia = model.inertias[j]
-                points.append(self.data.oMi[j].act(inertia.lever))
-                forces.append(np.array([0.0, 0.0, inertia.mass * GRAVITY]))
+            for j, lever, weight in self._foot_weights:
+                points.append(self.data.oMi[j].act(lever))
+                forces.append(np.array([0.0, 0.0, weight]))
                 torques.append(np.zeros(3))
         return cop_from_foot_wrenches(points, forces, torques, min_force=self.contact_force)
 
@@ -118,8 +129,11 @@ class SupportMonitor:
         if not sides:
             return None
         self._kinematics(readings.q)
-        corners = sole_corners(self.robot, self.data)
-        points = np.vstack([corners[s][:, :2] for s in sides])
+        oMf, local = self.data.oMf, self._sole_local
+        ids = self._sole_ids
+        points = np.vstack(
+            [(local @ oMf[ids[s]].rotation.T + oMf[ids[s]].translation)[:, :2] for s in sides]
+        )
         # The hull is the costly part; feet rarely move: reuse it within 0.1 mm.
         key = (tuple(sides), *np.round(points.ravel(), 4))
         if key != self._polygon_key:
