@@ -39,8 +39,8 @@ import time
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve
-from scipy.linalg.lapack import dsyevd
+from scipy.linalg import LinAlgError
+from scipy.linalg.lapack import dpotrf, dpotrs, dsyevd
 
 from wbc.errors import InfeasibleQP, QPError
 from wbc.ik.hard import HardConstraints, find_conflicts
@@ -88,6 +88,9 @@ class HierarchicalQP:
         self.rho_soft = rho_soft
         self.iterations = 0
         self._cache: dict[tuple[int, int, int, tuple[int, ...]], _Buffers] = {}
+        #: the cost's rows (a copy), its ``H`` and metric: the posture and damping rows change
+        #: only when their weights do, so ``H`` and its metric are reused while they stay
+        self._cost: tuple[np.ndarray, np.ndarray, _Metric] | None = None
 
     def _buffers(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> _Buffers:
         key = (nv, m_eq, m_in, sizes)
@@ -97,6 +100,20 @@ class HierarchicalQP:
                 self._cache.clear()
             buf = self._cache[key] = _Buffers(nv, m_eq, m_in, sizes)
         return buf
+
+    def _cost_matrix(self, A: np.ndarray) -> tuple[np.ndarray, _Metric]:
+        """``H = COST_SCALE A^T A + EPS I`` (shape (nv, nv)) of the cost level's rows ``A``
+        and its metric, recomputed only when ``A`` changed since the last tick."""
+        cost = self._cost
+        if cost is not None and cost[0].shape == A.shape and np.array_equal(cost[0], A):
+            return cost[1], cost[2]
+        H = (COST_SCALE * A.T) @ A
+        H.flat[:: A.shape[1] + 1] += EPS
+        # DAQP takes H as a writable buffer but leaves it unchanged (checked): one H serves
+        # every tick until A changes
+        metric = _Metric(H)
+        self._cost = (A.copy(), H, metric)
+        return H, metric
 
     def solve(
         self, levels: Sequence[Level], hard: HardConstraints, tick: int = -1
@@ -114,12 +131,11 @@ class HierarchicalQP:
         if self.cost_level and levels and levels[-1].A.shape[0] >= nv:
             n_soft -= 1
             last = levels[-1]
-            H = (COST_SCALE * last.A.T) @ last.A
-            H.flat[:: nv + 1] += EPS
+            H, metric = self._cost_matrix(last.A)
             f = -COST_SCALE * (last.A.T @ last.b)
         else:
             H = EPS * np.eye(nv)
-        metric = _Metric(H)
+            metric = _Metric(H)
         soft = [_equal_rows(lv.A, lv.b, metric) for lv in levels[:n_soft]]
         m_eq, m_in = hard.A.shape[0], hard.G.shape[0]
         buf = self._buffers(nv, m_eq, m_in, tuple(A_k.shape[0] for A_k, _ in soft))
@@ -186,7 +202,8 @@ class _Buffers:
 
 class _Metric:
     """``H^-1`` applied to row vectors: a diagonal ``H`` (posture and damping) directly,
-    else through its Cholesky factor."""
+    else through its Cholesky factor (LAPACK's potrf and potrs called directly: what
+    scipy's cho_factor and cho_solve call, without their checks, which cost as much)."""
 
     def __init__(self, H: np.ndarray) -> None:
         d = np.diag(H)
@@ -195,14 +212,20 @@ class _Metric:
             self.factor = None
         else:
             self.inv_diag = None
-            self.factor = cho_factor(H, lower=False, check_finite=False)
+            factor, info = dpotrf(H, lower=0, clean=0)
+            if info != 0:
+                raise LinAlgError(f"Cholesky factorisation of the cost failed (LAPACK info {info})")
+            self.factor = factor
 
     def gram(self, A: np.ndarray) -> np.ndarray:
         """``A H^-1 A^T``, shape (m, m)."""
         if self.inv_diag is not None:
             return (A * self.inv_diag) @ A.T
         assert self.factor is not None
-        return A @ cho_solve(self.factor, A.T, check_finite=False)
+        x, info = dpotrs(self.factor, A.T, lower=0)
+        if info != 0:
+            raise LinAlgError(f"Cholesky solve with the cost failed (LAPACK info {info})")
+        return A @ x
 
 
 def _equal_rows(A: np.ndarray, b: np.ndarray, metric: _Metric) -> tuple[np.ndarray, np.ndarray]:
