@@ -151,3 +151,9 @@ def test_validate_cli_exit_codes(capsys):
     assert main(["validate", "carry_box", "--set", "controller.compensation=x"]) == 2
     assert "controller.compensation" in capsys.readouterr().err
     assert main(["validate", "no_such_scenario"]) == 2
+
+
+def test_an_element_of_a_default_list_is_set_like_a_written_one():
+    """carry_box writes no com_offset (the default): its x is still set by index."""
+    s = load_scenario("carry_box", ["world.object.com_offset.0=0.04"])
+    assert tuple(s.world.object.com_offset) == (0.04, 0.0, 0.0)

@@ -124,9 +124,10 @@ def load_scenario(name_or_path: str | Path, overrides: Sequence[str] | None = No
         kind = "empty" if data is None else f"a {type(data).__name__}"
         raise ConfigError(f"a scenario is a mapping with phases:, this file is {kind}",
                           file=path)  # fmt: skip
-    for assignment in overrides or []:
-        apply_override(data, assignment, file=str(path))
-    return _validated(data, path)
+    scenario = _validated(data, path)
+    # on the resolved scenario, defaults filled in: an element of a list the file does not
+    # write (world.object.com_offset.0=0.04) is set like one it writes
+    return override_scenario(scenario, overrides) if overrides else scenario
 
 
 def _validated(data: dict[str, Any], path: Path | str) -> Scenario:
