@@ -37,6 +37,11 @@ sole:
   length: 0.18
   width: 0.07
   center: [0.0, 0.0]
+balance:             # the carry controller's balance feedback (docs/theory.md section 7)
+  # DCM feedback while walking, measured against the support: without it the walk's ZMP
+  # reached the sole edges; gain 0.6: 1.66 cm, 1.0: 1.95 cm, 1.3: 1.87 cm (walking generator
+  # before wbc.gait); 0.8 kept
+  dcm_gain: 0.8              # [m/m]
 gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
   step_duration: 0.7         # [s]
   double_support_ratio: 0.25

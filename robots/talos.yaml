@@ -25,6 +25,8 @@ sole:
   length: 0.205
   width: 0.124
   center: [-0.0058, 0.0]
+balance:             # the carry controller's balance feedback (docs/theory.md section 7)
+  dcm_gain: 1.0              # [m/m] DCM feedback while walking (off: carry_box 3.00 -> 1.71 cm)
 gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
   step_duration: 1.2         # [s] (with the 10 kg box: at 0.9 s the weight transfer overshot)
   double_support_ratio: 0.4

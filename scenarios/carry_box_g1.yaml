@@ -43,11 +43,8 @@ controller:
   # Each walk and the place start from the measured feet: the feet slid 2.5 cm back when the
   # palms met the box, and the robot turns by up to 12 degrees while walking.
   reanchor: true
-  # The ZMP stabilizer stays off: on (gain 0.1-1.0) the G1 falls in the squat or drops the box.
-  # DCM feedback while walking (measured against the support): without it the walk's ZMP
-  # reaches the sole edges (min margin -1.5 cm); gain 0.6: 1.66 cm, 1.0: 1.95 cm, 1.3: 1.87 cm
-  # (measured with the walking generator before wbc.gait).
-  stabilizer: {enabled: false, com_integral_gain: 0.3, dcm_gain: 0.8}
+  # com_integral_gain 0.3 (as carry_box; default 1.0).
+  stabilizer: {com_integral_gain: 0.3}
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
   arm_torque_joints: 0

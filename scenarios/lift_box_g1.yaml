@@ -14,7 +14,6 @@ world:
     friction: 1.2
     position: [0.3, 0.0, 0.39]  # [m] centre, resting on the pick stand
 controller:
-  stabilizer: {enabled: false}
   # The IK's weights and joint speeds are the G1 stacks' (tasks/carry_g1.yaml, the reasons
   # there); the rest of this block as scenarios/carry_box_g1.yaml, each reason commented
   # there. Before (a stiffer posture alone, 30 N): the squeeze and lift rocked toe to heel

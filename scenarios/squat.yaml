@@ -6,7 +6,6 @@ controller:
   # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk).
   stack_override: {pelvis: {weight: 0.0}}
   identification: false
-  stabilizer: {enabled: false}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - {name: squat, action: squat, duration: 3.0, targets: {com_drop: 0.18, com_shift: -0.02}}

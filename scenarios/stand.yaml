@@ -8,7 +8,7 @@ description: hold the nominal posture on flat ground; the ankle sensors give the
 controller:
   identification: false
   gravity_feedforward: false
-  stabilizer: {enabled: false, com_integral_gain: 0.0}
+  stabilizer: {com_integral_gain: 0.0}
   stack_override:
     left_hand: {weight: 0.0}
     right_hand: {weight: 0.0}

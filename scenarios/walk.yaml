@@ -4,12 +4,12 @@
 name: walk
 description: lower the CoM by 7 cm and walk 1.2 m forward in nine steps
 # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk with a box).
-controller: {identification: false, stabilizer: {enabled: false}, stack_override: {pelvis: {weight: 0.0}}}
+controller: {identification: false, stack_override: {pelvis: {weight: 0.0}}}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - {name: lower, action: squat, duration: 1.5, targets: {com_drop: 0.07}}
   - name: walk
     action: walk
-    targets: {goal: [1.2, 0.0, 0.0], steps: 9, step_duration: 0.9, double_support_ratio: 0.3}
+    targets: {goal: [1.2, 0.0, 0.0], max_step_length: 0.15, step_duration: 0.9, double_support_ratio: 0.3}
     exit: {done: true}
 settle_time: 1.0

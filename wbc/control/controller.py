@@ -534,7 +534,8 @@ class CarryController:
         return com, feedback
 
     def _dcm_offset(self, com_xy: np.ndarray) -> np.ndarray:
-        """The DCM feedback's CoM offset [m], shape (2,) (``stabilizer.dcm_gain``;
+        """The DCM feedback's CoM offset [m], shape (2,) (``stabilizer.dcm_gain``, else the
+        robot file's ``balance.dcm_gain``;
         :mod:`wbc.control.dcm`, measured against the support), for the robot CoM the balance
         task asks for, ``com_xy`` [m], shape (2,).
 
@@ -545,11 +546,12 @@ class CarryController:
         started with the measured ZMP 0.7 cm outside the soles; dropped at once, the offset
         rocked the G1 on its soles for a second after the walk)."""
         st = self.config.controller.stabilizer
-        if st.dcm_gain <= 0.0:
+        gain = self.robot.config.balance.dcm_gain if st.dcm_gain is None else st.dcm_gain
+        if gain <= 0.0:
             return np.zeros(2)
         if self.dcm is None:
             self.dcm = DcmFeedback(
-                st.dcm_gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
+                gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
             )
         self.dcm.set_height(self.walk_height())
         target = 1.0 if self.refs.walking else 0.0

@@ -111,6 +111,15 @@ class GaitConfig(StrictModel):
     zmp_inset: Annotated[float, Field(ge=0.0, le=0.02)] = 0.0
 
 
+class BalanceConfig(StrictModel):
+    """The robot's gains of the carry controller's balance feedback (a scenario's
+    ``controller.stabilizer`` overrides them)."""
+
+    #: [m/m] DCM feedback on the CoM reference while walking: on Talos with the 10 kg box
+    #: it moved the side step's min ZMP margin 1.7 -> 3.6 cm
+    dcm_gain: NonNegative = 1.0
+
+
 class PalmConfig(StrictModel):
     """The face of each hand that presses on a box when the carry controller squeezes it.
 
@@ -146,6 +155,7 @@ class RobotConfig(StrictModel):
     nominal_posture: NominalPosture = Field(default_factory=NominalPosture)
     sole: SoleConfig
     gait: GaitConfig = Field(default_factory=GaitConfig)
+    balance: BalanceConfig = Field(default_factory=BalanceConfig)
     pd: PDConfig
     effort_limits: dict[str, Positive] = Field(default_factory=dict)  # [N m] overrides of the URDF
     locked_joints: list[str] = Field(default_factory=list)  # held at their nominal value

@@ -44,12 +44,14 @@ class Action(str, Enum):
 
 
 class StabilizerConfig(StrictModel):
-    """ZMP feedback on the CoM reference (HRP-2 style), and its bounds.
-
-    ``dcom = -zmp_gain (zmp_measured - zmp_ref)`` low-passed, clamped to ``max_offset``.
+    """Balance feedback on the CoM reference: the DCM feedback while walking (on by default),
+    a slow integral of the measured CoM error, and, off by default, the ZMP feedback (HRP-2
+    style: ``dcom = -zmp_gain (zmp_measured - zmp_ref)`` low-passed, clamped to
+    ``max_offset``; on, gain 0.1-1.0, the G1 fell in the squat or dropped the box) and foot
+    damping.
     """
 
-    enabled: bool = True
+    enabled: bool = False  # the ZMP feedback
     zmp_gain: NonNegative = 0.3  # [m/m]
     cutoff_hz: Positive = 4.0  # low-pass on the measured ZMP [Hz]
     max_offset: NonNegative = 0.02  # [m]
@@ -57,9 +59,9 @@ class StabilizerConfig(StrictModel):
     foot_damping_gain: NonNegative = 2.0  # [rad / (m s)]
     com_integral_gain: NonNegative = 1.0  # [1/s] on the measured-CoM error
     com_integral_max: NonNegative = 0.05  # [m]
-    #: [m/m] DCM feedback on the CoM reference while walking (wbc.control.dcm; 0: off):
-    #: on Talos with the 10 kg box it moved the side step's min ZMP margin 1.7 -> 3.6 cm
-    dcm_gain: NonNegative = 1.0
+    #: [m/m] DCM feedback on the CoM reference while walking (wbc.control.dcm; 0: off);
+    #: None: the robot file's (``balance.dcm_gain`` in robots/*.yaml)
+    dcm_gain: NonNegative | None = None
     dcm_cutoff_hz: Positive = 8.0  # low-pass of the measured CoM velocity [Hz]
     dcm_max_offset: NonNegative = 0.04  # [m]
     dcm_fade_s: NonNegative = 1.0  # [s] the feedback fades in as a walk starts, out after it
