@@ -26,7 +26,7 @@ from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
-from wbc.control.walking import CarryWalk
+from wbc.control.walking import CarryWalk, yaw_of
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import ModelError
@@ -207,10 +207,9 @@ class CarryController:
             return
         meas = [self._measured_sole(s) for s in SIDES]
         ref = [self.refs.feet[s] for s in SIDES]
-        dyaw = float(np.mean([
-            np.arctan2(m.rotation[1, 0], m.rotation[0, 0]) - np.arctan2(r[1, 0], r[0, 0])
-            for m, r in zip(meas, ref, strict=True)
-        ]))  # fmt: skip
+        dyaw = float(
+            np.mean([yaw_of(m.rotation) - yaw_of(r) for m, r in zip(meas, ref, strict=True)])
+        )
         dyaw = float(np.arctan2(np.sin(dyaw), np.cos(dyaw)))
         pivot = self.refs.support_centre()
         d = 0.5 * (meas[0].translation[:2] + meas[1].translation[:2]) - pivot

@@ -270,6 +270,11 @@ class Walk(Behaviour):
         if c.config.controller.walk_arm_position_control:
             c.hold_arms()  # stiff arms while walking (see ControllerConfig)
         self.duration = self.walk.duration
+        self.begin(c)
+
+    def begin(self, c: CarryController) -> None:
+        """Start following the planned walk from the references' feet and carried point."""
+        assert self.walk is not None
         self.R0 = {s: c.refs.feet[s][:3, :3].copy() for s in SIDES}
         self.yaw0 = {s: yaw_of(c.refs.feet[s]) for s in SIDES}
         self.point, self.heading = self.carried_point(0)
@@ -453,12 +458,8 @@ class StepBack(Walk):
             self.planned = True
             self.walk = self.plan(c)
             if self.walk is not None:
-                self.R0 = {s: r.feet[s][:3, :3].copy() for s in SIDES}
-                self.yaw0 = {s: yaw_of(r.feet[s]) for s in SIDES}
-                self.point, self.heading = self.carried_point(0)
                 self.duration = max(self.duration, self.HOME_S + self.walk.duration)
-                c.walk_plan = self.walk
-                r.walking = True
+                self.begin(c)
         if self.walk is not None and not self.follow(c, t - self.HOME_S):
             return False
         return t >= self.duration

@@ -122,15 +122,30 @@ def plan_footsteps(
     sign_first = 1.0 if first_swing is Side.LEFT else -1.0
     sign = np.where(k % 2 == 0, sign_first, -sign_first)  # +1 left of the body
     half = step_width / 2.0
-    positions = np.empty((n_steps + 2, 2))
-    yaws = np.empty(n_steps + 2)
+    positions, yaws = _beside(body_x, body_y, body_yaw, sign, half)
     positions[0] = [x0 - sign_first * half * np.sin(yaw0), y0 + sign_first * half * np.cos(yaw0)]
     positions[1] = [x0 + sign_first * half * np.sin(yaw0), y0 - sign_first * half * np.cos(yaw0)]
     yaws[:2] = yaw0
+    return FootstepPlan(positions, yaws, first_swing, foot_length, foot_width)
+
+
+def _beside(
+    body_x: FloatArray,
+    body_y: FloatArray,
+    body_yaw: FloatArray,
+    sign: FloatArray,
+    half: FloatArray | float,
+) -> tuple[FloatArray, FloatArray]:
+    """Landings at ``half`` [m] beside each body pose (``sign`` +1: to its left), in a plan's
+    ``positions`` (shape (n + 2, 2)) and ``yaws`` (shape (n + 2,)); the first two rows, the
+    initial feet, are the caller's to fill."""
+    n = len(body_x)
+    positions = np.empty((n + 2, 2))
+    yaws = np.empty(n + 2)
     positions[2:, 0] = body_x - sign * half * np.sin(body_yaw)
     positions[2:, 1] = body_y + sign * half * np.cos(body_yaw)
     yaws[2:] = body_yaw
-    return FootstepPlan(positions, yaws, first_swing, foot_length, foot_width)
+    return positions, yaws
 
 
 def plan_footsteps_to(
@@ -205,14 +220,10 @@ def plan_footsteps_to(
     # beside each body pose the stance would alternate between width +- the advance).
     leading = (sign * lateral > 0) & (k < n_adv)
     half = step_width / 2.0 + np.where(leading, abs(lateral) / n_adv, 0.0)
-    positions = np.empty((n_steps + 2, 2))
-    yaws = np.empty(n_steps + 2)
+    positions, yaws = _beside(body_x, body_y, body_yaw, sign, half)
     first, other = (lf, rf) if first_swing is Side.LEFT else (rf, lf)
     positions[0], positions[1] = first[:2], other[:2]
     yaws[0], yaws[1] = (yaw_l, yaw_r) if first_swing is Side.LEFT else (yaw_r, yaw_l)
-    positions[2:, 0] = body_x - sign * half * np.sin(body_yaw)
-    positions[2:, 1] = body_y + sign * half * np.cos(body_yaw)
-    yaws[2:] = body_yaw
     return FootstepPlan(positions, yaws, first_swing, foot_length, foot_width)
 
 
