@@ -20,6 +20,12 @@ How a task level ``min ||A_k v - b_k||^2`` becomes such a group, exactly:
   padded with zeros), ``Q = U F`` gives each row the norm ``trace(L) / p``. Then DAQP's
   objective is ``||A_k v - b_k||^2`` up to a constant: the hierarchy is exact, with no
   variable added.
+- **Plain rows first.** The normalisation changes the solution only where a level cannot
+  be met: a level whose rows all hold at the optimum has the same solution set whatever
+  its rows' norms. Each tick is therefore solved first with the levels' rows as they are
+  (no eigendecomposition, no metric); only when a soft level is left with a residual above
+  :data:`FEASIBLE_TOL` is the tick solved again with every soft level's rows normalised.
+  Measured on the default carry (10 kg): the second solve runs on a few percent of the ticks.
 - **The lowest level as the cost.** A lowest level whose rows have full column rank (the
   posture and damping regularisers) leaves no freedom below it: it is the cost
   ``c/2 ||A v - b||^2 + eps ||v||^2``, scaled by :data:`COST_SCALE` so that it never trades
@@ -60,6 +66,11 @@ EPS = 1e-9
 _SOLVED = (1, 2)
 #: a hard row within this of its bound (relative, DAQP's primal tolerance) is active
 ACTIVE_TOL = 1e-6
+#: a soft level whose residual [its rows' units] is at most this times ``1 + ||b_k||`` is
+#: met: its rows' norms did not matter (see "Plain rows first" above). DAQP leaves a met
+#: level at about 2e-6 (its slacks' regularisation; measured on the reach stack, Talos and
+#: G1, where the exact cascade leaves 1e-15): the threshold is 50 times that
+FEASIBLE_TOL = 1e-4
 
 
 class HierarchicalQP:
@@ -87,10 +98,12 @@ class HierarchicalQP:
         self.cost_level = cost_level
         self.rho_soft = rho_soft
         self.iterations = 0
+        #: whether the last tick needed the normalised rows (a soft level was left unmet)
+        self.normalised = False
         self._cache: dict[tuple[int, int, int, tuple[int, ...]], _Buffers] = {}
-        #: the cost's rows (a copy), its ``H`` and metric: the posture and damping rows change
+        #: the cost's rows (as bytes), its ``H`` and metric: the posture and damping rows change
         #: only when their weights do, so ``H`` and its metric are reused while they stay
-        self._cost: tuple[np.ndarray, np.ndarray, _Metric] | None = None
+        self._cost: tuple[bytes, np.ndarray, _LazyMetric] | None = None
 
     def _buffers(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> _Buffers:
         key = (nv, m_eq, m_in, sizes)
@@ -101,18 +114,19 @@ class HierarchicalQP:
             buf = self._cache[key] = _Buffers(nv, m_eq, m_in, sizes)
         return buf
 
-    def _cost_matrix(self, A: np.ndarray) -> tuple[np.ndarray, _Metric]:
+    def _cost_matrix(self, A: np.ndarray) -> tuple[np.ndarray, _LazyMetric]:
         """``H = COST_SCALE A^T A + EPS I`` (shape (nv, nv)) of the cost level's rows ``A``
         and its metric, recomputed only when ``A`` changed since the last tick."""
         cost = self._cost
-        if cost is not None and cost[0].shape == A.shape and np.array_equal(cost[0], A):
+        key = A.tobytes()  # compared as bytes: half the time of np.array_equal
+        if cost is not None and cost[0] == key and cost[1].shape[0] == A.shape[1]:
             return cost[1], cost[2]
-        H = (COST_SCALE * A.T) @ A
+        H = (COST_SCALE * A.T).dot(A)
         H.flat[:: A.shape[1] + 1] += EPS
         # DAQP takes H as a writable buffer but leaves it unchanged (checked): one H serves
         # every tick until A changes
-        metric = _Metric(H)
-        self._cost = (A.copy(), H, metric)
+        metric = _LazyMetric(H)
+        self._cost = (key, H, metric)
         return H, metric
 
     def solve(
@@ -132,11 +146,36 @@ class HierarchicalQP:
             n_soft -= 1
             last = levels[-1]
             H, metric = self._cost_matrix(last.A)
-            f = -COST_SCALE * (last.A.T @ last.b)
+            f = -COST_SCALE * last.A.T.dot(last.b)
         else:
             H = EPS * np.eye(nv)
-            metric = _Metric(H)
-        soft = [_equal_rows(lv.A, lv.b, metric) for lv in levels[:n_soft]]
+            metric = _LazyMetric(H)
+        soft = levels[:n_soft]
+        x = self._call(H, f, hard, [(lv.A, lv.b) for lv in soft])
+        self.normalised = False
+        if not all(_met(lv, x) for lv in soft):
+            x = self._call(H, f, hard, [_equal_rows(lv.A, lv.b, metric()) for lv in soft])
+            self.normalised = True
+        v = np.array(x, dtype=float)
+        elapsed = (time.perf_counter() - t0) / max(len(levels), 1)
+        active = _ActiveRows(v, hard)
+        results = []
+        for k, lv in enumerate(levels):
+            e = lv.A.dot(v) - lv.b
+            results.append(
+                LevelResult(k, nv, 0, math.sqrt(float(e.dot(e))), self.name, active, elapsed, hard)
+            )
+        return v, results
+
+    def _call(
+        self,
+        H: np.ndarray,
+        f: np.ndarray | None,
+        hard: HardConstraints,
+        soft: list[tuple[np.ndarray, np.ndarray]],
+    ) -> np.ndarray:
+        """DAQP's solution ``x`` (shape (nv,)) of the hard rows and the soft groups ``soft``."""
+        nv = hard.nv
         m_eq, m_in = hard.A.shape[0], hard.G.shape[0]
         buf = self._buffers(nv, m_eq, m_in, tuple(A_k.shape[0] for A_k, _ in soft))
         A, upper, lower = buf.A, buf.upper, buf.lower
@@ -162,7 +201,7 @@ class HierarchicalQP:
             rho_soft=self.rho_soft,
         )
         self.iterations = int(info["iterations"])
-        if flag not in _SOLVED or not np.all(np.isfinite(x)):
+        if flag not in _SOLVED or not math.isfinite(float(np.sum(x))):
             conflicts = find_conflicts(hard, self.solver)
             if conflicts or flag == -1:
                 raise InfeasibleQP(
@@ -171,16 +210,15 @@ class HierarchicalQP:
                     conflicts=conflicts,
                 )
             raise QPError(f"DAQP's hierarchical solve failed (exit flag {flag})")
-        v = np.array(x, dtype=float)
-        elapsed = (time.perf_counter() - t0) / max(len(levels), 1)
-        active = _ActiveRows(v, hard)
-        results = []
-        for k, lv in enumerate(levels):
-            e = lv.A @ v - lv.b
-            results.append(
-                LevelResult(k, nv, 0, math.sqrt(float(e @ e)), self.name, active, elapsed, hard)
-            )
-        return v, results
+        return np.asarray(x)
+
+
+def _met(level: Level, x: np.ndarray) -> bool:
+    """Whether ``level``'s rows all hold at ``x`` (to :data:`FEASIBLE_TOL`)."""
+    e = level.A.dot(x) - level.b
+    return math.sqrt(float(e.dot(e))) <= FEASIBLE_TOL * (
+        1.0 + math.sqrt(float(level.b.dot(level.b)))
+    )
 
 
 class _Buffers:
@@ -200,6 +238,20 @@ class _Buffers:
         self.breaks = np.asarray([nv + s for s in self.stops], dtype=np.int32)
 
 
+class _LazyMetric:
+    """The :class:`_Metric` of ``H``, factorised on first use (only a tick whose plain rows
+    left a level unmet needs it)."""
+
+    def __init__(self, H: np.ndarray) -> None:
+        self.H = H
+        self._metric: _Metric | None = None
+
+    def __call__(self) -> _Metric:
+        if self._metric is None:
+            self._metric = _Metric(self.H)
+        return self._metric
+
+
 class _Metric:
     """``H^-1`` applied to row vectors: a diagonal ``H`` (posture and damping) directly,
     else through its Cholesky factor (LAPACK's potrf and potrs called directly: what
@@ -207,7 +259,8 @@ class _Metric:
 
     def __init__(self, H: np.ndarray) -> None:
         d = np.diag(H)
-        if np.count_nonzero(H - np.diag(d)) == 0:
+        # the diagonal is nonzero (EPS is added to it): H is diagonal iff nothing else is
+        if np.count_nonzero(H) == np.count_nonzero(d):
             self.inv_diag: np.ndarray | None = 1.0 / d
             self.factor = None
         else:
@@ -220,12 +273,12 @@ class _Metric:
     def gram(self, A: np.ndarray) -> np.ndarray:
         """``A H^-1 A^T``, shape (m, m)."""
         if self.inv_diag is not None:
-            return (A * self.inv_diag) @ A.T
+            return (A * self.inv_diag).dot(A.T)
         assert self.factor is not None
         x, info = dpotrs(self.factor, A.T, lower=0)
         if info != 0:
             raise LinAlgError(f"Cholesky solve with the cost failed (LAPACK info {info})")
-        return A @ x
+        return A.dot(x)
 
 
 def _equal_rows(A: np.ndarray, b: np.ndarray, metric: _Metric) -> tuple[np.ndarray, np.ndarray]:
@@ -239,8 +292,8 @@ def _equal_rows(A: np.ndarray, b: np.ndarray, metric: _Metric) -> tuple[np.ndarr
     if info != 0:
         raise QPError(f"eigendecomposition of a level's rows failed (LAPACK info {info})")
     # Q = blockdiag(U, I) F, F symmetric: Q^T [A; 0] = F[:, :m] U^T A (p rows)
-    W = _hadamard(p)[:, :m] @ U.T
-    return W @ A, W @ b
+    W = _hadamard(p)[:, :m].dot(U.T)
+    return W.dot(A), W.dot(b)
 
 
 _HADAMARD: dict[int, np.ndarray] = {}

@@ -46,11 +46,11 @@ def augmented_com(
     else:
         T = configuration.T_world_frame(payload.frame_id)
         R = T.rotation
-        lever = R @ np.asarray(payload.point, dtype=float)
+        lever = R.dot(np.asarray(payload.point, dtype=float))
         p_o = T.translation + lever
         J = configuration.frame_jacobian(payload.frame_id)
         # velocity of a point fixed to the frame: v + w x (R l) = v - [R l]x w
-        J_o = J[:3] - pin.skew(lever) @ J[3:]
+        J_o = J[:3] - pin.skew(lever).dot(J[3:])
     total = M + m_o
     c_aug = (M * c + m_o * p_o) / total
     J_aug = (M / total) * Jc if J_o is None else (M * Jc + m_o * J_o) / total

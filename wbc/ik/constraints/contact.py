@@ -68,7 +68,7 @@ class Contact(Constraint):
             J = configuration.frame_jacobian(fid)
             e_rot, D = rotation_error(T.rotation, ref.rotation)
             A[6 * i : 6 * i + 3] = J[:3]
-            A[6 * i + 3 : 6 * i + 6] = D @ J[3:]
+            A[6 * i + 3 : 6 * i + 6] = D.dot(J[3:])
             b[6 * i : 6 * i + 3] = k * (T.translation - ref.translation)
             b[6 * i + 3 : 6 * i + 6] = k * e_rot
         return Equalities(A, b, self.labels)

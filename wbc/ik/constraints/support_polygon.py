@@ -147,10 +147,12 @@ class SupportPolygon(Constraint):
             return None
         normals, offsets = self.halfspaces(configuration)
         c, J = augmented_com(configuration, self.payload if self.augmented else None)
-        G = dt * (normals @ J[:2])
+        G = dt * normals.dot(J[:2])
         # outside an edge the CoM must come back, but at most at `recovery` [m/s]: a
         # faster return (gain * distance per tick) could conflict with the other limits
-        h = np.maximum(self.gain * (offsets - self.margin - normals @ c[:2]), -self.recovery * dt)
+        h = np.maximum(
+            self.gain * (offsets - self.margin - normals.dot(c[:2])), -self.recovery * dt
+        )
         if len(self._labels) != len(offsets):
             self._labels = [f"edge {i}" for i in range(len(offsets))]
         return Inequalities(G, h, self._labels)

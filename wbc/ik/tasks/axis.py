@@ -101,9 +101,9 @@ class AxisAlignTask(PairedTask):
         if self._target is None:
             self.initialize(configuration)
         assert self._target is not None
-        a_world = configuration.T_world_frame(self.frame_id).rotation @ self._axis
+        a_world = configuration.T_world_frame(self.frame_id).rotation.dot(self._axis)
         # d(R a)/dt = w x (R a) = -[R a]x w, w the world angular velocity
-        J = -pin.skew(a_world) @ configuration.frame_jacobian(self.frame_id)[3:]
+        J = pin.skew(-a_world).dot(configuration.frame_jacobian(self.frame_id)[3:])
         return a_world - self._target, J
 
     @classmethod
