@@ -102,3 +102,24 @@ def test_active_rows_hold_with_equality(seed: int) -> None:
     np.testing.assert_allclose(G[active] @ v, h[active], atol=1e-6)
     names = results[0].active
     assert len(names) == active.size and all("[" in n for n in names)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_met_levels_are_solved_once_and_unmet_ones_normalised(seed: int) -> None:
+    """Levels that can all be met (targets near, bounds loose) are solved in one call with
+    their plain rows, to the cascade's residuals; conflicting ones take the normalised rows,
+    whose weights inside a level then matter, and still match the exact residual."""
+    hard, levels = random_problem(seed)
+    rng = np.random.default_rng(seed + 11)
+    near = [Level(lv.A, 1e-3 * rng.normal(size=lv.b.size)) for lv in levels[:2]] + [levels[2]]
+    hard.lb[:], hard.ub[:] = -10.0, 10.0
+    hard.h[:] = 10.0
+    hqp = HierarchicalQP(QPSolver("proxqp"))
+    _, results = hqp.solve(near, hard)
+    assert not hqp.normalised
+    assert max(r.residual for r in results[:2]) < 1e-5  # DAQP leaves a met level at ~2e-6
+    conflicting, far_hard = random_problem(seed)[1], random_problem(seed)[0]
+    _, results = hqp.solve(conflicting, far_hard)
+    assert hqp.normalised
+    ref = reference_residual(far_hard, conflicting, 1)
+    assert abs(results[1].residual - ref) <= 1e-3 * ref + 5e-5
