@@ -105,6 +105,7 @@ class Task(ABC):
         self.gain = float(gain)
         self.weight = float(weight)
         self._mask: np.ndarray | None = None
+        self._rows: np.ndarray | None = None  # indices of the masked rows (take: 4x faster)
         self.mask = mask
 
     @property
@@ -120,7 +121,7 @@ class Task(ABC):
     @mask.setter
     def mask(self, mask: Sequence[bool] | np.ndarray | None) -> None:
         if mask is None:
-            self._mask = None
+            self._mask = self._rows = None
             return
         arr = np.asarray(mask, dtype=bool).reshape(-1)
         if arr.shape != (self.dim,):
@@ -130,6 +131,7 @@ class Task(ABC):
                 key="mask",
             )
         self._mask = None if bool(arr.all()) else arr
+        self._rows = None if self._mask is None else np.flatnonzero(arr)
 
     def initialize(self, configuration: Configuration) -> None:  # noqa: B027 - optional hook
         """Set targets left unset (None) from the current state; called before the first tick."""
@@ -164,7 +166,7 @@ class Task(ABC):
     @property
     def n_rows(self) -> int:
         """Number of error rows after masking."""
-        return self.dim if self._mask is None else int(np.count_nonzero(self._mask))
+        return self.dim if self._rows is None else len(self._rows)
 
     def write_qp_objective(
         self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
@@ -176,8 +178,8 @@ class Task(ABC):
         """
         e, J = self.compute_error_and_jacobian(configuration)
         scale = math.sqrt(self.weight)
-        if self._mask is not None:
-            e, J = e[self._mask], J[self._mask]
+        if self._rows is not None:
+            e, J = e.take(self._rows), J.take(self._rows, axis=0)
         np.multiply(J, scale, out=A)
         np.multiply(e, -scale * self.gain / dt, out=b)
 
