@@ -179,7 +179,11 @@ class TaskPrioritySolver:
             cached = self._rows[k] = (sizes, np.zeros((m, cfg.nv)), np.zeros(m), spans)
         _, A, b, spans = cached
         for t, (_, start, stop) in zip(tasks, spans, strict=True):
-            t.write_qp_objective(cfg, dt, A[start:stop], b[start:stop])
+            if t.weight == 0.0:  # a task switched off: zero rows, no kinematics
+                A[start:stop] = 0.0
+                b[start:stop] = 0.0
+            else:
+                t.write_qp_objective(cfg, dt, A[start:stop], b[start:stop])
         return Level(A, b, spans)
 
     def step(self, q: np.ndarray, dt: float) -> np.ndarray:
