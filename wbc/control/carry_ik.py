@@ -232,6 +232,7 @@ class CarryIK:
         self._q = np.array(robot.q_nominal, dtype=float)
         self._dirty = True
         self._on: dict[str, bool] = dict.fromkeys(SWITCHED, False)
+        self._weights_key: tuple[Any, ...] | None = None  # what the tasks' weights were set for
         self._held: dict[int, float] = {}
         self._joint_index = {name: j for j, name in enumerate(robot.joint_names)}
         self._hold_lo = np.asarray(robot.model.lowerPositionLimit[7:]) + _HOLD_MARGIN
@@ -314,8 +315,14 @@ class CarryIK:
         return w
 
     def _apply_weights(self) -> None:
+        # the weights change only with the stack choice, a switch or a blend: skip the
+        # tasks when none of them did since the last tick
+        key = (self.choice, id(self._file_weights.get(self.choice)), tuple(self._on.items()))
+        if self._blend is None and key == self._weights_key:
+            return
         for name, task in self.tasks.items():
             task.weight = self._weight(name)
+        self._weights_key = key
 
     # -- configuration ------------------------------------------------------
     @property
