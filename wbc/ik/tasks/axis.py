@@ -6,6 +6,7 @@ rotation about the axis is left free, unlike an orientation task.
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -105,6 +106,21 @@ class AxisAlignTask(PairedTask):
         # d(R a)/dt = w x (R a) = -[R a]x w, w the world angular velocity
         J = pin.skew(-a_world).dot(configuration.frame_jacobian(self.frame_id)[3:])
         return a_world - self._target, J
+
+    def write_qp_objective(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        # Task.write_qp_objective's arithmetic, in place (four of them in the carry stack)
+        target = self._target
+        if self._rows is not None or target is None:
+            super().write_qp_objective(configuration, dt, A, b)
+            return
+        a_world = configuration.T_world_frame(self.frame_id).rotation.dot(self._axis)
+        scale = math.sqrt(self.weight)
+        np.dot(pin.skew(-a_world), configuration.frame_jacobian(self.frame_id)[3:], out=A)
+        np.multiply(A, scale, out=A)
+        np.subtract(a_world, target, out=b)
+        np.multiply(b, -scale * self.gain / dt, out=b)
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> AxisAlignTask:

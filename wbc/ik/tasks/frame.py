@@ -174,6 +174,19 @@ class PositionTask(_FrameTask):
     def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
         return configuration.frame_jacobian(self.frame_id)[:3]
 
+    def write_qp_objective(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        # Task.write_qp_objective's arithmetic, in place (one of the carry's most called)
+        target = self.target
+        if self._rows is not None or target is None:
+            super().write_qp_objective(configuration, dt, A, b)
+            return
+        scale = math.sqrt(self.weight)
+        np.multiply(configuration.frame_jacobian(self.frame_id)[:3], scale, out=A)
+        np.subtract(configuration.T_world_frame(self.frame_id).translation, target, out=b)
+        np.multiply(b, -scale * self.gain / dt, out=b)
+
 
 @TASKS.register("orientation")
 class OrientationTask(_FrameTask, PairedTask):
@@ -206,3 +219,17 @@ class OrientationTask(_FrameTask, PairedTask):
         R = configuration.T_world_frame(self.frame_id).rotation
         e, D = rotation_error(R, self.target)
         return e, D.dot(configuration.frame_jacobian(self.frame_id)[3:])
+
+    def write_qp_objective(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        # Task.write_qp_objective's arithmetic, in place (one of the carry's most called)
+        target = self.target
+        if self._rows is not None or target is None:
+            super().write_qp_objective(configuration, dt, A, b)
+            return
+        e, D = rotation_error(configuration.T_world_frame(self.frame_id).rotation, target)
+        scale = math.sqrt(self.weight)
+        np.dot(D, configuration.frame_jacobian(self.frame_id)[3:], out=A)
+        np.multiply(A, scale, out=A)
+        np.multiply(e, -scale * self.gain / dt, out=b)
