@@ -24,12 +24,24 @@ class Bounds:
         lower: lower bounds [rad/s], shape (k,) (may be -inf).
         upper: upper bounds [rad/s], shape (k,) (may be +inf).
         labels: one name per index, e.g. the joint name.
+        span: ``slice(indices[0], indices[-1] + 1)`` when the indices are that contiguous
+            range (see :func:`span_of`), else None: the stacking then works on views.
     """
 
     indices: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
     labels: list[str]
+    span: slice | None = None
+
+
+def span_of(indices: np.ndarray) -> slice | None:
+    """The slice equal to ``indices`` (shape (k,)) if they are a contiguous ascending
+    range, else None."""
+    idx = np.asarray(indices)
+    if idx.size and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)):
+        return slice(int(idx[0]), int(idx[0]) + idx.size)
+    return None
 
 
 @dataclass

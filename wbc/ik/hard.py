@@ -74,9 +74,13 @@ class HardConstraints:
                 in_src.append((c, rows))
             elif isinstance(rows, Bounds):
                 # the tightest bound wins; which row set it is replayed in ensure_names
-                idx = rows.indices
-                lb[idx] = np.maximum(lb[idx], rows.lower)
-                ub[idx] = np.minimum(ub[idx], rows.upper)
+                if rows.span is not None:  # in place on views
+                    np.maximum(lb[rows.span], rows.lower, out=lb[rows.span])
+                    np.minimum(ub[rows.span], rows.upper, out=ub[rows.span])
+                else:
+                    idx = rows.indices
+                    lb[idx] = np.maximum(lb[idx], rows.lower)
+                    ub[idx] = np.minimum(ub[idx], rows.upper)
                 bound_src.append((c, rows))
         hard = cls(
             nv,

@@ -67,10 +67,12 @@ class Contact(Constraint):
             ref = self.placements[fid]
             J = configuration.frame_jacobian(fid)
             e_rot, D = rotation_error(T.rotation, ref.rotation)
-            A[6 * i : 6 * i + 3] = J[:3]
-            A[6 * i + 3 : 6 * i + 6] = D.dot(J[3:])
-            b[6 * i : 6 * i + 3] = k * (T.translation - ref.translation)
-            b[6 * i + 3 : 6 * i + 6] = k * e_rot
+            r = 6 * i
+            A[r : r + 3] = J[:3]
+            np.dot(D, J[3:], out=A[r + 3 : r + 6])
+            np.subtract(T.translation, ref.translation, out=b[r : r + 3])
+            b[r + 3 : r + 6] = e_rot
+        np.multiply(b, k, out=b)
         return Equalities(A, b, self.labels)
 
     @classmethod

@@ -8,7 +8,7 @@ import numpy as np
 from pydantic import Field
 
 from wbc.ik.configuration import Configuration
-from wbc.ik.constraint import Bounds, Constraint
+from wbc.ik.constraint import Bounds, Constraint, span_of
 from wbc.ik.naming import resolve_joints
 from wbc.ik.params import BuildContext, ConstraintParams
 from wbc.ik.registry import CONSTRAINTS
@@ -61,6 +61,7 @@ class JointLimits(Constraint):
         names = robot.joint_names
         self.labels = [names[j] for j in self.joints]
         self._indices = 6 + self.joints
+        self._span = span_of(self._indices)
 
     def compute(self, configuration: Configuration, dt: float) -> Bounds:
         q = configuration.q[7 + self.joints]
@@ -70,7 +71,7 @@ class JointLimits(Constraint):
         # velocity limits: the bound is clipped at 0
         lower = np.minimum(k * (self.lower - q), 0.0)
         upper = np.maximum(k * (self.upper - q), 0.0)
-        return Bounds(self._indices, lower, upper, self.labels)
+        return Bounds(self._indices, lower, upper, self.labels, self._span)
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> JointLimits:

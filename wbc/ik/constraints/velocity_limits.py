@@ -9,7 +9,7 @@ import numpy as np
 from pydantic import Field
 
 from wbc.ik.configuration import Configuration
-from wbc.ik.constraint import Bounds, Constraint
+from wbc.ik.constraint import Bounds, Constraint, span_of
 from wbc.ik.naming import resolve_joints
 from wbc.ik.params import BuildContext, ConstraintParams
 from wbc.ik.registry import CONSTRAINTS
@@ -64,7 +64,9 @@ class VelocityLimits(Constraint):
         self.vmax = vmax[self.joints]
         self.labels = [robot.joint_names[j] for j in self.joints]
         self._indices = 6 + self.joints
-        self._bounds = Bounds(self._indices, -self.vmax, self.vmax, self.labels)
+        self._bounds = Bounds(
+            self._indices, -self.vmax, self.vmax, self.labels, span_of(self._indices)
+        )
 
     def compute(self, configuration: Configuration, dt: float) -> Bounds:
         return self._bounds
