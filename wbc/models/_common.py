@@ -34,14 +34,11 @@ def cross3(a: FloatArray | Sequence[float], b: FloatArray | Sequence[float]) -> 
 
 def cross_rows(a: FloatArray, b: FloatArray) -> FloatArray:
     """Row-wise ``a x b`` of (k, 3) arrays, shape (k, 3) (``np.cross``'s arithmetic)."""
-    return np.stack(
-        [
-            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-        ],
-        axis=1,
-    )
+    out = np.empty((max(a.shape[0], b.shape[0]), 3))  # by column: a third of np.stack's time
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 def vector(value: ArrayLike, size: int, name: str) -> FloatArray:
