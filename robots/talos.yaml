@@ -73,6 +73,8 @@ palm:
   left_axis: [-1.0, 0.0, 0.0]
   right_axis: [1.0, 0.0, 0.0]
   depth: 0.065
+  # Fingers pointing down while holding a box: the forearms clear of its top edge.
+  wrist_pitch: 1.37
 # The thigh mesh's convex hull is 0.28 m wide down to the knee (the hip actuator at its top):
 # cut into slabs, each with its own hull, the legs clear stands and a held box as the real
 # legs do (wbc.robot.mujoco_slices).

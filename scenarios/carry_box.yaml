@@ -63,7 +63,6 @@ controller:
   # sag left, and at 1.0 the integral rocked the robot toe-to-heel after the release (5 kg
   # and 10 kg; at 0 the 5 kg box was released off the stand).
   stabilizer: {com_integral_gain: 0.3}
-  wrist_pitch: 1.37   # [rad] fingers pointing down, forearms clear of the box
   # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
   # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
   # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),

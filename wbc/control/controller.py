@@ -32,6 +32,7 @@ from wbc.models._common import GRAVITY as G
 from wbc.models._common import ModelError
 from wbc.models.compensation import Compensation, WaistShiftCompensator
 from wbc.models.load_limit import check_lift
+from wbc.robot.config import WRIST_PITCH
 from wbc.robot.model import Robot
 from wbc.scenario.conditions import PhaseStatus, evaluate
 from wbc.scenario.model import Action, Scenario, SqueezeConfig
@@ -161,7 +162,10 @@ class CarryController:
         self.hand_measured = {s: p.copy() for s, p in self.hand_nominal.items()}
         #: Grasp z axis (fingers -> wrist) while holding: wrist behind and above the fingers,
         #: so the forearm stays clear of the box.
-        self.wrist_axis = np.array([-np.cos(cfg.wrist_pitch), 0.0, np.sin(cfg.wrist_pitch)])
+        pitch = cfg.wrist_pitch
+        if pitch is None:  # the robot's (robots/<robot>.yaml palm.wrist_pitch)
+            pitch = palm.wrist_pitch if palm is not None else WRIST_PITCH
+        self.wrist_axis = np.array([-np.cos(pitch), 0.0, np.sin(pitch)])
         # the joints whose targets get the gravity feed-forward: the robot file's patterns
         patterns = robot.config.gravity_feedforward_joints
         self._ff_mask = np.array(

@@ -120,6 +120,10 @@ class BalanceConfig(StrictModel):
     dcm_gain: NonNegative = 1.0
 
 
+#: [rad] the forearm's default angle above horizontal while holding (robots/*.yaml palm)
+WRIST_PITCH = 0.3
+
+
 class PalmConfig(StrictModel):
     """The face of each hand that presses on a box when the carry controller squeezes it.
 
@@ -128,11 +132,14 @@ class PalmConfig(StrictModel):
             hand, into the box), shape (3,).
         right_axis: the same for the right hand, in the right grasp frame, shape (3,).
         depth: distance of the face from the grasp point along its normal [m].
+        wrist_pitch: the forearm's angle above horizontal while the hands hold a box [rad]
+            (Talos 1.37: fingers pointing down, the forearms clear of the box).
     """
 
     left_axis: Vec3
     right_axis: Vec3
     depth: NonNegative
+    wrist_pitch: float = WRIST_PITCH
 
     @field_validator("left_axis", "right_axis")
     @classmethod

@@ -160,7 +160,9 @@ class ControllerConfig(StrictModel):
     gait_generator: Literal["analytic", "preview"] = "analytic"
     arm_torque_joints: Annotated[int, Field(ge=0, le=7)] = 7  # per arm, from the shoulder,
     # under grasp impedance (torque) control while holding; 0: position control + push
-    wrist_pitch: float = 0.3  # [rad] of the forearm above horizontal while holding
+    #: [rad] of the forearm above horizontal while holding (None: the robot file's
+    #: palm.wrist_pitch)
+    wrist_pitch: float | None = None
     weight_blend_s: NonNegative = 0.0  # [s] IK weights blend to a new phase's stack (0: at once)
     velocity_feedforward: bool = False  # joint velocity targets from the IK reference
     gravity_feedforward: bool = True  # arm/torso joint targets offset by tau_g / kp
