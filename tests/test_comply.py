@@ -9,17 +9,10 @@ import pytest
 from wbc.control.phases import comply
 
 
-def _c():
-    return SimpleNamespace(
-        palm_midpoint=np.array([0.43, 0.01, 0.522]),
-        refs=SimpleNamespace(box_center=np.array([0.45, 0.0, 0.514])),
-    )
-
-
 @pytest.mark.parametrize("height", [True, False])
 def test_comply_moves_the_held_point_to_the_palms(height):
-    c = _c()
-    comply(c, height=height)
-    assert c.refs.box_center[0] == pytest.approx(0.43)
-    assert c.refs.box_center[1] == pytest.approx(0.0)  # across the palms: the box's own
-    assert c.refs.box_center[2] == pytest.approx(0.522 if height else 0.514)
+    refs = SimpleNamespace(box_center=np.array([0.45, 0.0, 0.514]))
+    comply(refs, np.array([0.43, 0.01, 0.522]), height=height)  # type: ignore[arg-type]
+    assert refs.box_center[0] == pytest.approx(0.43)
+    assert refs.box_center[1] == pytest.approx(0.0)  # across the palms: the box's own
+    assert refs.box_center[2] == pytest.approx(0.522 if height else 0.514)

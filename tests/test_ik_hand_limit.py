@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from wbc.control.controller import CarryController
+from wbc.control.modes import ArmsHeld, Modes
 
 DT = 0.005
 
@@ -24,8 +25,7 @@ def _controller(speed, followed, start):
     return SimpleNamespace(
         refs=_Refs({"left": [0.0, 0.2, 0.5], "right": [0.0, -0.2, 0.5]}),
         config=SimpleNamespace(controller=SimpleNamespace(ik_hand_speed=speed)),
-        arms_held={"arm_left_1_joint": 0.0} if followed else None,
-        impedance_active=False,
+        modes=Modes(arms=ArmsHeld({"arm_left_1_joint": 0.0}) if followed else None),
         impedance=SimpleNamespace(n_torque_joints=0),
         ik=ik,
         ik_hand=None,

@@ -7,10 +7,13 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from _phase_view import at, estimates, holding, view
 
 from wbc.control.controller import CarryController
 from wbc.control.filters import Unload
+from wbc.control.modes import Carried, Modes, Unloading
 from wbc.control.phases import Place
+from wbc.scenario.model import Action
 
 
 def test_the_hand_load_ramps_from_its_touch_down_value_to_zero():
@@ -44,7 +47,7 @@ def _controller(time, unload=None, blend_s=0.0, box_blend=None):
     hands = {s: SimpleNamespace(force=np.array([0.0, 0.0, -40.0])) for s in ("left", "right")}
     cfg = SimpleNamespace(box_reference_blend_s=blend_s, load_rise_rate=0.0)
     return SimpleNamespace(
-        unload=unload,
+        modes=Modes(load=Carried() if unload is None else Unloading(unload)),
         readings=SimpleNamespace(time=time),
         estimator=SimpleNamespace(hands=hands, identifying=True),
         config=SimpleNamespace(controller=cfg),
@@ -58,7 +61,7 @@ def _controller(time, unload=None, blend_s=0.0, box_blend=None):
 def test_the_feed_forward_hand_load_is_measured_before_the_touch_down_and_ramped_after():
     c = _controller(1.0)
     assert CarryController._hand_load(c) == pytest.approx([0.0, 0.0, -40.0])
-    c.unload = Unload(start=1.0, mass=9.9, load=60.0, duration=1.0)
+    c.modes.load = Unloading(Unload(start=1.0, mass=9.9, load=60.0, duration=1.0))
     # at the touch-down: half the load it carried then on each hand, whatever is measured
     assert CarryController._hand_load(c) == pytest.approx([0.0, 0.0, -30.0])
     c.readings.time = 2.5
@@ -98,7 +101,7 @@ def _lifting(rate, identifying, load_n, time=0.0):
         s: SimpleNamespace(force=np.array([0.0, 0.0, -0.5 * load_n])) for s in ("left", "right")
     }
     return SimpleNamespace(
-        unload=None,
+        modes=Modes(),
         readings=SimpleNamespace(time=time),
         estimator=SimpleNamespace(hands=hands, identifying=identifying),
         config=SimpleNamespace(controller=SimpleNamespace(load_rise_rate=rate)),
@@ -159,34 +162,37 @@ def test_the_compensated_object_blends_to_the_identified_one():
 
 
 def _touched_place(sink_speed):
+    """A place touched down at 2 s with a 15 kg box, the hands still carrying 22 %."""
     p = Place.__new__(Place)
     p.targets = SimpleNamespace(sink_speed=sink_speed, unload_time=1.0)
     p.weight = 147.0  # [N] 15 kg
     p.touched = 2.0
     p.sunk = 0.0
-    c = SimpleNamespace(
-        refs=SimpleNamespace(box_center=np.array([1.55, 0.5, 0.58])),
-        estimator=SimpleNamespace(load=32.0),  # the hands still carry 22 %
-        dt=0.005,
-    )
-    return p, c
+    v = view(Action.PLACE, t=2.0, refs=holding([1.55, 0.5, 0.58]), estimates=estimates(load=32.0))
+    return p, v
+
+
+def _step(p, v, t, load=None):
+    """One tick at ``t`` [s]; the view then holds the references the command returned."""
+    e = v.estimates if load is None else estimates(load=load)
+    cmd = p.update(at(v, t, estimates=e))
+    return cmd, at(v, t, refs=cmd.refs, estimates=e)
 
 
 def test_after_the_touch_down_the_held_point_sinks_while_the_hands_carry_the_box():
-    p, c = _touched_place(0.01)
+    p, v = _touched_place(0.01)
     for i in range(100):  # 0.5 s
-        p.update(c, 2.0 + i * c.dt)
-    assert c.refs.box_center[2] == pytest.approx(0.58 - 0.005)
-    c.estimator.load = 0.05 * p.weight  # the stand has it now: no further
-    p.update(c, 2.6)
-    assert c.refs.box_center[2] == pytest.approx(0.575)
-    c.estimator.load = 32.0
+        _, v = _step(p, v, 2.0 + i * v.dt)
+    assert v.refs.box_center[2] == pytest.approx(0.58 - 0.005)
+    _, v = _step(p, v, 2.6, load=0.05 * p.weight)  # the stand has it now: no further
+    assert v.refs.box_center[2] == pytest.approx(0.575)
     for i in range(400):  # never more than SINK_MAX
-        p.update(c, 2.6 + i * c.dt)
-    assert c.refs.box_center[2] == pytest.approx(0.58 - Place.SINK_MAX)
+        _, v = _step(p, v, 2.6 + i * v.dt, load=32.0)
+    assert v.refs.box_center[2] == pytest.approx(0.58 - Place.SINK_MAX)
 
 
 def test_without_a_sink_speed_the_held_point_stays():
-    p, c = _touched_place(0.0)
-    assert p.update(c, 2.5) is False and c.refs.box_center[2] == 0.58
-    assert p.update(c, 3.0) is True  # the unload time has passed
+    p, v = _touched_place(0.0)
+    cmd, v = _step(p, v, 2.5)
+    assert cmd.done is False and v.refs.box_center[2] == 0.58
+    assert _step(p, v, 3.0)[0].done is True  # the unload time has passed

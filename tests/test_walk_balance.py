@@ -15,6 +15,7 @@ import pytest
 from wbc.control.carry_ik import CarryIK, StackChoice
 from wbc.control.controller import CarryController
 from wbc.control.dcm import DcmFeedback
+from wbc.control.modes import ArmsHeld, Modes
 from wbc.control.statics import standing_torques
 from wbc.ik.constraints import VelocityLimits
 from wbc.models._common import GRAVITY
@@ -121,7 +122,7 @@ def test_held_position_controlled_arms_keep_their_joint_targets():
 
     def fake(n_torque):
         return SimpleNamespace(
-            arms_held=None,
+            modes=Modes(),
             readings=SimpleNamespace(q=np.r_[np.zeros(7), 0.1, 0.2, 0.3]),
             ik=SimpleNamespace(q=np.r_[np.zeros(7), 1.0, 2.0, 3.0]),
             robot=SimpleNamespace(joint_names=names),
@@ -131,10 +132,10 @@ def test_held_position_controlled_arms_keep_their_joint_targets():
 
     c = fake(0)
     CarryController.hold_arms(c)
-    assert c.arms_held == {"a": 1.0, "c": 3.0}
+    assert c.modes.arms == ArmsHeld({"a": 1.0, "c": 3.0})
     c = fake(7)
     CarryController.hold_arms(c)
-    assert c.arms_held == {"a": 0.1, "c": 0.3}
+    assert c.modes.arms == ArmsHeld({"a": 0.1, "c": 0.3})
     assert c.impedance.n_torque_joints == 0
 
 

@@ -20,8 +20,10 @@ from wbc.control.arm_impedance import ArmImpedance
 from wbc.control.carry_ik import CarryIK, StackChoice, check_scenario_stacks
 from wbc.control.dcm import DcmFeedback
 from wbc.control.estimation import Estimator
-from wbc.control.filters import FallingLowPass, Unload
+from wbc.control.filters import FallingLowPass
 from wbc.control.foot_damping import FootDamping, FootDampingGains
+from wbc.control.modes import ArmsHeld, Carried, LiftRefused, Load, Modes, SettingDown, Unloading
+from wbc.control.phase_io import Body, Command, Estimates, PhaseView, walk_height
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
@@ -111,14 +113,8 @@ class CarryController:
             hand_free={s: p.copy() for s, p in self.hand_nominal.items()},
         )
         self.support_nominal = self.refs.support_centre()
-        self.squeezing = False
-        self.holding = True
-        #: the box is being set down (place): the compensation follows the measured hand load
-        self.setting_down = False
-        #: the mass [kg] the compensation keeps while setting down (None: not started)
-        self.set_down_mass: FallingLowPass | None = None
-        #: from the place's touch-down: the box handed over to its support (None: before)
-        self.unload: Unload | None = None
+        #: the grasp, the arms, the load on the compensation, a refused lift (modes.py)
+        self.modes = Modes()
         self._box_blend: tuple[float, np.ndarray] | None = None
         self._f_load = 0.0  # [N] the load each hand is assumed to carry (load_rise_rate)
         self._f_load_time = float("nan")  # [s] the tick it was computed at
@@ -132,8 +128,6 @@ class CarryController:
         self.status = PhaseStatus()
         self.completed: list[str] = []
         self.failed: str | None = None
-        self.lift_refused = False  # the lift met a load above eq. 11's limit
-        self.lift_limit_n: float | None = None  # [N] eq. 11 limit of the refused posture
         self.readings: SensorReadings | None = None
         self.com_target = self.com_nominal.copy()
         self.waist_offset = np.zeros(3)
@@ -148,9 +142,6 @@ class CarryController:
             robot, self.dt, FootDampingGains(k=cfg.stabilizer.foot_damping_gain)
         )
         self.impedance = ArmImpedance(robot, cfg.arm_impedance, cfg.arm_torque_joints)
-        self.impedance_active = False
-        #: arm joint values [rad] the IK holds (stiff, position-controlled arms while walking)
-        self.arms_held: dict[str, float] | None = None
         #: an infeasible or failed IK solve: relax the lowest levels (wbc engine), else hold the
         #: last reference (up to 50 ticks, then the run ends as a failure), every event logged
         self.qp_policy: QPFailurePolicy[np.ndarray] = QPFailurePolicy(
@@ -166,6 +157,18 @@ class CarryController:
         patterns = robot.config.gravity_feedforward_joints
         self._ff_mask = np.array(
             [any(fnmatch.fnmatchcase(j, p) for p in patterns) for j in robot.joint_names]
+        )
+        rc = robot.config
+        #: the robot's constants the phase behaviours read
+        self.body = Body(
+            mass=robot.mass,
+            com_nominal=self.com_nominal,
+            hand_nominal=self.hand_nominal,
+            support_nominal=self.support_nominal,
+            palm_axis_local=self.ik.palm_axis_local,
+            palm_depth=self.palm_depth,
+            gait=rc.gait,
+            sole=(rc.sole.length, rc.sole.width),
         )
         self._next_phase(0.0)
 
@@ -190,7 +193,8 @@ class CarryController:
             if self.config.controller.reanchor and phase.action in _REANCHOR_ACTIONS:
                 self.reanchor()
             self.behaviour = make_behaviour(phase)
-            self.behaviour.start(self)
+            self._apply(self.behaviour.enter(self._view(0.0)))
+            self._apply(self.behaviour.start(self._view(0.0)))
 
     def reanchor(self) -> None:
         """Move the references onto the measured feet (ground-plane translation and yaw).
@@ -220,14 +224,11 @@ class CarryController:
             self.dcm.forget_plan()
         self.reanchor_shifts.append(np.r_[d, dyaw])
 
-    def carry_along(self, d: np.ndarray, dyaw: float, pivot: np.ndarray) -> None:
-        """Move the hands' references with the body as it walks: turned by ``dyaw`` [rad]
-        about the vertical through ``pivot`` [m], shape (2,), then translated by ``d`` [m],
-        shape (2,) (:meth:`References.carry_along`; the torso and pelvis turn with it)."""
-        self.refs.carry_along(d, dyaw, pivot)
-        self._carry_extras(d, dyaw, pivot)
-
     def _carry_extras(self, d: np.ndarray, dyaw: float, pivot: np.ndarray) -> None:
+        """Move the controller's own carried targets with the body: the rate-limited hand
+        targets, the wrist axis and the torso's and pelvis' upright targets, turned by
+        ``dyaw`` [rad] about the vertical through ``pivot`` [m], shape (2,), then moved by
+        ``d`` [m], shape (2,) (the references move by :meth:`References.carry_along`)."""
         if self.ik_hand is not None:  # the rate-limited hand targets move with the references
             self.ik_hand = {s: move_point(p, d, dyaw, pivot) for s, p in self.ik_hand.items()}
         if dyaw != 0.0:
@@ -239,7 +240,9 @@ class CarryController:
             return
         phase = self.phases[self.index]
         t = now - self.phase_start
-        done = self.behaviour.update(self, t)
+        cmd = self.behaviour.update(self._view(t))
+        self._apply(cmd)
+        done = cmd.done
         s = self.status
         s.time, s.done, s.lifted = t, done, self.estimator.lifted
         s.squeeze_force = min(self.squeeze_force(side) for side in SIDES)
@@ -249,7 +252,7 @@ class CarryController:
             for side in SIDES
         }  # fmt: skip
         s.task_errors["com"] = float(np.linalg.norm(self.ik.com_position() - self.com_target))
-        if self.lift_refused:  # lowering the refused box: no exit to the next phase
+        if self.modes.refused is not None:  # lowering the refused box: no exit
             return
         exit_ok = evaluate(phase.exit, s) if phase.exit is not None else done
         if exit_ok:
@@ -258,28 +261,108 @@ class CarryController:
         elif phase.max_duration is not None and t > phase.max_duration:
             self.failed = phase.name
 
+    def _view(self, t: float) -> PhaseView:
+        """What the current phase's behaviour may read, ``t`` [s] into the phase."""
+        e = self.estimator
+        m_o, p_o = e.object_model()
+        sd = self.modes.load
+        return PhaseView(
+            phase=self.phases[self.index],
+            controller=self.config.controller,
+            t=t,
+            dt=self.dt,
+            time=self.readings.time if self.readings is not None else None,
+            refs=self.refs.copy(),
+            estimates=Estimates(
+                lifted=e.lifted,
+                identifying=e.identifying,
+                load=e.load,
+                object_mass=m_o,
+                object_com=p_o,
+                squeeze={s: self.squeeze_force(s) for s in SIDES},
+                set_down_mass=sd.mass.value
+                if isinstance(sd, SettingDown) and sd.mass is not None
+                else None,
+            ),
+            body=self.body,
+            palm_midpoint=self.palm_midpoint,
+            ik_hands={s: self.ik.frame_pose(f"{s}_hand") for s in SIDES},
+            wrist_axis=self.wrist_axis.copy(),
+            perceived_box=self.perceived_box,
+            place_position=self.place_position,
+            holding=self.modes.holding,
+            lift_refused=self.modes.refused is not None,
+            overload=self._overload_limit,
+        )
+
+    def _apply(self, cmd: Command) -> None:
+        """Apply a phase behaviour's command, in the order of its fields."""
+        m = self.modes
+        if cmd.refs is not None:
+            self.refs = cmd.refs
+        if cmd.carry is not None:
+            self._carry_extras(cmd.carry.d, cmd.carry.dyaw, cmd.carry.pivot)
+        if cmd.tare and self.readings is not None:
+            self.estimator.tare(self.readings)
+        if cmd.restart_identification:
+            self.estimator.restart_identification()
+        if cmd.identify is not None:
+            self.estimator.identifying = cmd.identify
+        if cmd.freeze_identification is not None:
+            self.estimator.frozen = cmd.freeze_identification
+        if cmd.grasp is not None:
+            m.grasp = cmd.grasp
+        if cmd.squeeze_from is not None:
+            self.f_squeeze_des, self.f_integral = cmd.squeeze_from, 0.0
+        if cmd.hold_arms is True:
+            self.hold_arms()
+        elif cmd.hold_arms is False:
+            self.release_arms()
+        if cmd.walk is not None:
+            self.walk_plan = cmd.walk
+        if cmd.load is not None and cmd.load is not m.load.kind:
+            m.load = SettingDown() if cmd.load is Load.SETTING_DOWN else Carried()
+        if cmd.unload is not None:
+            m.load = Unloading(cmd.unload)
+        if cmd.fade_unload is not None and m.unload is not None and self.readings is not None:
+            m.unload.fade_out(self.readings.time, cmd.fade_unload)
+        if cmd.refuse_lift is not None:
+            m.refused = LiftRefused(cmd.refuse_lift)
+        if cmd.fail:
+            self.failed = self.phase_name
+
+    @property
+    def lift_refused(self) -> bool:
+        """Did the lift refuse its load (eq. 11)?"""
+        return self.modes.refused is not None
+
+    @property
+    def lift_limit_n(self) -> float | None:
+        """[N] eq. 11's limit of the refused lift's posture (None: not refused)."""
+        return self.modes.refused.limit_n if self.modes.refused is not None else None
+
     # -- estimation helpers -------------------------------------------------
     def squeeze_force(self, side: str) -> float:
         """Measured inward force of one hand [N] (tared, filtered wrist sensor)."""
         return self.estimator.squeeze_force(side, self.refs.normal(side))
 
-    def overloaded(self) -> bool:
-        """Is the measured vertical hand load above eq. 11's limit for the current posture?
+    def _overload_limit(self) -> float | None:
+        """Eq. 11's limit [N] when the measured vertical hand load is above it for the
+        current posture, else None.
 
         Sensors only: the tared wrist load, the CoM and wrist points from the encoders
         (and base pose), the polygon of the soles the ankle sensors see in contact.
         :func:`~wbc.models.load_limit.check_lift` applies its safety factor (1.5). With a
         compensation on, the CoM it reads is the compensated one (shifted back against the
-        load), so the limit grows as the compensation works. Sets ``lift_refused`` and
-        ``lift_limit_n`` when it returns True.
+        load), so the limit grows as the compensation works.
         """
         # The 0.5 Hz low-passed load: the raw one spikes past 2 g as the box leaves its stand.
         load = self.estimator.load_slow
         if self.readings is None or load <= 0.0:
-            return False
+            return None
         polygon = self.estimator.support.support_polygon(self.readings)
         if polygon is None:
-            return False
+            return None
         hands = np.array([self.hand_measured[s] for s in SIDES])
         com = self.data.com[0]
         # Uncompensated, the posture is all there is: keep check_lift's margin (1.5). A
@@ -289,11 +372,8 @@ class CarryController:
         try:
             check = check_lift(load / G, self.robot.mass, com, hands, polygon, safety, g=G)
         except ModelError:  # the CoM already left the support polygon
-            return False
-        if check.ok:
-            return False
-        self.lift_refused, self.lift_limit_n = True, float(check.limit)
-        return True
+            return None
+        return None if check.ok else float(check.limit)
 
     def _grasp_offset(self, p_o: np.ndarray) -> np.ndarray:
         """Horizontal offset [m], shape (3,) (z = 0), of the object's CoG ``p_o`` [m] from the
@@ -317,15 +397,15 @@ class CarryController:
         frozen at their joint targets, the IK's reference angles, instead: their measured
         angles sag under the box by ``tau / kp``, and sent as targets they dropped the hands
         by 1 cm at the walk start (and jumped back up when released in the place)."""
-        if self.arms_held is not None or self.readings is None:
+        if self.modes.arms is not None or self.readings is None:
             return
         names = self.robot.joint_names
         position_controlled = self.impedance.n_torque_joints == 0
         source = self.ik.q if position_controlled else self.readings.q
         self.impedance.n_torque_joints = 0
-        self.arms_held = {
+        self.modes.arms = ArmsHeld({
             names[j]: float(source[7 + j]) for s in SIDES for j in self.impedance.joints[s]
-        }
+        })  # fmt: skip
         if position_controlled and self.refs.hands_active:
             self._targets_on_ik_hands()
 
@@ -338,9 +418,9 @@ class CarryController:
 
     def release_arms(self) -> None:
         """Back from :meth:`hold_arms` to the grasp impedance, its targets where the palms are."""
-        if self.arms_held is None:
+        if self.modes.arms is None:
             return
-        self.arms_held = None
+        self.modes.arms = None
         self.impedance.n_torque_joints = self.config.controller.arm_torque_joints
         r = self.refs
         # The compensation's box moves from the old reference to the palms over
@@ -352,9 +432,8 @@ class CarryController:
 
     def walk_height(self) -> float:
         """Height of the augmented CoM above the ground [m], for the LIPM of the gait."""
-        m_o, p_o = self.estimator.object_model() if self.holding else (0.0, np.zeros(3))
-        M = self.robot.mass
-        return float((M * self.refs.com_z + m_o * p_o[2]) / (M + m_o))
+        m_o, p_o = self.estimator.object_model() if self.modes.holding else (0.0, np.zeros(3))
+        return walk_height(self.robot.mass, self.refs.com_z, m_o, p_o)
 
     # -- one tick -----------------------------------------------------------
     def tick(self, readings: SensorReadings) -> JointCommand:
@@ -380,9 +459,9 @@ class CarryController:
         for s in SIDES:
             self.ik.set_foot(s, r.feet[s])
             self.ik.set_hand(s, self._ik_hand_target(s), r.palm_axis[s], r.wrist_axis[s])
-        if self.arms_held is not None:  # stiff arms while walking: frozen where they were
-            self.ik.follow_joints(self.arms_held)
-        elif self.impedance_active and self.impedance.n_torque_joints:
+        if self.modes.arms is not None:  # stiff arms while walking: frozen where they were
+            self.ik.follow_joints(self.modes.arms.joints)
+        elif self.modes.impedance and self.impedance.n_torque_joints:
             names = self.robot.joint_names
             self.ik.follow_joints({
                 names[j]: float(readings.q[7 + j])
@@ -407,7 +486,7 @@ class CarryController:
         if cfg.stabilizer.foot_damping:
             self.foot_damping.update(readings, r.feet, r.zmp_ref)
             self.foot_damping.apply(q_target)
-        if self.impedance_active:
+        if self.modes.impedance:
             self._arm_impedance(readings, q_target, tau_ff)
             if v_target is not None and self.impedance.n_torque_joints:
                 for s in SIDES:
@@ -437,7 +516,7 @@ class CarryController:
             return
         tau = self.impedance.torques(
             readings.q, readings.v, {s: r.hand_target(s) for s in SIDES}, axes, r.normals,
-            self.f_squeeze, {s: f_load for s in SIDES}, free_normal=self.squeezing,
+            self.f_squeeze, {s: f_load for s in SIDES}, free_normal=self.modes.squeezing,
             hold_x=self.estimator.identifying,
             push_offset=push_offset,
         )  # fmt: skip
@@ -454,7 +533,7 @@ class CarryController:
         the arms' impedance (:mod:`wbc.control.arm_impedance`) leaves the normal direction
         to the force alone.
         """
-        if not self.squeezing:
+        if not self.modes.squeezing:
             self.f_squeeze = 0.0
             return
         cfg = self.config.controller.squeeze
@@ -491,16 +570,16 @@ class CarryController:
         # Set down (placed, then released): the compensation follows the measured load to 0
         # rather than dropping at the release (the CoM target jumped 4.5 cm forward there and
         # the robot rocked heel-to-toe).
-        filtered_set_down = self.setting_down and cfg.set_down_filter
-        carrying = self.holding or filtered_set_down
+        filtered_set_down = self.modes.setting_down and cfg.set_down_filter
+        carrying = self.modes.holding or filtered_set_down
         m_o, p_o = self.estimator.object_model() if carrying else (0.0, np.zeros(3))
-        if self.setting_down:  # the support takes the box over: compensate what the hands carry
+        if self.modes.setting_down:  # the support takes the box: compensate what the hands carry
             m_o = self._set_down_mass(m_o)
         com = np.array([r.balance_xy[0], r.balance_xy[1], r.com_z])
         # Compensate only once the lift has begun: before, the wrist load is the squeeze's
         # friction against a box still resting on its support, not the box's weight.
         lifted = self.estimator.identifying or filtered_set_down
-        holding_pose = r.hands_active or self.unload is not None
+        holding_pose = r.hands_active or self.modes.unload is not None
         mass, point, shift = 0.0, np.zeros(3), np.zeros(3)
         if holding_pose and carrying and lifted and m_o > 0.0:
             # Faded in over compensation_ramp_s: switched on at once, the CoM target jumped
@@ -588,8 +667,8 @@ class CarryController:
         if v_max <= 0.0:
             self.ik_hand = None
             return target
-        arms_followed = self.arms_held is not None or (
-            self.impedance_active and self.impedance.n_torque_joints > 0
+        arms_followed = self.modes.arms is not None or (
+            self.modes.impedance and self.impedance.n_torque_joints > 0
         )
         if not arms_followed:  # the IK's own arms: five times faster, the squat's hands
             v_max *= 5.0  # must keep up (the wrist sensors are tared at its end)
@@ -623,8 +702,9 @@ class CarryController:
         and after the touch-down the body settled on the box (60 N for 0.3 s) and sprang back
         up at the release."""
         now = self.readings.time if self.readings is not None else 0.0
-        if self.unload is not None:
-            return np.array([0.0, 0.0, -0.5 * self.unload.hand_load(now)])
+        unload = self.modes.unload
+        if unload is not None:
+            return np.array([0.0, 0.0, -0.5 * unload.hand_load(now)])
         if now == self._f_load_time:  # once per tick: the rate limit below has a state
             return np.array([0.0, 0.0, -self._f_load])
         load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
@@ -644,15 +724,18 @@ class CarryController:
         jumped 5 mm per tick with it, the stiff legs followed, the hands shook and the load
         swung by 40 N (the measured ZMP jumped by 10 cm between ticks in the place phase).
         """
-        if self.unload is not None and self.readings is not None:
-            return self.unload.compensated_mass(self.readings.time)
+        state = self.modes.load
+        if isinstance(state, Unloading) and self.readings is not None:
+            return state.unload.compensated_mass(self.readings.time)
         measured = min(m_o, max(self.estimator.load, 0.0) / G)
         cfg = self.config.controller
         if not cfg.set_down_filter:
             return measured
-        if self.set_down_mass is None:
-            self.set_down_mass = FallingLowPass(cfg.set_down_cutoff_hz, self.dt, m_o)
-        return self.set_down_mass.update(measured)
+        if not isinstance(state, SettingDown):  # not reached: the place sets it down first
+            return measured
+        if state.mass is None:
+            state.mass = FallingLowPass(cfg.set_down_cutoff_hz, self.dt, m_o)
+        return state.mass.update(measured)
 
     def _solve_ik(self, n_dropped: int) -> np.ndarray:
         """One IK solve without the ``n_dropped`` lowest priority levels (at most

@@ -109,7 +109,7 @@ class MetricsTracker:
                 self.object_dropped = True
         if action is Action.LIFT and est.zmp is not None:
             self.lift_zmp.append(est.zmp[:2].copy())
-        if (est.lifted and c.holding and est.estimate is not None and action is not None
+        if (est.lifted and c.modes.holding and est.estimate is not None and action is not None
                 and action not in (Action.LIFT, Action.RELEASE, Action.STEP_BACK)):  # fmt: skip
             _, p = est.object_model()  # the last estimate while the box is held
             self.com_error = float(np.linalg.norm(p[:2] - obj_com[:2]))

@@ -1,25 +1,27 @@
 """Phase behaviours: how each ``action`` of a scenario shapes the references.
 
-Each behaviour is started once (:meth:`Behaviour.start`) and updated every
-control tick with the time since the phase began; it reports ``done`` when its
-own motion is over (an exit condition ``done: true`` can wait for it).
+A behaviour reads a :class:`~wbc.control.phase_io.PhaseView` (the references, the
+estimates, the measured state, the time in the phase, its configuration) and returns a
+:class:`~wbc.control.phase_io.Command` that the controller applies; it never touches the
+controller. The controller calls :meth:`Behaviour.enter` and :meth:`Behaviour.start` once
+when the phase begins (each with a fresh view: what ``enter`` asks is applied before
+``start`` reads), then :meth:`Behaviour.update` every control tick; ``Command.done`` says
+its own motion is over (an exit condition ``done: true`` can wait for it). What a
+behaviour keeps between ticks (its start references, a planned walk) is its own.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
 from wbc.control.filters import Unload
-from wbc.control.references import SIDES, blend_axis, move_point, rot_z, smooth
+from wbc.control.modes import Grasp, Load
+from wbc.control.phase_io import Carry, Command, PhaseView
+from wbc.control.references import SIDES, References, blend_axis, move_point, rot_z, smooth
 from wbc.control.walking import CarryWalk, body_pose, plan_carry_walk, yaw_of
 from wbc.gait import Generator
 from wbc.models._common import GRAVITY as G
 from wbc.scenario.model import Action, PhaseConfig
-
-if TYPE_CHECKING:
-    from wbc.control.controller import CarryController
 
 
 class Behaviour:
@@ -30,18 +32,27 @@ class Behaviour:
         self.targets = phase.targets
         self.duration = phase.duration or 1.0
 
-    def start(self, c: CarryController) -> None:
-        self.com_z0 = c.refs.com_z
-        self.balance0 = c.refs.balance_xy.copy()
-        self.box0 = c.refs.box_center.copy()
-        self.gap0 = dict(c.refs.gap)
-        self.free0 = {s: p.copy() for s, p in c.refs.hand_free.items()}
+    def enter(self, v: PhaseView) -> Command:
+        """What the controller changes before :meth:`start` reads the references."""
+        return Command()
+
+    def start(self, v: PhaseView) -> Command:
+        self.keep(v.refs)
+        return Command()
+
+    def keep(self, r: References) -> None:
+        """Keep the start references the phase interpolates from."""
+        self.com_z0 = r.com_z
+        self.balance0 = r.balance_xy.copy()
+        self.box0 = r.box_center.copy()
+        self.gap0 = dict(r.gap)
+        self.free0 = {s: p.copy() for s, p in r.hand_free.items()}
 
     def progress(self, t: float) -> float:
         return smooth(t / self.duration)
 
-    def update(self, c: CarryController, t: float) -> bool:
-        return t >= self.duration
+    def update(self, v: PhaseView) -> Command:
+        return Command(done=v.t >= self.duration)
 
 
 class Stand(Behaviour):
@@ -62,20 +73,19 @@ class Stand(Behaviour):
     TILT_UP = 0.3  # share of the tilt's time going up (as much coming back)
     PAUSE_S = 0.15  # [s] no identification samples after each turn of the box
 
-    def start(self, c: CarryController) -> None:
-        super().start(c)
-        r = c.refs
-        self.tilting = (self.targets.tilt != 0.0 and r.hands_active and c.estimator.lifted
-                        and c.estimator.identifying)  # fmt: skip
+    def start(self, v: PhaseView) -> Command:
+        super().start(v)
+        r, e = v.refs, v.estimates
+        self.tilting = self.targets.tilt != 0.0 and r.hands_active and e.lifted and e.identifying
         if not self.tilting:
-            return
-        c.estimator.restart_identification()
+            return Command()
         self.wrist0 = {}
         for s in SIDES:
             axis = r.wrist_axis[s]
-            self.wrist0[s] = (c.wrist_axis if axis is None else axis).copy()
+            self.wrist0[s] = (v.wrist_axis if axis is None else axis).copy()
         self.axis = r.normal("right")  # right -> left grasp point: the grasp axis
         self.span = max(self.duration - self.SETTLE_S - self.AFTER_S, 0.0)
+        return Command(restart_identification=True)
 
     def tilt_angle(self, t: float) -> float:
         """The box's pitch [rad] at ``t`` [s] since the phase began."""
@@ -95,13 +105,16 @@ class Stand(Behaviour):
         down = self.SETTLE_S + self.span - ramp
         return any(t0 <= t < t0 + ramp + self.PAUSE_S for t0 in (up, down))
 
-    def update(self, c: CarryController, t: float) -> bool:
-        if self.tilting:
-            R = axis_rotation(self.axis, self.tilt_angle(t))
-            for s in SIDES:
-                c.refs.wrist_axis[s] = R @ self.wrist0[s]
-            c.estimator.frozen = self.turning(t) and t < self.duration
-        return t >= self.duration
+    def update(self, v: PhaseView) -> Command:
+        t = v.t
+        if not self.tilting:
+            return Command(done=t >= self.duration)
+        r = v.refs.copy()
+        R = axis_rotation(self.axis, self.tilt_angle(t))
+        for s in SIDES:
+            r.wrist_axis[s] = R @ self.wrist0[s]
+        frozen = self.turning(t) and t < self.duration
+        return Command(done=t >= self.duration, refs=r, freeze_identification=frozen)
 
 
 def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -114,142 +127,149 @@ def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
 class Squat(Behaviour):
     """Lower the CoM by ``com_drop`` and bring the palms to ``hand_clearance`` off the box."""
 
-    def start(self, c: CarryController) -> None:
-        super().start(c)
-        self.grasp = c.perceived_box is not None
-        if c.perceived_box is None:  # a plain squat: the hands stay where they are
-            return
-        box, size = c.perceived_box
+    def start(self, v: PhaseView) -> Command:
+        super().start(v)
+        self.grasp = v.perceived_box is not None
+        if v.perceived_box is None:  # a plain squat: the hands stay where they are
+            return Command()
+        box, size = v.perceived_box
         gx, _, gz = self.targets.grasp_offset
         self.box_target = box + np.array([gx, 0.0, gz])
-        self.half_width = 0.5 * size[1] + c.palm_depth
+        self.half_width = 0.5 * size[1] + v.body.palm_depth
         self.pregrasp = {
-            s: self.box_target - (self.half_width + self.targets.hand_clearance) * c.refs.normal(s)
+            s: self.box_target - (self.half_width + self.targets.hand_clearance) * v.refs.normal(s)
             for s in SIDES
         }
         # Turn the hands gradually: a sudden orientation task would jerk the arms.
-        local = c.ik.palm_axis_local
-        self.palm0 = {s: c.ik.frame_pose(f"{s}_hand")[:3, :3] @ local[s] for s in SIDES}
-        self.wrist0 = {s: c.ik.frame_pose(f"{s}_hand")[:3, 2].copy() for s in SIDES}
+        local = v.body.palm_axis_local
+        self.palm0 = {s: v.ik_hands[s][:3, :3] @ local[s] for s in SIDES}
+        self.wrist0 = {s: v.ik_hands[s][:3, 2].copy() for s in SIDES}
+        return Command()
 
-    def update(self, c: CarryController, t: float) -> bool:
+    def update(self, v: PhaseView) -> Command:
+        t = v.t
         a = self.progress(t)
-        r = c.refs
-        r.com_z = self.com_z0 + a * (c.com_nominal[2] - self.targets.com_drop - self.com_z0)
+        r = v.refs.copy()
+        r.com_z = self.com_z0 + a * (v.body.com_nominal[2] - self.targets.com_drop - self.com_z0)
         r.balance_xy = self.balance0 + a * np.array([self.targets.com_shift, 0.0])
         if not self.grasp:
-            return t >= self.duration
+            return Command(done=t >= self.duration, refs=r)
         for s in SIDES:
             r.hand_free[s] = self.free0[s] + a * (self.pregrasp[s] - self.free0[s])
             r.palm_axis[s] = blend_axis(self.palm0[s], r.normal(s), a)
-            r.wrist_axis[s] = blend_axis(self.wrist0[s], c.wrist_axis, a)
-        if t >= self.duration - 0.3 and c.readings is not None:
-            c.estimator.tare(c.readings)  # hands nearly still, nothing touched yet
+            r.wrist_axis[s] = blend_axis(self.wrist0[s], v.wrist_axis, a)
+        # tare near the end: the hands nearly still, nothing touched yet
+        cmd = Command(refs=r, tare=t >= self.duration - 0.3 and v.time is not None)
         if t >= self.duration:
             r.hands_active = True
             r.box_center = self.box_target.copy()
             r.half_width = self.half_width
             r.gap = {s: self.targets.hand_clearance for s in SIDES}
-            return True
-        return False
+            cmd.done = True
+        return cmd
 
 
-def comply(c: CarryController, height: bool = True) -> None:
-    """Move the held point (x, and z with ``height``) to where the palms are (encoders), so
-    holding a box that still rests on its support neither presses it down nor pushes it
-    away."""
-    mid = c.palm_midpoint
-    c.refs.box_center[0] = mid[0]
+def comply(r: References, palm_midpoint: np.ndarray, height: bool = True) -> None:
+    """Move the held point of ``r`` (x, and z with ``height``) to the palms' midpoint [m],
+    shape (3,) (encoders), so holding a box that still rests on its support neither
+    presses it down nor pushes it away."""
+    r.box_center[0] = palm_midpoint[0]
     if height:
-        c.refs.box_center[2] = mid[2]
+        r.box_center[2] = palm_midpoint[2]
 
 
 class Approach(Behaviour):
     """Move both palms in together until the mean inward force reaches ``contact_force``."""
 
-    def start(self, c: CarryController) -> None:
-        super().start(c)
-        c.impedance_active = True
+    def start(self, v: PhaseView) -> Command:
+        super().start(v)
+        return Command(grasp=Grasp.CONTACT)
 
-    def update(self, c: CarryController, t: float) -> bool:
-        cfg = c.config.controller.squeeze
-        if 0.5 * sum(c.squeeze_force(s) for s in SIDES) >= self.targets.contact_force:
-            return True
+    def update(self, v: PhaseView) -> Command:
+        cfg = v.controller.squeeze
+        if v.estimates.squeeze_mean >= self.targets.contact_force:
+            return Command(done=True)
+        r = v.refs.copy()
         for s in SIDES:
-            c.refs.gap[s] = max(c.refs.gap[s] - cfg.approach_speed * c.dt, -cfg.max_offset)
-        return False
+            r.gap[s] = max(r.gap[s] - cfg.approach_speed * v.dt, -cfg.max_offset)
+        return Command(refs=r)
 
 
 class Squeeze(Behaviour):
     """Regulate the inward force to ``controller.squeeze.force``."""
 
-    def start(self, c: CarryController) -> None:
-        super().start(c)
-        c.squeezing = True
+    def start(self, v: PhaseView) -> Command:
+        super().start(v)
+        cmd = Command(grasp=Grasp.SQUEEZE)
         # From the contact force up, at squeeze.rate: started at the full force, the palms
         # jolted the body (the ankles' load fell from 1000 to 200 N for a tick).
-        if c.config.controller.squeeze.ramp_from_contact:
-            c.f_squeeze_des = min(c.squeeze_force(s) for s in SIDES)
-            c.f_integral = 0.0
-        comply(c)  # hold the box where the palms met it: no push up, down or away
+        if v.controller.squeeze.ramp_from_contact:
+            cmd.squeeze_from = v.estimates.squeeze_min
+        cmd.refs = v.refs.copy()
+        comply(cmd.refs, v.palm_midpoint)  # hold the box where the palms met it
+        return cmd
 
-    def update(self, c: CarryController, t: float) -> bool:
-        f = min(c.squeeze_force(s) for s in SIDES)
-        return f >= 0.9 * c.config.controller.squeeze.force and t >= self.duration
+    def update(self, v: PhaseView) -> Command:
+        f = v.estimates.squeeze_min
+        return Command(done=f >= 0.9 * v.controller.squeeze.force and v.t >= self.duration)
 
 
 class Lift(Behaviour):
     """Raise the box by ``lift_height``; identification runs from here on."""
 
-    def start(self, c: CarryController) -> None:
+    LOWER_S = 1.0  # [s] to lower a refused box back to where the lift began
+
+    def start(self, v: PhaseView) -> Command:
         # Lift from where the palms hold the box; with ``lift_from_reference`` from the
         # reference's height: moved up to the palms (4 mm above it after the squeeze), the
         # IK's hand target rose with it in 40 ms, the IK raised the body and, through the
         # stretched arms, the hands took 26 N of the box at once (15 kg: 1.9 -> 3.0 cm).
-        comply(c, height=not self.targets.lift_from_reference)
-        super().start(c)
-        c.estimator.identifying = True
+        r = v.refs.copy()
+        comply(r, v.palm_midpoint, height=not self.targets.lift_from_reference)
+        self.keep(r)
         self.t_refused = 0.0  # [s] since the phase began, when the load was refused
         self.box_refused = self.box0.copy()  # [m] box centre reference then, shape (3,)
+        return Command(refs=r, identify=True)
 
-    LOWER_S = 1.0  # [s] to lower a refused box back to where the lift began
-
-    def update(self, c: CarryController, t: float) -> bool:
-        if c.lift_refused:  # put the box back down, then end the run
+    def update(self, v: PhaseView) -> Command:
+        t = v.t
+        r = v.refs.copy()
+        if v.lift_refused:  # put the box back down, then end the run
             a = smooth((t - self.t_refused) / self.LOWER_S)
-            c.refs.box_center = self.box_refused + a * (self.box0 - self.box_refused)
-            if a >= 1.0:
-                c.failed = self.phase.name
-            return False
-        if c.config.controller.refuse_overload and c.overloaded():
-            self.t_refused, self.box_refused = t, c.refs.box_center.copy()
-            return False
-        c.refs.box_center = self.box0 + np.array([0.0, 0.0, self.targets.lift_height]) * (
+            r.box_center = self.box_refused + a * (self.box0 - self.box_refused)
+            return Command(refs=r, fail=a >= 1.0)
+        if v.controller.refuse_overload:
+            limit = v.overload()
+            if limit is not None:
+                self.t_refused, self.box_refused = t, v.refs.box_center.copy()
+                return Command(refuse_lift=limit)
+        r.box_center = self.box0 + np.array([0.0, 0.0, self.targets.lift_height]) * (
             self.progress(t)
         )
-        return t >= self.duration
+        return Command(done=t >= self.duration, refs=r)
 
 
 class StandUp(Behaviour):
     """Raise the CoM back to nominal (less ``com_drop``) and bring the box to the carry pose."""
 
-    def start(self, c: CarryController) -> None:
-        super().start(c)
+    def start(self, v: PhaseView) -> Command:
+        super().start(v)
         self.box1 = self.box0.copy()
         if self.targets.carry_height is not None:
             self.box1[2] = self.targets.carry_height
         if self.targets.carry_reach is not None:
-            self.box1[0] = c.refs.support_centre()[0] + self.targets.carry_reach
-        self.com_z1 = c.com_nominal[2] - self.targets.com_drop
-        self.balance1 = c.refs.support_centre() + np.array([self.targets.com_shift, 0.0])
+            self.box1[0] = v.refs.support_centre()[0] + self.targets.carry_reach
+        self.com_z1 = v.body.com_nominal[2] - self.targets.com_drop
+        self.balance1 = v.refs.support_centre() + np.array([self.targets.com_shift, 0.0])
+        return Command()
 
-    def update(self, c: CarryController, t: float) -> bool:
-        a = self.progress(t)
-        r = c.refs
+    def update(self, v: PhaseView) -> Command:
+        a = self.progress(v.t)
+        r = v.refs.copy()
         r.com_z = self.com_z0 + a * (self.com_z1 - self.com_z0)
         r.box_center = self.box0 + a * (self.box1 - self.box0)
         r.balance_xy = self.balance0 + a * (self.balance1 - self.balance0)
-        return t >= self.duration
+        return Command(done=v.t >= self.duration, refs=r)
 
 
 class Walk(Behaviour):
@@ -259,45 +279,49 @@ class Walk(Behaviour):
     The held box, the free hands, the wrist axes and the torso's heading follow the body
     (the feet midpoint with the planned CoM's sway along the heading)."""
 
-    def start(self, c: CarryController) -> None:
-        super().start(c)
-        if not c.config.controller.identify_while_walking:
-            c.estimator.frozen = True
-        self.walk = self.plan(c)
+    def start(self, v: PhaseView) -> Command:
+        super().start(v)
+        cmd = Command()
+        if not v.controller.identify_while_walking:
+            cmd.freeze_identification = True
+        self.walk = self.plan(v, v.refs)
         if self.walk is None:
             self.duration = 0.0
-            return
-        if c.config.controller.walk_arm_position_control:
-            c.hold_arms()  # stiff arms while walking (see ControllerConfig)
+            return cmd
+        if v.controller.walk_arm_position_control:
+            cmd.hold_arms = True  # stiff arms while walking (see ControllerConfig)
         self.duration = self.walk.duration
-        self.begin(c)
+        cmd.refs = v.refs.copy()
+        self.begin(cmd.refs, cmd)
+        return cmd
 
-    def begin(self, c: CarryController) -> None:
-        """Start following the planned walk from the references' feet and carried point."""
+    def begin(self, r: References, cmd: Command) -> None:
+        """Start following the planned walk from the feet and carried point of ``r`` (set
+        walking), the walk in ``cmd``."""
         assert self.walk is not None
-        self.R0 = {s: c.refs.feet[s][:3, :3].copy() for s in SIDES}
-        self.yaw0 = {s: yaw_of(c.refs.feet[s]) for s in SIDES}
+        self.R0 = {s: r.feet[s][:3, :3].copy() for s in SIDES}
+        self.yaw0 = {s: yaw_of(r.feet[s]) for s in SIDES}
         self.point, self.heading = self.carried_point(0)
-        c.walk_plan = self.walk
-        c.refs.walking = True
+        cmd.walk = self.walk
+        r.walking = True
 
-    def goal(self, c: CarryController) -> tuple[float, float, float]:
+    def goal(self, v: PhaseView, r: References) -> tuple[float, float, float]:
         """The walk's goal pose of the body ``(x [m], y [m], yaw [rad])``, world."""
         tg = self.targets
-        x, y, yaw = body_pose(c.refs.feet)
+        x, y, yaw = body_pose(r.feet)
         if tg.goal_from_place is not None:
-            gx, gy = np.asarray(c.place_position[:2], dtype=float) + tg.goal_from_place
+            gx, gy = np.asarray(v.place_position[:2], dtype=float) + tg.goal_from_place
             return float(gx), float(gy), yaw
         dx, dy, dyaw = tg.goal
         cy, sy = np.cos(yaw), np.sin(yaw)
         return x + cy * dx - sy * dy, y + sy * dx + cy * dy, yaw + dyaw
 
-    def plan(self, c: CarryController) -> CarryWalk | None:
-        robot = c.robot.config
+    def plan(self, v: PhaseView, r: References) -> CarryWalk | None:
+        """The walk from the references ``r`` to :meth:`goal` (None: already there)."""
+        b = v.body
         return plan_carry_walk(
-            c.refs.feet, c.refs.balance_xy, c.walk_height(), self.goal(c), self.targets,
-            c.dt, c.robot.mass, Generator(c.config.controller.gait_generator), robot.gait,
-            sole=(robot.sole.length, robot.sole.width),
+            r.feet, r.balance_xy, v.walk_height(r.com_z), self.goal(v, r), self.targets,
+            v.dt, b.mass, Generator(v.controller.gait_generator), b.gait, sole=b.sole,
         )  # fmt: skip
 
     def carried_point(self, i: int) -> tuple[np.ndarray, float]:
@@ -310,19 +334,20 @@ class Walk(Behaviour):
         com = self.walk.samples.com[i, :2]
         return mid + float((com - mid) @ u) * u, heading
 
-    def follow(self, c: CarryController, t: float) -> bool:
-        """Set the feet, the balance point, the ZMP and the carried references at ``t`` [s];
-        True at the end of the walk."""
+    def follow(self, v: PhaseView, r: References, t: float, cmd: Command) -> bool:
+        """Set the feet, the balance point, the ZMP and the carried references of ``r`` at
+        ``t`` [s] (the carry in ``cmd``); True at the end of the walk."""
         assert self.walk is not None
-        i = min(round(t / c.dt), self.walk.n - 1)
-        r = c.refs
+        i = min(round(t / v.dt), self.walk.n - 1)
         for side, (p, yaw) in self.walk.feet(i).items():
             r.feet[side][:3, :3] = rot_z(yaw - self.yaw0[side]) @ self.R0[side]
             r.feet[side][:3, 3] = p
         r.balance_xy = self.walk.samples.com[i, :2].copy()
         r.zmp_override = self.walk.samples.zmp_ref[i, :2].copy()
         point, heading = self.carried_point(i)
-        c.carry_along(point - self.point, heading - self.heading, self.point)
+        d, dyaw = point - self.point, heading - self.heading
+        r.carry_along(d, dyaw, self.point)
+        cmd.carry = Carry(d, dyaw, self.point)
         self.point, self.heading = point, heading
         if i >= self.walk.n - 1:
             r.walking = False
@@ -330,8 +355,13 @@ class Walk(Behaviour):
             return True
         return False
 
-    def update(self, c: CarryController, t: float) -> bool:
-        return True if self.walk is None else self.follow(c, t)
+    def update(self, v: PhaseView) -> Command:
+        if self.walk is None:
+            return Command(done=True)
+        cmd = Command(refs=v.refs.copy())
+        assert cmd.refs is not None
+        cmd.done = self.follow(v, cmd.refs, v.t, cmd)
+        return cmd
 
 
 class Place(Behaviour):
@@ -360,62 +390,69 @@ class Place(Behaviour):
         """The hands' load [N] below which the stand has a box of ``weight`` [N]."""
         return cls.SUPPORTED * weight if weight >= cls.MIN_WEIGHT else -cls.PRESS_N
 
-    def start(self, c: CarryController) -> None:
-        c.release_arms()  # the box is set down under grasp impedance (as it was lifted)
-        super().start(c)
-        self.box1 = np.array(c.place_position, dtype=float)
+    def enter(self, v: PhaseView) -> Command:
+        return Command(hold_arms=False)  # set down under grasp impedance (as it was lifted)
+
+    def start(self, v: PhaseView) -> Command:
+        super().start(v)
+        self.box1 = np.array(v.place_position, dtype=float)
         self.box1[2] -= self.targets.place_depth
-        c.set_down_mass = None  # starts from the identified mass
-        c.unload = None
-        c.setting_down = not c.config.controller.set_down_filter  # unfiltered: at once
-        self.com_z1 = c.com_nominal[2] - self.targets.com_drop
-        self.weight = c.estimator.object_model()[0] * G  # [N]
+        self.com_z1 = v.body.com_nominal[2] - self.targets.com_drop
+        self.weight = v.estimates.object_mass * G  # [N]
         self.touch_load = self.touch_down_load(self.weight)
         self.touched: float | None = None  # [s] since the phase began, at touch-down
         self.sunk = 0.0  # [m] the held point went down since the touch-down
+        return Command(load=self._load(0.0, v))
 
-    def update(self, c: CarryController, t: float) -> bool:
-        r = c.refs
+    def _load(self, a: float, v: PhaseView) -> Load:
+        """The load state at progress ``a``: the compensation follows the measured load
+        from where a touch-down may come (the switch from stiff to impedance-held arms at
+        the phase's start shakes it for 0.3 s); unfiltered, from the start."""
+        on = a > self.TOUCH_FROM or not v.controller.set_down_filter
+        return Load.SETTING_DOWN if on else Load.CARRIED
+
+    def update(self, v: PhaseView) -> Command:
+        t, e = v.t, v.estimates
+        r = v.refs.copy()
         if self.touched is not None:
             # Still carrying part of the box: lower the held point (the body, through the
             # stretched arms) until the stand has it, by SINK_MAX at most.
-            v = self.targets.sink_speed
-            if v > 0.0 and c.estimator.load > self.LEFT * self.weight:
-                step = min(v * c.dt, self.SINK_MAX - self.sunk)
+            speed = self.targets.sink_speed
+            if speed > 0.0 and e.load > self.LEFT * self.weight:
+                step = min(speed * v.dt, self.SINK_MAX - self.sunk)
                 r.box_center[2] -= step
                 self.sunk += step
-            return t - self.touched >= max(self.SETTLE_S, self.targets.unload_time)
+            done = t - self.touched >= max(self.SETTLE_S, self.targets.unload_time)
+            return Command(done=done, refs=r)
         a = self.progress(t)
         r.box_center = self.box0 + a * (self.box1 - self.box0)
         r.com_z = self.com_z0 + a * (self.com_z1 - self.com_z0)
-        # The compensation follows the measured load from where a touch-down may come: the
-        # switch from stiff to impedance-held arms at the phase's start shakes it for 0.3 s.
-        c.setting_down = a > self.TOUCH_FROM or not c.config.controller.set_down_filter
-        if a > self.TOUCH_FROM and c.estimator.load < self.touch_load:
+        cmd = Command(refs=r, load=self._load(a, v))
+        if a > self.TOUCH_FROM and e.load < self.touch_load:
             self.touched = t
-            comply(c)  # hold the box where it rests
-            if self.targets.unload_time > 0.0 and c.readings is not None:
-                m = c.set_down_mass.value if c.set_down_mass is not None else self.weight / G
-                load = max(c.estimator.load, 0.0)
-                c.unload = Unload(c.readings.time, m, load, self.targets.unload_time)
-            return False
-        return t >= self.duration
+            comply(r, v.palm_midpoint)  # hold the box where it rests
+            if self.targets.unload_time > 0.0 and v.time is not None:
+                m = e.set_down_mass if e.set_down_mass is not None else self.weight / G
+                load = max(e.load, 0.0)
+                cmd.unload = Unload(v.time, m, load, self.targets.unload_time)
+            return cmd
+        cmd.done = t >= self.duration
+        return cmd
 
 
 class Release(Behaviour):
     """Stop squeezing and open the hands by ``release_distance``."""
 
-    def start(self, c: CarryController) -> None:
-        super().start(c)
-        c.squeezing = False
-        c.estimator.identifying = False
-        c.holding = False
+    def start(self, v: PhaseView) -> Command:
+        super().start(v)
+        return Command(grasp=Grasp.OPEN, identify=False)
 
-    def update(self, c: CarryController, t: float) -> bool:
-        a = self.progress(t)
+    def update(self, v: PhaseView) -> Command:
+        a = self.progress(v.t)
+        r = v.refs.copy()
         for s in SIDES:
-            c.refs.gap[s] = self.gap0[s] + a * (self.targets.release_distance - self.gap0[s])
-        return t >= self.duration
+            r.gap[s] = self.gap0[s] + a * (self.targets.release_distance - self.gap0[s])
+        return Command(done=v.t >= self.duration, refs=r)
 
 
 class StepBack(Walk):
@@ -425,44 +462,46 @@ class StepBack(Walk):
 
     HOME_S = 2.0  # [s] hands home, CoM up, the set-down box's compensation faded out
 
-    def start(self, c: CarryController) -> None:
-        Behaviour.start(self, c)
-        r = c.refs
+    def start(self, v: PhaseView) -> Command:
+        Behaviour.start(self, v)
+        r = v.refs.copy()
         self.hand0 = {s: r.hand_target(s) for s in SIDES}
         # The arms stay under grasp impedance, now towards the hands' home: handed back to
         # the IK at once, its solution jumped by 3 mm for a tick and the measured ZMP left
         # the soles (step-back margin -0.1 -> 4.9 cm).
         r.hands_active = False
-        if c.unload is not None and c.readings is not None:  # the hands are open now
-            c.unload.fade_out(c.readings.time, self.HOME_S)
         r.palm_axis = dict.fromkeys(SIDES)
         r.wrist_axis = dict.fromkeys(SIDES)
         self.walk = None
         self.planned = False
         self.duration = max(self.duration, self.HOME_S)
+        return Command(refs=r, fade_unload=self.HOME_S)  # the hands are open now
 
-    def update(self, c: CarryController, t: float) -> bool:
-        r = c.refs
+    def update(self, v: PhaseView) -> Command:
+        t, b = v.t, v.body
+        r = v.refs.copy()
+        cmd = Command(refs=r)
         if t < self.HOME_S or not self.planned:
             a = smooth(min(t / self.HOME_S, 1.0))
-            r.com_z = self.com_z0 + a * (c.com_nominal[2] - self.com_z0)
+            r.com_z = self.com_z0 + a * (b.com_nominal[2] - self.com_z0)
             for s in SIDES:  # the nominal hands, turned and moved with the feet
                 home = move_point(
-                    c.hand_nominal[s], r.support_centre() - c.support_nominal, r.yaw,
-                    c.support_nominal,
+                    b.hand_nominal[s], r.support_centre() - b.support_nominal, r.yaw,
+                    b.support_nominal,
                 )  # fmt: skip
                 r.hand_free[s] = self.hand0[s] + a * (home - self.hand0[s])
         if t < self.HOME_S:
-            return False
+            return cmd
         if not self.planned:  # from the standing posture the hands and CoM reached
             self.planned = True
-            self.walk = self.plan(c)
+            self.walk = self.plan(v, r)
             if self.walk is not None:
                 self.duration = max(self.duration, self.HOME_S + self.walk.duration)
-                self.begin(c)
-        if self.walk is not None and not self.follow(c, t - self.HOME_S):
-            return False
-        return t >= self.duration
+                self.begin(r, cmd)
+        if self.walk is not None and not self.follow(v, r, t - self.HOME_S, cmd):
+            return cmd
+        cmd.done = t >= self.duration
+        return cmd
 
 
 BEHAVIOURS: dict[Action, type[Behaviour]] = {

@@ -96,6 +96,29 @@ class References:
     #: [rad] heading of the grasp: the palm normals turn with it (see :meth:`move`)
     yaw: float = 0.0
 
+    def copy(self) -> References:
+        """A deep copy (new arrays and dicts: editing it leaves this one as it is)."""
+
+        def axes(d: dict[str, np.ndarray | None]) -> dict[str, np.ndarray | None]:
+            return {s: None if v is None else v.copy() for s, v in d.items()}
+
+        return References(
+            feet={s: T.copy() for s, T in self.feet.items()},
+            balance_xy=self.balance_xy.copy(),
+            com_z=self.com_z,
+            zmp_ref=self.zmp_ref.copy(),
+            box_center=self.box_center.copy(),
+            half_width=self.half_width,
+            gap=dict(self.gap),
+            hands_active=self.hands_active,
+            hand_free={s: p.copy() for s, p in self.hand_free.items()},
+            walking=self.walking,
+            zmp_override=None if self.zmp_override is None else self.zmp_override.copy(),
+            palm_axis=axes(self.palm_axis),
+            wrist_axis=axes(self.wrist_axis),
+            yaw=self.yaw,
+        )
+
     def normal(self, side: str) -> np.ndarray:
         """Palm normal of one hand (world, unit, into the box) at the current heading (a new
         array; the phases and the squeeze ask for it many times a tick)."""
