@@ -46,12 +46,12 @@ class _Probe:
         self.rows.append([np.array(getattr(m, name)) for name in _MODEL_ARRAYS])
         self.rows.append(np.array([m.opt.timestep]))
 
-    def tick(self, readings: Any, controller: Any = None) -> None:
+    def tick(self, readings: Any, output: Any = None) -> None:
         d = self.sim.data
         self.rows.append(
             (
-                controller.phase_name,
-                controller.failed,
+                output.phase,
+                output.failed,
                 np.array(d.ctrl),
                 np.array(d.xfrc_applied),
                 np.array(d.qpos),

@@ -28,6 +28,7 @@ from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
+from wbc.control.tick_output import Outcome, TickOutput
 from wbc.control.walking import CarryWalk, yaw_of
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
@@ -129,6 +130,8 @@ class CarryController:
         self.completed: list[str] = []
         self.failed: str | None = None
         self.readings: SensorReadings | None = None
+        #: the last tick's output (None before the first tick)
+        self.output: TickOutput | None = None
         self.com_target = self.com_nominal.copy()
         self.waist_offset = np.zeros(3)
         self.com_integral = np.zeros(2)
@@ -491,8 +494,63 @@ class CarryController:
             if v_target is not None and self.impedance.n_torque_joints:
                 for s in SIDES:
                     v_target[self.impedance.joints[s][: self.impedance.n_torque_joints]] = 0.0
+        self.output = self._output(solve_time)
         return JointCommand(
             q_target=q_target, tau_ff=tau_ff, solve_time_s=solve_time, v_target=v_target
+        )
+
+    def _output(self, solve_time: float) -> TickOutput:
+        """This tick's :class:`~wbc.control.tick_output.TickOutput` (after the solve)."""
+        e, r = self.estimator, self.refs
+        m_o, p_o = e.object_model()
+        running = not self.finished
+        levels = {t.name: k for k, level in enumerate(self.ik.stack.levels) for t in level}
+        return TickOutput(
+            time=self.readings.time if self.readings is not None else 0.0,
+            phase_index=self.index,
+            phase=self.phase_name,
+            action=self.phases[self.index].action if running else None,
+            failed=self.failed,
+            mode=self.modes.mode(r.walking),
+            holding=self.modes.holding,
+            refs=r.copy(),
+            com=self.data.com[0].copy(),
+            com_target=self.com_target,
+            com_ik=self.ik.com_position(),
+            hand_ik={s: self.ik.frame_pose(f"{s}_hand")[:3, 3] for s in SIDES},
+            zmp=e.zmp,
+            zmp_margin=e.zmp_margin,
+            hand_forces={s: e.hands[s].force for s in SIDES},
+            squeeze={s: self.squeeze_force(s) for s in SIDES},
+            load=e.load,
+            lifted=e.lifted,
+            identifying=e.identifying,
+            identification_frozen=e.frozen,
+            estimate=e.estimate,
+            grasp_pose=e.grasp_pose,
+            object_mass=m_o,
+            object_com=p_o,
+            waist_offset=self.waist_offset,
+            stabilizer_offset=self.stabilizer.offset,
+            ik=self.ik.diagnostics(),
+            ik_levels=levels,
+            walk=self.walk_plan,
+            solve_time_s=solve_time,
+        )
+
+    def outcome(self) -> Outcome:
+        """What the controller did over the run so far (see
+        :class:`~wbc.control.tick_output.Outcome`)."""
+        return Outcome(
+            completed=list(self.completed),
+            failed=self.failed,
+            phase=self.phase_name,
+            lift_refused=self.lift_refused,
+            lift_limit_n=self.lift_limit_n,
+            estimate=self.estimator.estimate,
+            feet={s: T.copy() for s, T in self.refs.feet.items()},
+            reanchor_shifts=list(self.reanchor_shifts),
+            ik_first_failure=self.ik.first_failure,
         )
 
     def _arm_impedance(

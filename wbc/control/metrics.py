@@ -6,18 +6,17 @@ controller never sees it.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from wbc.control.carry_ik import LOGGED_ROLES
+from wbc.control.modes import MODES
+from wbc.control.tick_output import Outcome, TickOutput
 from wbc.robot.model import Robot
 from wbc.scenario.model import Action, Scenario
 from wbc.sim.sensors import SensorReadings
 from wbc.sim.simulation import Simulation
-
-if TYPE_CHECKING:
-    from wbc.control.controller import CarryController
 
 SIDES = ("left", "right")
 #: [m] the box must rise this much above its start for a lifting scenario to succeed
@@ -82,13 +81,16 @@ class MetricsTracker:
         c, s = np.cos(psi), np.sin(psi)
         return np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1], rel[2]])
 
-    def update(self, c: CarryController, r: SensorReadings, solve_time: float) -> dict[str, Any]:
-        est, refs = c.estimator, c.refs
+    def update(self, o: TickOutput, r: SensorReadings) -> dict[str, Any]:
+        """Follow one tick (the controller's output ``o``, the readings after the step
+        ``r``); the log row."""
+        refs = o.refs
         truth = self.sim.ground_truth
-        action = c.phases[c.index].action if not c.finished else None
-        self.margin_now = est.zmp_margin
-        if np.isfinite(est.zmp_margin) or est.zmp_margin == -np.inf:
-            self.margins.append(est.zmp_margin)
+        action = o.action
+        solve_time = o.solve_time_s
+        self.margin_now = o.zmp_margin
+        if np.isfinite(o.zmp_margin) or o.zmp_margin == -np.inf:
+            self.margins.append(o.zmp_margin)
         self.solve_times.append(solve_time)
         if self.start_feet is None:
             self.start_feet = 0.5 * (refs.feet["left"][:3, 3] + refs.feet["right"][:3, 3])
@@ -104,32 +106,32 @@ class MetricsTracker:
             if self.slip_ref is None:
                 self.slip_ref = rel
             self.slip_max = max(self.slip_max, float(np.linalg.norm(rel - self.slip_ref)))
-            self.squeeze.append(min(c.squeeze_force(s) for s in SIDES))
+            self.squeeze.append(min(o.squeeze[s] for s in SIDES))
             if self.slip_max > 0.15:
                 self.object_dropped = True
-        if action is Action.LIFT and est.zmp is not None:
-            self.lift_zmp.append(est.zmp[:2].copy())
-        if (est.lifted and c.modes.holding and est.estimate is not None and action is not None
+        if action is Action.LIFT and o.zmp is not None:
+            self.lift_zmp.append(o.zmp[:2].copy())
+        if (o.lifted and o.holding and o.estimate is not None and action is not None
                 and action not in (Action.LIFT, Action.RELEASE, Action.STEP_BACK)):  # fmt: skip
-            _, p = est.object_model()  # the last estimate while the box is held
+            p = o.object_com  # the last estimate while the box is held
             self.com_error = float(np.linalg.norm(p[:2] - obj_com[:2]))
-        if (obj is not None and self.obj_z0 is not None and c.estimator.lifted
+        if (obj is not None and self.obj_z0 is not None and o.lifted
                 and action is not None and obj_pos[2] < 0.3 * self.obj_z0):  # fmt: skip
             self.object_dropped = True
-        self._walked(c)
-        e = est.estimate
+        self._walked()
+        e = o.estimate
         nan3 = np.full(3, np.nan)
         # the estimate against the truth in the frame it lives in: the grasp frame of the
         # encoders (a box slipping in the grasp moves its true CoG there)
         true_grasp, pitch = nan3, np.nan
-        if est.grasp_pose is not None and est.identifying:
-            o, R = est.grasp_pose
-            true_grasp = R.T @ (obj_com - o)
+        if o.grasp_pose is not None and o.identifying:
+            origin, R = o.grasp_pose
+            true_grasp = R.T @ (obj_com - origin)
             pitch = float(np.arctan2(-R[2, 0], R[0, 0]))
-            if (e is not None and e.lifted and np.isfinite(e.mass) and not est.frozen
-                    and action is not Action.LIFT):  # fmt: skip
+            if (e is not None and e.lifted and np.isfinite(e.mass)
+                    and not o.identification_frozen and action is not Action.LIFT):  # fmt: skip
                 self.ident = (e.com_grasp - true_grasp, e.com_grasp_std.copy(), e.mass_std)
-        diag = c.ik.diagnostics()
+        diag = o.ik
         active = (diag.active + [""] * ACTIVE_LOGGED)[:ACTIVE_LOGGED]
         if action is Action.PLACE:  # why a place falls short: the IK's hands and limits
             e_hands = diag.errors[_HANDS]
@@ -138,20 +140,21 @@ class MetricsTracker:
                 self.place_ik = (hands, list(diag.active))
         return dict(
             time=r.time,
-            phase=float(c.index),
-            zmp=est.zmp[:2] if est.zmp is not None else np.full(2, np.nan),
+            phase=float(o.phase_index),
+            mode=float(MODES.index(o.mode)),
+            zmp=o.zmp[:2] if o.zmp is not None else np.full(2, np.nan),
             zmp_ref=refs.zmp_ref,
-            zmp_margin=est.zmp_margin if np.isfinite(est.zmp_margin) else np.nan,
-            com=c.data.com[0].copy(),
-            com_target=c.com_target,
-            com_ik=c.ik.com_position(),
+            zmp_margin=o.zmp_margin if np.isfinite(o.zmp_margin) else np.nan,
+            com=o.com,
+            com_target=o.com_target,
+            com_ik=o.com_ik,
             left_foot=refs.feet["left"][:3, 3].copy(),
             right_foot=refs.feet["right"][:3, 3].copy(),
-            f_left_hand=est.hands["left"].force,
-            f_right_hand=est.hands["right"].force,
-            squeeze_left=c.squeeze_force("left"),
-            squeeze_right=c.squeeze_force("right"),
-            load=est.load,
+            f_left_hand=o.hand_forces["left"],
+            f_right_hand=o.hand_forces["right"],
+            squeeze_left=o.squeeze["left"],
+            squeeze_right=o.squeeze["right"],
+            load=o.load,
             mass_estimate=e.mass if e is not None else np.nan,
             mass_std=e.mass_std if e is not None else np.nan,
             com_estimate=e.com if e is not None else nan3,
@@ -160,14 +163,14 @@ class MetricsTracker:
             com_grasp_std=e.com_grasp_std if e is not None else nan3,
             true_com_grasp=true_grasp,
             grasp_pitch=pitch,
-            lifted=float(est.lifted),
-            waist_offset=c.waist_offset,
-            stabilizer_offset=c.stabilizer.offset,
+            lifted=float(o.lifted),
+            waist_offset=o.waist_offset,
+            stabilizer_offset=o.stabilizer_offset,
             gap=np.array([refs.gap["left"], refs.gap["right"]]),
             hand_target_left=refs.hand_target("left"),
             hand_target_right=refs.hand_target("right"),
-            hand_ref_left=c.ik.frame_pose("left_hand")[:3, 3],
-            hand_ref_right=c.ik.frame_pose("right_hand")[:3, 3],
+            hand_ref_left=o.hand_ik["left"],
+            hand_ref_right=o.hand_ik["right"],
             true_hand_left=self.sim.data.site_xpos[self.sim.mm.frame_sites["left_hand"]].copy(),
             true_hand_right=self.sim.data.site_xpos[self.sim.mm.frame_sites["right_hand"]].copy(),
             solve_time_us=solve_time * 1e6,
@@ -183,7 +186,7 @@ class MetricsTracker:
         )
 
     def finish(
-        self, c: CarryController, fell: bool, wall: float, error: str | None = None
+        self, outcome: Outcome, fell: bool, wall: float, error: str | None = None
     ) -> dict[str, Any]:
         """The run's metrics; ``error``: the :class:`~wbc.errors.WbcError` that stopped the
         loop (``"SimulationError: ..."``), if any: the run failed, and that is why."""
@@ -191,23 +194,23 @@ class MetricsTracker:
         true_mass = truth.object_mass if self.scenario.world.object is not None else None
         if self.scenario.world.object is not None and self.scenario.world.object.mass == 0.0:
             true_mass = 0.0
-        e = c.estimator.estimate
+        e = outcome.estimate
         ident = float(e.mass) if e is not None and np.isfinite(e.mass) else None
         err = None
         if ident is not None and true_mass:
             err = 100.0 * abs(ident - true_mass) / true_mass
-        feet = 0.5 * (c.refs.feet["left"][:3, 3] + c.refs.feet["right"][:3, 3])
+        feet = 0.5 * (outcome.feet["left"][:3, 3] + outcome.feet["right"][:3, 3])
         obj = truth.object_pose()
         place_err = None
         if obj is not None and any(p.action is Action.PLACE for p in self.scenario.phases):
             place_err = float(np.linalg.norm(obj[0] - self.place))
         walked = None
         if self.start_feet is not None and self.sim.ground_truth is not None:
-            walked = self._walked(c)
+            walked = self._walked()
         st = np.array(self.solve_times) * 1e6
         lift = np.array(self.lift_zmp)
         shift = float(np.max(np.linalg.norm(lift - lift[0], axis=1))) if len(lift) else None
-        completed = list(c.completed)
+        completed = list(outcome.completed)
         # A scenario that lifts succeeds only if the box really left its stand (truth:
         # a grasp that never held the box completes every phase without lifting it).
         lifts = self.obj_z0 is not None and any(
@@ -216,7 +219,7 @@ class MetricsTracker:
         lifted = not lifts or self.max_rise >= MIN_LIFT_RISE
         placed = place_err is None or place_err <= self.scenario.place_tolerance
         success = (error is None and not fell and not self.object_dropped
-                   and c.failed is None and lifted and placed
+                   and outcome.failed is None and lifted and placed
                    and len(completed) == len(self.scenario.phases))  # fmt: skip
         margin = float(np.min(self.margins)) if self.margins else None
         return {
@@ -230,13 +233,13 @@ class MetricsTracker:
             "failed_phase": None
             if success
             else (
-                c.failed
-                or c.phase_name
+                outcome.failed
+                or outcome.phase
                 or ("settle" if fell else None)
                 or ("place" if not placed else "lift")
             ),
-            "lift_refused": bool(c.lift_refused),
-            "lift_limit_n": c.lift_limit_n,
+            "lift_refused": bool(outcome.lift_refused),
+            "lift_limit_n": outcome.lift_limit_n,
             "true_object_mass_kg": true_mass,
             "identified_object_mass_kg": ident,
             "mass_error_pct": err,
@@ -260,7 +263,7 @@ class MetricsTracker:
             "walked_distance_m": walked,
             "place_error_m": place_err,
             # [x m, y m, yaw rad] each reanchor moved the references by (controller.reanchor)
-            "reanchor_shifts": [[float(v) for v in d] for d in c.reanchor_shifts],
+            "reanchor_shifts": [[float(v) for v in d] for d in outcome.reanchor_shifts],
             "squeeze_force_n": float(np.median(self.squeeze)) if self.squeeze else None,
             "object_slip_m": self.slip_max if self.slip_ref is not None else None,
             # None when no tick was solved (a run stopped at its first tick)
@@ -275,8 +278,10 @@ class MetricsTracker:
             "compensation": self.scenario.controller.compensation.value,
             "final_feet_center": feet,
             # the first failed IK solve (stack, message, conflicting rows, levels before)
-            "ik_first_failure": c.ik.first_failure,
-            "failure_reason": None if success else self._reason(fell, placed, place_err, c, error),
+            "ik_first_failure": outcome.ik_first_failure,
+            "failure_reason": None
+            if success
+            else self._reason(fell, placed, place_err, outcome, error),
         }
 
     def _reason(
@@ -284,7 +289,7 @@ class MetricsTracker:
         fell: bool,
         placed: bool,
         place_err: float | None,
-        c: CarryController,
+        outcome: Outcome,
         error: str | None = None,
     ) -> str:
         """One line on why the run failed, with what the IK saw where it explains it."""
@@ -294,8 +299,8 @@ class MetricsTracker:
             text = "fell"
         elif self.object_dropped:
             text = "the box was dropped"
-        elif c.failed is not None:
-            text = f"phase '{c.failed}' failed"
+        elif outcome.failed is not None:
+            text = f"phase '{outcome.failed}' failed"
         elif not placed and place_err is not None:
             text = f"the box is {100 * place_err:.1f} cm from its place target"
         else:
@@ -310,7 +315,7 @@ class MetricsTracker:
                 text += f", held by the hard rows {', '.join(active)}"
         return text
 
-    def _walked(self, c: CarryController) -> float:
+    def _walked(self) -> float:
         """Largest forward distance of the measured feet midpoint from the start [m]."""
         d, mm = self.sim.data, self.sim.mm
         mid = 0.5 * (

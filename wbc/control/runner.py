@@ -235,7 +235,8 @@ def run_scenario(
         fell = fall.update(sim.time, pos, sim.data.xmat[torso_body].reshape(3, 3))
         if fell and fall_phase is None:
             fall_phase = ctrl.phase_name or ("settle" if ctrl.finished else None)
-        row = tracker.update(ctrl, readings, cmd.solve_time_s)
+        assert ctrl.output is not None  # set by every tick
+        row = tracker.update(ctrl.output, readings)
         row.update(log_columns(readings, sim))  # q, world-frame wrenches, box quat (replays)
         row["q_target"] = q_target
         if log_sensed:
@@ -245,7 +246,7 @@ def run_scenario(
             cop_errors.append(float(np.linalg.norm(row["zmp"] - cop[:2])))
         log.record(**row)
         if observers is not None:
-            observers.tick(readings, ctrl)
+            observers.tick(readings, ctrl.output)
         if fell or tracker.object_dropped:
             break
         if not quiet and now - last_print >= 1.0:
@@ -259,7 +260,7 @@ def run_scenario(
         print(file=sys.stderr)
     if not ctrl.finished and ctrl.failed is None:
         ctrl.failed = ctrl.phase_name or "timeout"
-    metrics = tracker.finish(ctrl, fall.fell, wall, error)
+    metrics = tracker.finish(ctrl.outcome(), fall.fell, wall, error)
     metrics.update(
         scenario=scenario.name,
         robot=robot.name,

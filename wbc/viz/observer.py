@@ -10,7 +10,8 @@ which no observer wants a frame costs nothing.
 
 :func:`frame_from_state` builds the frame from what the loop has: the sensor
 readings, the simulation (the box pose, for display only) and, when there is
-one, the controller (references, phase, targets), read by duck typing.
+one, the controller's per-tick output (:class:`~wbc.control.tick_output.TickOutput`:
+references, phase, targets, estimates, the IK's last solve).
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ from typing import Any, Protocol
 import numpy as np
 import pinocchio as pin
 
-from wbc.control.carry_ik import LOGGED_ROLES, LOGGED_UNITS
+from wbc.control.carry_ik import LOGGED_ROLES, LOGGED_UNITS, Diagnostics
+from wbc.control.tick_output import TickOutput
 from wbc.robot.model import Robot
 from wbc.viz.frame import SENSORS, Footstep, VizFrame, convex_hull, sole_corners
 from wbc.viz.ik_panel import IKDiagnostics
@@ -69,12 +71,13 @@ class Observers:
             o.on_start(sim)
         self.startup_s = time.perf_counter() - t0  # before the loop: not a per-tick cost
 
-    def tick(self, readings: Any, controller: Any = None) -> None:
-        """After a control tick: observers may build the frame from ``readings``."""
+    def tick(self, readings: Any, output: TickOutput | None = None) -> None:
+        """After a control tick: observers may build the frame from ``readings`` and the
+        controller's ``output``."""
         sim, data = self.sim, self._data
         assert sim is not None and data is not None, "on_start() first"  # caller's bug
         self.on_tick(
-            float(sim.time), lambda: frame_from_state(sim.robot, data, readings, sim, controller)
+            float(sim.time), lambda: frame_from_state(sim.robot, data, readings, sim, output)
         )
 
     def on_tick(self, t: float, frame: FrameFn) -> None:
@@ -129,17 +132,12 @@ def support_polygon(robot: Robot, data: pin.Data, contacts: Sequence[str]) -> np
 
 
 def frame_from_state(
-    robot: Robot, data: pin.Data, readings: Any, sim: Any = None, controller: Any = None
+    robot: Robot, data: pin.Data, readings: Any, sim: Any = None, output: TickOutput | None = None
 ) -> VizFrame:
-    """A frame from the loop's live objects (``data`` is scratch Pinocchio data).
-
-    Controller attributes are optional and read if present: ``phase_name``,
-    ``refs.zmp_ref``, ``refs.feet`` (sole targets, (4, 4)), ``com_target``,
-    ``refs.hand_target(side)``, ``estimator.object_model()`` (mass [kg], CoG [m]),
-    ``walk_plan.footsteps`` (``(side, position)`` pairs) or ``footsteps`` (objects with
-    ``side``, ``position``, ``yaw``), ``ik.diagnostics()`` (``errors`` in ``LOGGED_ROLES``
-    order, ``residuals``, ``active``) with the levels of ``ik.stack.levels``.
-    """
+    """A frame from the loop's live objects (``data`` is scratch Pinocchio data) and the
+    controller's per-tick ``output``: its phase, ZMP reference, sole, hand and CoM
+    targets, measured ZMP, the held object's model (the augmented CoM), the walk's
+    footsteps and the IK's last solve."""
     q = np.asarray(readings.q, dtype=float)
     pin.framesForwardKinematics(robot.model, data, q)
     com = pin.centerOfMass(robot.model, data, q).copy()
@@ -154,8 +152,8 @@ def frame_from_state(
         if pose is not None:
             frame.box_pose = np.eye(4)
             frame.box_pose[:3, 3], frame.box_pose[:3, :3] = pose
-    if controller is not None:
-        _controller_fields(frame, controller, robot)
+    if output is not None:
+        _controller_fields(frame, output, robot)
     return frame
 
 
@@ -179,51 +177,32 @@ def _zmp(readings: Any) -> np.ndarray | None:
     return np.array([-moment[1] / force[2], moment[0] / force[2], 0.0])
 
 
-def _controller_fields(frame: VizFrame, c: Any, robot: Robot) -> None:
-    frame.phase = str(getattr(c, "phase_name", "") or "")
-    refs = getattr(c, "refs", None)
-    zmp_ref = getattr(refs, "zmp_ref", None)
-    if zmp_ref is not None:
-        z = np.asarray(zmp_ref, dtype=float)
-        frame.zmp_reference = np.array([z[0], z[1], 0.0])
-    feet = getattr(refs, "feet", None) or {}
-    for side, T in feet.items():
+def _controller_fields(frame: VizFrame, o: TickOutput, robot: Robot) -> None:
+    frame.phase = o.phase or ""
+    refs = o.refs
+    z = np.asarray(refs.zmp_ref, dtype=float)
+    frame.zmp_reference = np.array([z[0], z[1], 0.0])
+    for side, T in refs.feet.items():
         frame.targets[f"{side}_foot"] = np.asarray(T, dtype=float)
-    if refs is not None and hasattr(refs, "hand_target"):
-        for side in ("left", "right"):
-            frame.targets[f"{side}_hand"] = _as_pose(refs.hand_target(side))
-    com_target = getattr(c, "com_target", None)
-    if com_target is not None:
-        frame.targets["com"] = _as_pose(com_target)
-    estimator = getattr(c, "estimator", None)
-    zmp = getattr(estimator, "zmp", None)
-    if zmp is not None:  # the controller's own measured ZMP (it accounts for the feet)
-        z = np.asarray(zmp, dtype=float)
-        frame.zmp_measured = np.array([z[0], z[1], 0.0])
-    if estimator is not None and getattr(c, "holding", False):
-        m_o, p_o = estimator.object_model()
-        if m_o > 0.0:
-            frame.com_augmented = (robot.mass * frame.com + m_o * np.asarray(p_o)) / (
-                robot.mass + m_o
-            )
-    frame.ik = ik_diagnostics(getattr(c, "ik", None))
-    plan = getattr(c, "walk_plan", None)
-    for step in getattr(plan, "footsteps", None) or getattr(c, "footsteps", None) or []:
+    for side in ("left", "right"):
+        frame.targets[f"{side}_hand"] = _as_pose(refs.hand_target(side))
+    frame.targets["com"] = _as_pose(o.com_target)
+    if o.zmp is not None:  # the controller's own measured ZMP (it accounts for the feet)
+        frame.zmp_measured = np.array([o.zmp[0], o.zmp[1], 0.0])
+    if o.holding and o.object_mass > 0.0:
+        m_o, p_o = o.object_mass, o.object_com
+        frame.com_augmented = (robot.mass * frame.com + m_o * np.asarray(p_o)) / (robot.mass + m_o)
+    frame.ik = ik_diagnostics(o.ik, o.ik_levels)
+    for step in o.walk.footsteps if o.walk is not None else []:
         position = np.asarray(step.position, dtype=float)
         frame.footsteps.append(Footstep(str(step.side), position, float(step.yaw)))
 
 
-def ik_diagnostics(ik: Any) -> IKDiagnostics | None:
-    """What the controller's IK (``wbc.control.carry_ik.CarryIK``) did at its last solve,
-    with each role's level in the current stack; None without ``diagnostics()``."""
-    diagnostics = getattr(ik, "diagnostics", None)
-    if diagnostics is None:
-        return None
-    d = diagnostics()
+def ik_diagnostics(d: Diagnostics, levels: dict[str, int]) -> IKDiagnostics:
+    """The IK's last solve (:class:`~wbc.control.carry_ik.Diagnostics`) for the panel,
+    with each task's priority level in the stack solved (``levels``, by task name)."""
     errors = np.asarray(d.errors, dtype=float)
     n = min(len(errors), len(LOGGED_ROLES))
-    stack_levels = getattr(getattr(ik, "stack", None), "levels", None) or []
-    levels = {t.name: k for k, level in enumerate(stack_levels) for t in level}
     active = [str(a) for a in d.active]
     return IKDiagnostics(
         roles=LOGGED_ROLES[:n],
@@ -232,7 +211,7 @@ def ik_diagnostics(ik: Any) -> IKDiagnostics | None:
         residuals=np.array(d.residuals, dtype=float),
         active=active,
         n_active=len(active),
-        levels=levels,
+        levels=dict(levels),
     )
 
 
