@@ -63,12 +63,14 @@ def _eq(x: object, y: object) -> bool:
 def test_a_behaviour_leaves_the_view_as_it_was(action: Action) -> None:
     """Phases read the view and return commands: the references they were given stay."""
     refs = holding(BOX)
+    walks = action in (Action.WALK, Action.STEP_BACK)
     v = view(action, refs=refs.copy(), estimates=estimates(squeeze={"left": 20.0, "right": 20.0}),
-             perceived_box=(BOX, np.array([0.3, 0.4, 0.3])))  # fmt: skip
+             perceived_box=(BOX, np.array([0.3, 0.4, 0.3])),
+             targets={"goal": (0.2, 0.0, 0.1)} if walks else None)  # fmt: skip
     b = make_behaviour(v.phase)
     b.enter(v)
     b.start(v)
-    for t in (0.0, 0.5, 1.0, 2.5):
+    for t in (0.0, 0.5, 1.0, 2.0, 2.5, 3.0):
         assert isinstance(b.update(at(v, t)), Command)
     assert _same(v.refs, refs)
 

@@ -6,6 +6,14 @@ One :meth:`CarryController.tick` per control period. It reads only
 base pose from the free joint as a stand-in for a state estimator) and the
 perceived box pose and size; never the simulator's object mass, CoG or
 contact forces.
+
+The controller owns the state: the references, the estimator, the IK and the modes
+(:mod:`wbc.control.modes`). The phase behaviours (:mod:`wbc.control.phases`) read a
+:class:`~wbc.control.phase_io.PhaseView` and return a
+:class:`~wbc.control.phase_io.Command`, which :meth:`CarryController._apply` applies;
+what a tick computed is :attr:`CarryController.output`
+(:class:`~wbc.control.tick_output.TickOutput`), what the run did
+:meth:`CarryController.outcome`.
 """
 
 from __future__ import annotations
@@ -275,7 +283,7 @@ class CarryController:
             t=t,
             dt=self.dt,
             time=self.readings.time if self.readings is not None else None,
-            refs=self.refs.copy(),
+            refs=self.refs,
             estimates=Estimates(
                 lifted=e.lifted,
                 identifying=e.identifying,
@@ -513,7 +521,7 @@ class CarryController:
             failed=self.failed,
             mode=self.modes.mode(r.walking),
             holding=self.modes.holding,
-            refs=r.copy(),
+            refs=r,
             com=self.data.com[0].copy(),
             com_target=self.com_target,
             com_ik=self.ik.com_position(),

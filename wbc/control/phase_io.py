@@ -86,7 +86,7 @@ def _no_overload() -> float | None:
 
 @dataclass(frozen=True)
 class PhaseView:
-    """What a phase behaviour may read, one tick (read-only: ``refs`` is a copy).
+    """What a phase behaviour may read, one tick (read-only).
 
     Attributes:
         phase: the phase's configuration (``targets``, ``duration``, ...).
@@ -94,8 +94,9 @@ class PhaseView:
         t: time since the phase began [s].
         dt: control period [s].
         time: the sensor readings' time [s] (None before the first reading).
-        refs: the references as they are (a copy: :meth:`References.copy` it to return
-            new ones in :attr:`Command.refs`).
+        refs: the controller's references, not to be changed: a behaviour returns new
+            ones in :attr:`Command.refs`, edited on a :meth:`References.copy`
+            (tests/test_phase_behaviours.py checks that none changes them).
         estimates: the estimator's view of the box and the hands.
         body: the robot's constants.
         palm_midpoint: midpoint of the grasp points from the encoders [m], shape (3,).

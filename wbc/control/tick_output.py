@@ -37,7 +37,7 @@ class TickOutput:
         failed: the phase that failed (None: none).
         mode: the controller's mode (:class:`~wbc.control.modes.Mode`).
         holding: a box may be held (before the release).
-        refs: the references the IK was given this tick (a copy): feet (4, 4) by side,
+        refs: the references the IK was given this tick: feet (4, 4) by side,
             ``zmp_ref`` (2,), ``gap`` by side, ``hand_target(side)`` (3,), ...
         com: robot CoM from the encoders and the base pose [m], shape (3,).
         com_target: the robot CoM the balance task asked for [m], shape (3,).
