@@ -45,7 +45,7 @@ class TickOutput:
         hand_ik: the IK reference model's grasp points [m], shape (3,) by side.
         zmp: measured ZMP [m], shape (3,) (None: feet unloaded).
         zmp_margin: signed distance of the measured ZMP inside the support polygon [m]
-            (positive inside; NaN without a ZMP).
+            (positive inside; -inf with no foot in contact).
         hand_forces: filtered, tared wrist forces on the hands [N], shape (3,) by side.
         squeeze: measured inward force of each hand [N], by side.
         load: vertical load of the object on both hands [N] (positive pulling down).
