@@ -117,7 +117,12 @@ def test_bad_palm_names_file_and_key(tmp_path, palm, key, words):
         load_robot(path)
     assert info.value.key == key and str(path) in str(info.value) and words in str(info.value)
     if words == "unknown key":
-        assert sorted(info.value.choices or []) == ["depth", "left_axis", "right_axis", "wrist_pitch"]
+        assert sorted(info.value.choices or []) == [
+            "depth",
+            "left_axis",
+            "right_axis",
+            "wrist_pitch",
+        ]
 
 
 def test_grasp_phases_need_the_robots_palm(tmp_path):
