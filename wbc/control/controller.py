@@ -336,19 +336,36 @@ class CarryController:
         walk with a 3 kg box."""
         self.refs.hold_at({s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES})
 
+    @property
+    def arms_position_controlled(self) -> bool:
+        """Whether the grasp is held by the arms' joint positions alone
+        (``controller.arm_torque_joints: 0``, the G1), not by the grasp impedance."""
+        return self.config.controller.arm_torque_joints == 0
+
+    def held_hands(self) -> dict[str, np.ndarray]:
+        """Where the hands are held now [m], shape (3,) by side: under grasp impedance the
+        palms (encoders); with position-controlled arms the IK's hands, whose joint targets
+        the arms follow (the palms sag behind them by ``tau / kp``: a target put on the
+        palms moves the hands back by that much, each time)."""
+        if self.arms_position_controlled:
+            return {s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES}
+        return {s: p.copy() for s, p in self.hand_measured.items()}
+
     def release_arms(self) -> None:
-        """Back from :meth:`hold_arms` to the grasp impedance, its targets where the palms are."""
+        """Back from :meth:`hold_arms` to the grasp impedance, its targets where the hands are
+        held (:meth:`held_hands`)."""
         if self.arms_held is None:
             return
         self.arms_held = None
         self.impedance.n_torque_joints = self.config.controller.arm_torque_joints
         r = self.refs
+        held = self.held_hands()
         # The compensation's box moves from the old reference to the palms over
         # controller.box_reference_blend_s: moved at once (Talos: 5 cm), it jumped the CoM
         # target by 5 mm in one tick and the measured ZMP by 8 cm towards the toes.
         now = self.readings.time if self.readings is not None else 0.0
-        self._box_blend = (now, r.box_center - self.palm_midpoint)
-        r.hold_at(self.hand_measured)
+        self._box_blend = (now, r.box_center - 0.5 * (held["left"] + held["right"]))
+        r.hold_at(held)
 
     def walk_height(self) -> float:
         """Height of the augmented CoM above the ground [m], for the LIPM of the gait."""

@@ -393,7 +393,11 @@ class Place(Behaviour):
         c.setting_down = a > self.TOUCH_FROM or not c.config.controller.set_down_filter
         if a > self.TOUCH_FROM and c.estimator.load < self.touch_load:
             self.touched = t
-            comply(c)  # hold the box where it rests
+            # Hold the box where it rests. Position-controlled arms already hold it there:
+            # the IK keeps the hands short of their targets (the G1: 1.5 cm back, 2.5 cm up),
+            # and targets moved onto the palms dragged the box 2-3 cm back on its stand.
+            if not c.arms_position_controlled:
+                comply(c)
             if self.targets.unload_time > 0.0 and c.readings is not None:
                 m = c.set_down_mass.value if c.set_down_mass is not None else self.weight / G
                 load = max(c.estimator.load, 0.0)
