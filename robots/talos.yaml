@@ -27,6 +27,11 @@ sole:
   center: [-0.0058, 0.0]
 balance:             # the carry controller's balance feedback (docs/theory.md section 7)
   dcm_gain: 1.0              # [m/m] DCM feedback while walking (off: carry_box 3.00 -> 1.71 cm)
+  # Standing with the box, no joint's inverse statics above 0.8 of its effort limit, or the
+  # box is brought in (wbc.control.effort): with 20 kg at 0.34 m the torso pitch needed 1.02
+  # of its 200 N m standing and the hip pitch 1.05 of its 160 N m in single support (about
+  # twice its standing share: 0.46); 0-15 kg boxes stay below 0.7.
+  effort_ratio: 0.8          # [1]
 gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
   step_duration: 1.2         # [s] (with the 10 kg box: at 0.9 s the weight transfer overshot)
   double_support_ratio: 0.4

@@ -300,6 +300,10 @@ READ_LATER: dict[str, tuple[str, tuple[str, ...]]] = {
     "controller.squeeze.friction": ("once the box is identified (adaptive squeeze)", CONTROL),
     "controller.squeeze.pad_radius": ("once the box is identified (adaptive squeeze)", CONTROL),
     "controller.squeeze.max_force": ("once the box is identified (adaptive squeeze)", CONTROL),
+    "controller.effort.ratio": ("standing with a lifted box (and the adaptive squeeze)", CONTROL),
+    "controller.effort.gain": ("standing with a lifted box", ("wbc/control/effort.py",)),
+    "controller.effort.speed": ("standing with a lifted box", ("wbc/control/effort.py",)),
+    "controller.effort.max_pull": ("standing with a lifted box", ("wbc/control/effort.py",)),
     "phases[stand].targets.tilt": (
         "holding a lifted box that is being identified",
         ("wbc/control/phases.py",),

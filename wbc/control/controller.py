@@ -19,6 +19,7 @@ import pinocchio as pin
 from wbc.control.arm_impedance import ArmImpedance
 from wbc.control.carry_ik import CarryIK, StackChoice, check_scenario_stacks
 from wbc.control.dcm import DcmFeedback
+from wbc.control.effort import EffortFit
 from wbc.control.estimation import Estimator
 from wbc.control.filters import FallingLowPass, Unload
 from wbc.control.foot_damping import FootDamping, FootDampingGains
@@ -26,7 +27,7 @@ from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
-from wbc.control.walking import CarryWalk, yaw_of
+from wbc.control.walking import CarryWalk, body_pose, yaw_of
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import ModelError
@@ -140,6 +141,11 @@ class CarryController:
         self.com_integral = np.zeros(2)
         self._compensating_since: float | None = None  # [s] when the compensation began
         self.dcm: DcmFeedback | None = None  # with stabilizer.dcm_gain > 0
+        ratio = robot.config.balance.effort_ratio if cfg.effort.ratio is None else cfg.effort.ratio
+        self.effort = EffortFit(robot, cfg.effort, ratio, self.dt)  # the held box brought in
+        self._effort_moving = False
+        self.squeeze_limit = float("inf")  # [N] per hand, what the arms can squeeze
+        self._bound_time: float | None = None
         self._dcm_weight = 0.0  # 0 -> 1 while walking (see _dcm_offset)
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
@@ -390,6 +396,7 @@ class CarryController:
         cfg = self.config.controller
         zmp_ref = r.zmp_override if r.zmp_override is not None else r.balance_xy
         r.zmp_ref = np.asarray(zmp_ref, dtype=float)
+        self._fit_effort()
         com, feedback = self._com_target()
         self.ik.set_com(com, offset=feedback)
         self.com_target = self.ik.robot_com_target()
@@ -479,7 +486,7 @@ class CarryController:
         if cfg.safety > 0.0 and self.estimator.lifted:  # friction carries the identified box
             m_o, p_o = self.estimator.object_model()
             need = squeeze_needed(m_o, self._grasp_offset(p_o), self.refs.normal("right"), cfg)
-            target = max(target, min(need, cfg.max_force))
+            target = max(target, min(need, cfg.max_force, self._squeeze_bound()))
         step = cfg.rate * self.dt
         self.f_squeeze_des += float(np.clip(target - self.f_squeeze_des, -step, step))
         f_meas = 0.5 * sum(self.squeeze_force(s) for s in SIDES)
@@ -678,6 +685,45 @@ class CarryController:
         if n_dropped == 0:
             return self.ik.solve(now)
         return without_lowest_levels(self.ik.stack, n_dropped, lambda: self.ik.solve(now))
+
+    #: [s] between two evaluations of the arms' squeeze bound (two inverse statics)
+    SQUEEZE_BOUND_PERIOD = 0.1
+
+    def _squeeze_bound(self) -> float:
+        """The squeeze per hand [N] the arms can add to the posture's load within the
+        effort ratio (:meth:`wbc.control.effort.EffortFit.squeeze_bound`), refreshed every
+        :attr:`SQUEEZE_BOUND_PERIOD`."""
+        now = self.readings.time if self.readings is not None else 0.0
+        if self._bound_time is None or now - self._bound_time >= self.SQUEEZE_BOUND_PERIOD:
+            r = self.refs
+            share = support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+            f = self._hand_load()
+            self.squeeze_limit = self.effort.squeeze_bound(
+                self.ik.q, share, {s: f for s in SIDES}, r.normals
+            )
+            self._bound_time = now
+        return self.squeeze_limit
+
+    def _fit_effort(self) -> None:
+        """Standing with the lifted box (a ``stand`` phase), bring the held point towards the
+        body while the posture asks a joint for more than ``controller.effort.ratio`` of its
+        limit (:mod:`wbc.control.effort`); the identification restarts once it stops moving
+        (the samples of the saturated, sagging posture biased the 20 kg box's mass by 3.5 %)."""
+        r = self.refs
+        standing = not self.finished and self.holding and self.estimator.lifted
+        standing = standing and self.phases[self.index].action is Action.STAND and not r.walking
+        step = 0.0
+        if standing:
+            share = support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+            f = self._hand_load()
+            step = self.effort.step(self.ik.q, share, {s: f for s in SIDES})
+        if step > 0.0:
+            _, _, yaw = body_pose(r.feet)
+            r.box_center[:2] -= step * np.array([np.cos(yaw), np.sin(yaw)])
+            self._effort_moving = True
+        elif self._effort_moving:
+            self._effort_moving = False
+            self.estimator.restart_identification()
 
     def _feedforward(self, q_ref: np.ndarray) -> np.ndarray:
         """Gravity torques of the upper body and of the measured hand load [N m], shape (n,);

@@ -163,6 +163,9 @@ class MetricsTracker:
             lifted=float(est.lifted),
             waist_offset=c.waist_offset,
             stabilizer_offset=c.stabilizer.offset,
+            effort_ratio=c.effort.ratio,
+            effort_pull=c.effort.pulled,
+            squeeze_limit=c.squeeze_limit,
             gap=np.array([refs.gap["left"], refs.gap["right"]]),
             hand_target_left=refs.hand_target("left"),
             hand_target_right=refs.hand_target("right"),
@@ -262,6 +265,8 @@ class MetricsTracker:
             # [x m, y m, yaw rad] each reanchor moved the references by (controller.reanchor)
             "reanchor_shifts": [[float(v) for v in d] for d in c.reanchor_shifts],
             "squeeze_force_n": float(np.median(self.squeeze)) if self.squeeze else None,
+            # [m] the held box brought towards the body for the actuators (wbc.control.effort)
+            "effort_pull_m": c.effort.pulled,
             "object_slip_m": self.slip_max if self.slip_ref is not None else None,
             # None when no tick was solved (a run stopped at its first tick)
             "solve_time_us": {

@@ -286,7 +286,9 @@ class Walk(Behaviour):
         tg = self.targets
         x, y, yaw = body_pose(c.refs.feet)
         if tg.goal_from_place is not None:
-            gx, gy = np.asarray(c.place_position[:2], dtype=float) + tg.goal_from_place
+            # as much closer as the held box was brought in (wbc.control.effort)
+            ahead = c.effort.pulled * np.array([np.cos(yaw), np.sin(yaw)])
+            gx, gy = np.asarray(c.place_position[:2], dtype=float) + tg.goal_from_place + ahead
             return float(gx), float(gy), yaw
         dx, dy, dyaw = tg.goal
         cy, sy = np.cos(yaw), np.sin(yaw)

@@ -118,6 +118,9 @@ class BalanceConfig(StrictModel):
     #: [m/m] DCM feedback on the CoM reference while walking: on Talos with the 10 kg box
     #: it moved the side step's min ZMP margin 1.7 -> 3.6 cm
     dcm_gain: NonNegative = 1.0
+    #: [1] share of each joint's effort limit the standing posture holding a box may ask for
+    #: before the box is brought in (wbc.control.effort; 0: never)
+    effort_ratio: NonNegative = 0.0
 
 
 class PalmConfig(StrictModel):

@@ -97,6 +97,20 @@ class SqueezeConfig(StrictModel):
     max_force: Positive = 400.0  # [N] bound of the adaptive squeeze per hand
 
 
+class EffortConfig(StrictModel):
+    """The held box brought in while the standing posture asks a joint for more than a share
+    of its effort limit (:mod:`wbc.control.effort`), in the phases that stand holding it."""
+
+    #: [1] share of each joint's effort limit the inverse statics of the standing posture
+    #: (double support, the measured load in the hands) may reach; single support about
+    #: doubles the legs' share and the walk adds its dynamics (0: off). None: the robot
+    #: file's (``balance.effort_ratio`` in robots/*.yaml)
+    ratio: NonNegative | None = None
+    gain: Positive = 0.1  # [m/s] per unit of excess share: the speed of the held point
+    speed: Positive = 0.02  # [m/s] the held point moves towards the body at most this fast
+    max_pull: NonNegative = 0.08  # [m] and at most this far
+
+
 class ArmImpedanceConfig(StrictModel):
     """Grasp-point impedance of the arms while holding (wbc.control.arm_impedance)."""
 
@@ -145,6 +159,7 @@ class ControllerConfig(StrictModel):
     stabilizer: StabilizerConfig = Field(default_factory=StabilizerConfig)
     ft: FTConfig = Field(default_factory=FTConfig)
     squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
+    effort: EffortConfig = Field(default_factory=EffortConfig)
     arm_impedance: ArmImpedanceConfig = Field(default_factory=ArmImpedanceConfig)
     #: while walking, hold the box with position-controlled arms (the squeeze as a torque
     #: feed-forward) rather than the grasp impedance, whose compliant arms sway the box.
