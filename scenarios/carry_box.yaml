@@ -68,7 +68,7 @@ controller:
   # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
   # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
   # at most what the arms can add within robots/talos.yaml's balance.effort_ratio of their
-  # effort limits (wbc.control.effort: about 190 N in the carry posture; at 240 N the
+  # effort limits (wbc.control.effort: 190-220 N in the carry posture; at 240 N the
   # shoulders saturated and the arms dropped a 15 kg box).
   # Ramped up from the contact force: started at 150 N the palms jolted the body.
   squeeze: {force: 150.0, integral_limit: 0.5, max_offset: 0.05, safety: 1.5, ramp_from_contact: true}

@@ -97,8 +97,8 @@ class EffortFit:
         unit, into the box; shape (3,) by side), the torques are linear in the squeeze, and
         the joints it loads (the arms') bound it. ``inf`` when off (ratio 0).
 
-        Talos at the 10 kg carry posture: 190 N at 0.8 of the shoulders' 150 N m (saturated
-        at 235 N: at 240 N the arms dropped a 15 kg box)."""
+        Talos in the 20 kg box's carry posture: about 190 N at 0.8 of the shoulders' 150 N m
+        (saturated at 235 N: at 240 N the arms dropped a 15 kg box); 15 kg: 207-222 N."""
         if self.limit_ratio <= 0.0:
             return float("inf")
         tau0 = standing_torques(self.robot, self._data, q, share_left, hand_forces)
