@@ -708,7 +708,8 @@ class CarryController:
         """Standing with the lifted box (a ``stand`` phase), bring the held point towards the
         body while the posture asks a joint for more than ``controller.effort.ratio`` of its
         limit (:mod:`wbc.control.effort`); the identification restarts once it stops moving
-        (the samples of the saturated, sagging posture biased the 20 kg box's mass by 3.5 %)."""
+        (samples taken while a saturated posture sags, or while the box moves in, are not
+        those of a still hold)."""
         r = self.refs
         standing = not self.finished and self.holding and self.estimator.lifted
         standing = standing and self.phases[self.index].action is Action.STAND and not r.walking
