@@ -62,9 +62,11 @@ controller:
   # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
   # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
   # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
-  # at most 190 N: at 240 N the shoulders saturated and the arms dropped a 15 kg box.
+  # at most what the arms can add within robots/talos.yaml's balance.effort_ratio of their
+  # effort limits (wbc.control.effort; at 240 N the shoulders saturated and the arms dropped a
+  # 15 kg box).
   # Ramped up from the contact force: started at 150 N the palms jolted the body.
-  squeeze: {force: 150.0, integral_limit: 0.5, max_offset: 0.05, safety: 1.5, max_force: 190.0, ramp_from_contact: true}
+  squeeze: {force: 150.0, integral_limit: 0.5, max_offset: 0.05, safety: 1.5, ramp_from_contact: true}
   # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
   # between the palms in the hold and the robot fell.
   arm_impedance: {d_linear: 150.0}
