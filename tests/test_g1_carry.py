@@ -31,3 +31,13 @@ def test_g1_carries_its_box_to_the_place_stand(tmp_path):
     log = np.load(tmp_path / "log.npz")
     box = log["true_object_position"][-1]
     assert box[0] > 1.3  # on the place stand, not left on the post at x = 0.3
+
+
+def test_g1_sets_a_3kg_box_down_on_its_target(tmp_path):
+    """Position-controlled arms sag behind the IK's hands under the box: with its targets put
+    on the palms at the place's start and again at the touch-down, the 3 kg box was set
+    down 5.3 cm off (docs/results.md, "G1 over masses and CoG offsets"); now 2.6 cm."""
+    scenario = load_scenario("carry_box_g1", overrides=["world.object.mass=3"])
+    m = run_scenario(scenario, tmp_path, quiet=True).metrics
+    assert m["success"] and m["phases_completed"][-1] == "step_back"
+    assert m["place_error_m"] < 0.04
