@@ -27,6 +27,7 @@ import pinocchio as pin
 from wbc.control.arm_impedance import ArmImpedance
 from wbc.control.carry_ik import CarryIK, StackChoice, check_scenario_stacks
 from wbc.control.dcm import DcmFeedback
+from wbc.control.effort import EffortFit
 from wbc.control.estimation import Estimator
 from wbc.control.filters import FallingLowPass
 from wbc.control.foot_damping import FootDamping, FootDampingGains
@@ -37,7 +38,7 @@ from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
 from wbc.control.tick_output import Outcome, TickOutput
-from wbc.control.walking import CarryWalk, yaw_of
+from wbc.control.walking import CarryWalk, body_pose, yaw_of
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import ModelError
@@ -146,6 +147,11 @@ class CarryController:
         self.com_integral = np.zeros(2)
         self._compensating_since: float | None = None  # [s] when the compensation began
         self.dcm: DcmFeedback | None = None  # with stabilizer.dcm_gain > 0
+        ratio = robot.config.balance.effort_ratio if cfg.effort.ratio is None else cfg.effort.ratio
+        self.effort = EffortFit(robot, cfg.effort, ratio, self.dt)  # the held box brought in
+        self._effort_moving = False
+        self.squeeze_limit = float("inf")  # [N] per hand, what the arms can squeeze
+        self._bound_time: float | None = None
         self._dcm_weight = 0.0  # 0 -> 1 while walking (see _dcm_offset)
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
@@ -308,6 +314,8 @@ class CarryController:
             holding=self.modes.holding,
             lift_refused=self.modes.refused is not None,
             overload=self._overload_limit,
+            effort_pulled=self.effort.pulled,
+            arms_position_controlled=self.arms_position_controlled,
         )
 
     def _apply(self, cmd: Command) -> None:
@@ -431,19 +439,36 @@ class CarryController:
         walk with a 3 kg box."""
         self.refs.hold_at({s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES})
 
+    @property
+    def arms_position_controlled(self) -> bool:
+        """Whether the grasp is held by the arms' joint positions alone
+        (``controller.arm_torque_joints: 0``, the G1), not by the grasp impedance."""
+        return self.config.controller.arm_torque_joints == 0
+
+    def held_hands(self) -> dict[str, np.ndarray]:
+        """Where the hands are held now [m], shape (3,) by side: under grasp impedance the
+        palms (encoders); with position-controlled arms the IK's hands, whose joint targets
+        the arms follow (the palms sag behind them by ``tau / kp``: a target put on the
+        palms moves the hands back by that much, each time)."""
+        if self.arms_position_controlled:
+            return {s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES}
+        return {s: p.copy() for s, p in self.hand_measured.items()}
+
     def release_arms(self) -> None:
-        """Back from :meth:`hold_arms` to the grasp impedance, its targets where the palms are."""
+        """Back from :meth:`hold_arms` to the grasp impedance, its targets where the hands are
+        held (:meth:`held_hands`)."""
         if self.modes.arms is None:
             return
         self.modes.arms = None
         self.impedance.n_torque_joints = self.config.controller.arm_torque_joints
         r = self.refs
+        held = self.held_hands()
         # The compensation's box moves from the old reference to the palms over
         # controller.box_reference_blend_s: moved at once (Talos: 5 cm), it jumped the CoM
         # target by 5 mm in one tick and the measured ZMP by 8 cm towards the toes.
         now = self.readings.time if self.readings is not None else 0.0
-        self._box_blend = (now, r.box_center - self.palm_midpoint)
-        r.hold_at(self.hand_measured)
+        self._box_blend = (now, r.box_center - 0.5 * (held["left"] + held["right"]))
+        r.hold_at(held)
 
     def walk_height(self) -> float:
         """Height of the augmented CoM above the ground [m], for the LIPM of the gait."""
@@ -467,6 +492,7 @@ class CarryController:
         cfg = self.config.controller
         zmp_ref = r.zmp_override if r.zmp_override is not None else r.balance_xy
         r.zmp_ref = np.asarray(zmp_ref, dtype=float)
+        self._fit_effort()
         com, feedback = self._com_target()
         self.ik.set_com(com, offset=feedback)
         self.com_target = self.ik.robot_com_target()
@@ -544,6 +570,9 @@ class CarryController:
             object_com=p_o,
             waist_offset=self.waist_offset,
             stabilizer_offset=self.stabilizer.offset,
+            effort_ratio=self.effort.ratio,
+            effort_pull=self.effort.pulled,
+            squeeze_limit=self.squeeze_limit,
             ik=self.ik.diagnostics(),
             ik_levels=levels,
             walk=self.walk_plan,
@@ -562,6 +591,7 @@ class CarryController:
             estimate=self.estimator.estimate,
             feet={s: T.copy() for s, T in self.refs.feet.items()},
             reanchor_shifts=list(self.reanchor_shifts),
+            effort_pull=self.effort.pulled,
             ik_first_failure=self.ik.first_failure,
         )
 
@@ -611,7 +641,7 @@ class CarryController:
         if cfg.safety > 0.0 and self.estimator.lifted:  # friction carries the identified box
             m_o, p_o = self.estimator.object_model()
             need = squeeze_needed(m_o, self._grasp_offset(p_o), self.refs.normal("right"), cfg)
-            target = max(target, min(need, cfg.max_force))
+            target = max(target, min(need, cfg.max_force, self._squeeze_bound()))
         step = cfg.rate * self.dt
         self.f_squeeze_des += float(np.clip(target - self.f_squeeze_des, -step, step))
         f_meas = 0.5 * sum(self.squeeze_force(s) for s in SIDES)
@@ -814,6 +844,46 @@ class CarryController:
         if n_dropped == 0:
             return self.ik.solve(now)
         return without_lowest_levels(self.ik.stack, n_dropped, lambda: self.ik.solve(now))
+
+    #: [s] between two evaluations of the arms' squeeze bound (two inverse statics)
+    SQUEEZE_BOUND_PERIOD = 0.1
+
+    def _squeeze_bound(self) -> float:
+        """The squeeze per hand [N] the arms can add to the posture's load within the
+        effort ratio (:meth:`wbc.control.effort.EffortFit.squeeze_bound`), refreshed every
+        :attr:`SQUEEZE_BOUND_PERIOD`."""
+        now = self.readings.time if self.readings is not None else 0.0
+        if self._bound_time is None or now - self._bound_time >= self.SQUEEZE_BOUND_PERIOD:
+            r = self.refs
+            share = support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+            f = self._hand_load()
+            self.squeeze_limit = self.effort.squeeze_bound(
+                self.ik.q, share, {s: f for s in SIDES}, r.normals
+            )
+            self._bound_time = now
+        return self.squeeze_limit
+
+    def _fit_effort(self) -> None:
+        """Standing with the lifted box (a ``stand`` phase), bring the held point towards the
+        body while the posture asks a joint for more than ``controller.effort.ratio`` of its
+        limit (:mod:`wbc.control.effort`); the identification restarts once it stops moving
+        (samples taken while a saturated posture sags, or while the box moves in, are not
+        those of a still hold)."""
+        r = self.refs
+        standing = not self.finished and self.modes.holding and self.estimator.lifted
+        standing = standing and self.phases[self.index].action is Action.STAND and not r.walking
+        step = 0.0
+        if standing:
+            share = support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+            f = self._hand_load()
+            step = self.effort.step(self.ik.q, share, {s: f for s in SIDES})
+        if step > 0.0:
+            _, _, yaw = body_pose(r.feet)
+            r.box_center[:2] -= step * np.array([np.cos(yaw), np.sin(yaw)])
+            self._effort_moving = True
+        elif self._effort_moving:
+            self._effort_moving = False
+            self.estimator.restart_identification()
 
     def _feedforward(self, q_ref: np.ndarray) -> np.ndarray:
         """Gravity torques of the upper body and of the measured hand load [N m], shape (n,);

@@ -166,6 +166,9 @@ class MetricsTracker:
             lifted=float(o.lifted),
             waist_offset=o.waist_offset,
             stabilizer_offset=o.stabilizer_offset,
+            effort_ratio=o.effort_ratio,
+            effort_pull=o.effort_pull,
+            squeeze_limit=o.squeeze_limit,
             gap=np.array([refs.gap["left"], refs.gap["right"]]),
             hand_target_left=refs.hand_target("left"),
             hand_target_right=refs.hand_target("right"),
@@ -265,6 +268,8 @@ class MetricsTracker:
             # [x m, y m, yaw rad] each reanchor moved the references by (controller.reanchor)
             "reanchor_shifts": [[float(v) for v in d] for d in outcome.reanchor_shifts],
             "squeeze_force_n": float(np.median(self.squeeze)) if self.squeeze else None,
+            # [m] the held box brought towards the body for the actuators (wbc.control.effort)
+            "effort_pull_m": outcome.effort_pull,
             "object_slip_m": self.slip_max if self.slip_ref is not None else None,
             # None when no tick was solved (a run stopped at its first tick)
             "solve_time_us": {

@@ -108,6 +108,11 @@ class PhaseView:
         lift_refused: the lift refused the load (eq. 11): the box goes back down.
         overload: the limit of eq. 11 [N] when the measured hand load is above it for the
             current posture, else None (a call: only the lift asks).
+        effort_pulled: how far the held box was brought towards the body for the joints'
+            effort limits [m] (:mod:`wbc.control.effort`; the walk to the place stops that
+            much closer).
+        arms_position_controlled: the grasp is held by the arms' joint positions alone
+            (``controller.arm_torque_joints: 0``), not by the grasp impedance.
     """
 
     phase: PhaseConfig
@@ -126,6 +131,8 @@ class PhaseView:
     holding: bool = True
     lift_refused: bool = False
     overload: Callable[[], float | None] = _no_overload
+    effort_pulled: float = 0.0
+    arms_position_controlled: bool = False
 
     def walk_height(self, com_z: float) -> float:
         """Height of the augmented CoM above the ground [m] for a robot CoM at ``com_z``

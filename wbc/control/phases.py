@@ -310,7 +310,9 @@ class Walk(Behaviour):
         tg = self.targets
         x, y, yaw = body_pose(r.feet)
         if tg.goal_from_place is not None:
-            gx, gy = np.asarray(v.place_position[:2], dtype=float) + tg.goal_from_place
+            # as much closer as the held box was brought in (wbc.control.effort)
+            ahead = v.effort_pulled * np.array([np.cos(yaw), np.sin(yaw)])
+            gx, gy = np.asarray(v.place_position[:2], dtype=float) + tg.goal_from_place + ahead
             return float(gx), float(gy), yaw
         dx, dy, dyaw = tg.goal
         cy, sy = np.cos(yaw), np.sin(yaw)
@@ -430,7 +432,11 @@ class Place(Behaviour):
         cmd = Command(refs=r, load=self._load(a, v))
         if a > self.TOUCH_FROM and e.load < self.touch_load:
             self.touched = t
-            comply(r, v.palm_midpoint)  # hold the box where it rests
+            # Hold the box where it rests. Position-controlled arms already hold it there:
+            # the IK keeps the hands short of their targets (the G1: 1.5 cm back, 2.5 cm up),
+            # and targets moved onto the palms dragged the box 2-3 cm back on its stand.
+            if not v.arms_position_controlled:
+                comply(r, v.palm_midpoint)
             if self.targets.unload_time > 0.0 and v.time is not None:
                 m = e.set_down_mass if e.set_down_mass is not None else self.weight / G
                 load = max(e.load, 0.0)

@@ -58,6 +58,10 @@ class TickOutput:
         object_com: its CoG [m], shape (3,).
         waist_offset: the waist shift of eqs. 12-13 [m], shape (3,).
         stabilizer_offset: the ZMP feedback's CoM offset [m], shape (2,).
+        effort_ratio: the worst joint's share of its effort limit in the standing posture
+            [1] (:mod:`wbc.control.effort`).
+        effort_pull: how far the held box was brought towards the body for it [m].
+        squeeze_limit: the squeeze per hand the arms can add within the effort ratio [N].
         ik: the IK's last solve: role errors, level residuals, active rows, role levels.
         ik_levels: the priority level of each task of the stack solved, by task name.
         walk: the walk being followed (or last followed), None before any.
@@ -90,6 +94,9 @@ class TickOutput:
     object_com: np.ndarray
     waist_offset: np.ndarray
     stabilizer_offset: np.ndarray
+    effort_ratio: float
+    effort_pull: float
+    squeeze_limit: float
     ik: Diagnostics
     ik_levels: dict[str, int]
     walk: CarryWalk | None
@@ -109,6 +116,7 @@ class Outcome:
         estimate: the identification's last result.
         feet: the sole references at the end, homogeneous (4, 4) by side.
         reanchor_shifts: ``[x m, y m, yaw rad]`` of each reanchor, shape (3,) each.
+        effort_pull: how far the held box was brought towards the body [m] (the last).
         ik_first_failure: the first failed IK solve (stack, message, rows, levels).
     """
 
@@ -120,4 +128,5 @@ class Outcome:
     estimate: ObjectEstimate | None
     feet: dict[str, np.ndarray]
     reanchor_shifts: list[np.ndarray]
+    effort_pull: float
     ik_first_failure: dict[str, Any] | None
