@@ -70,7 +70,7 @@ controller:
   # effort limits (wbc.control.effort: 190-220 N in the carry posture; at 240 N the
   # shoulders saturated and the arms dropped a 15 kg box).
   # Ramped up from the contact force: started at 150 N the palms jolted the body.
-  squeeze: {force: 150.0, integral_limit: 0.5, max_offset: 0.05, safety: 1.5, ramp_from_contact: true}
+  squeeze: {force: 150.0, max_offset: 0.05, safety: 1.5, ramp_from_contact: true}
   # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
   # between the palms in the hold and the robot fell.
   arm_impedance: {d_linear: 150.0}

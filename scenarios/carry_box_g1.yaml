@@ -61,7 +61,7 @@ controller:
   # is identified (safety 2, the controller's friction 0.8, the studs' 3 cm lever, at most
   # 60 N): a CoG 3 cm forward of the grasp tipped the box 10 degrees in the hands as it
   # was lowered and it was set down 6-9 cm off target.
-  squeeze: {force: 40.0, integral_limit: 0.5, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
+  squeeze: {force: 40.0, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
 phases:
   - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat

@@ -24,7 +24,7 @@ controller:
   # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk): this
   # scenario's lift and its load check (eq. 11) were measured with it free.
   stack_override: {pelvis: {weight: 0.0}}
-  squeeze: {force: 180.0, integral_limit: 0.5, max_offset: 0.05}
+  squeeze: {force: 180.0, max_offset: 0.05}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat

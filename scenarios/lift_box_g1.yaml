@@ -26,7 +26,7 @@ controller:
   identified_blend_s: 1.5
   leg_feedforward: true
   weight_blend_s: 1.5
-  squeeze: {force: 40.0, integral_limit: 0.5, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
+  squeeze: {force: 40.0, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
 phases:
   - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat

@@ -79,7 +79,7 @@ class SqueezeConfig(StrictModel):
 
     force: Positive = 100.0  # desired inward force per hand [N]
     gain: NonNegative = 2.0  # integral gain on the force error [1/s]
-    integral_limit: NonNegative = 0.3  # |integral| <= this fraction of the force
+    integral_limit: NonNegative = 0.5  # |integral| <= this fraction of the force
     preload: NonNegative = 0.005  # [m] palm target inside the measured palm position
     approach_speed: Positive = 0.08  # inward speed before contact [m/s]
     max_offset: Positive = 0.12  # bound of the inward hand offset [m]
