@@ -104,6 +104,7 @@ PUSH = ("faults.push={force: 300.0, duration: 0.01}",)
 PUSHES = ("faults.pushes=[{force: 300.0, duration: 0.01}]",)
 STAB = ("controller.stabilizer.enabled=true",)
 DCM = ("controller.stabilizer.dcm_gain=0.5",)
+DCMI = (*DCM, "controller.stabilizer.dcm_integral_gain=3.0")
 GUARD = ("controller.stabilizer.enabled=true", "controller.stabilizer.foot_damping=true")
 
 PROBES: dict[str, Probe] = {
@@ -139,8 +140,26 @@ PROBES: dict[str, Probe] = {
     "controller.stabilizer.foot_damping": _p(
         "controller.stabilizer.foot_damping=true", scenario=S, base=STAB
     ),
-    "controller.stabilizer.foot_damping_gain": _p(
-        "controller.stabilizer.foot_damping_gain=4.0", scenario=S, base=GUARD
+    "controller.stabilizer.foot_damping_admittance": _p(
+        "controller.stabilizer.foot_damping_admittance=0.05", scenario=S, base=GUARD
+    ),
+    "controller.stabilizer.foot_damping_leak_s": _p(
+        "controller.stabilizer.foot_damping_leak_s=0.01", scenario=S, base=GUARD
+    ),
+    "controller.stabilizer.foot_damping_max_angle": _p(
+        "controller.stabilizer.foot_damping_max_angle=0.000001", scenario=S, base=GUARD
+    ),
+    "controller.stabilizer.foot_damping_max_rate": _p(
+        "controller.stabilizer.foot_damping_max_rate=0.0001", scenario=S, base=GUARD
+    ),
+    "controller.stabilizer.foot_damping_min_force": _p(
+        "controller.stabilizer.foot_damping_min_force=5000.0", scenario=S, base=GUARD
+    ),
+    "controller.stabilizer.foot_damping_cop_margin": _p(
+        "controller.stabilizer.foot_damping_cop_margin=0.1", scenario=S, base=GUARD
+    ),
+    "controller.stabilizer.zmp_split": _p(
+        "controller.stabilizer.zmp_split=false", scenario=S, base=GUARD
     ),
     "controller.stabilizer.com_integral_gain": _p(
         "controller.stabilizer.com_integral_gain=0.5", scenario=S, base=STAB
@@ -151,6 +170,15 @@ PROBES: dict[str, Probe] = {
         base=(*STAB, "controller.stabilizer.com_integral_gain=1.0"),
     ),
     "controller.stabilizer.dcm_gain": _p(*DCM, phase="side_step"),
+    "controller.stabilizer.dcm_integral_gain": _p(
+        "controller.stabilizer.dcm_integral_gain=3.0", phase="side_step", base=DCM
+    ),
+    "controller.stabilizer.dcm_integral_leak_s": _p(
+        "controller.stabilizer.dcm_integral_leak_s=0.01", phase="side_step", base=DCMI
+    ),
+    "controller.stabilizer.dcm_integral_max": _p(
+        "controller.stabilizer.dcm_integral_max=0.0000000001", phase="side_step", base=DCMI
+    ),
     "controller.stabilizer.dcm_cutoff_hz": _p(
         "controller.stabilizer.dcm_cutoff_hz=2.0", phase="side_step", base=DCM
     ),
@@ -242,6 +270,7 @@ PROBES: dict[str, Probe] = {
 LATER_WALK = "a walk target: shapes the plan made at the walk's start (its first ticks hold still)"
 LIFT_WORK = "the lift's compensation is being changed in another branch: not probed here"
 CONTROL = ("wbc/control/controller.py",)
+HANGING = "needs a lifted box in the hands (a phase started alone holds none)"
 
 #: key -> (why the first ticks do not show it, the modules that read it)
 READ_LATER: dict[str, tuple[str, tuple[str, ...]]] = {
@@ -295,6 +324,9 @@ READ_LATER: dict[str, tuple[str, tuple[str, ...]]] = {
         ("wbc/control/phases.py",),
     ),
     "controller.stabilizer.dcm_fade_s": ("as a walk starts and after it", CONTROL),
+    "controller.stabilizer.hand_wrench": (HANGING, CONTROL),
+    "controller.stabilizer.hand_wrench_cutoff_hz": (HANGING, CONTROL),
+    "controller.stabilizer.hand_wrench_max_offset": (HANGING, CONTROL),
     "controller.gait_generator": (LATER_WALK, ("wbc/control/phases.py",)),
     "controller.squeeze.safety": ("once the box is identified (adaptive squeeze)", CONTROL),
     "controller.squeeze.friction": ("once the box is identified (adaptive squeeze)", CONTROL),

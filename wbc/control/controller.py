@@ -22,6 +22,7 @@ from wbc.control.dcm import DcmFeedback
 from wbc.control.estimation import Estimator
 from wbc.control.filters import FallingLowPass, Unload
 from wbc.control.foot_damping import FootDamping, FootDampingGains
+from wbc.control.hand_wrench import HandWrenchOffset, uncompensated_zmp_shift
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
 from wbc.control.stabilizer import ZmpStabilizer
@@ -144,8 +145,24 @@ class CarryController:
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
         self.f_squeeze = 0.0  # [N] commanded push per hand
+        st, balance = cfg.stabilizer, robot.config.balance
+        admittance = st.foot_damping_admittance
         self.foot_damping = FootDamping(
-            robot, self.dt, FootDampingGains(k=cfg.stabilizer.foot_damping_gain)
+            robot,
+            self.dt,
+            FootDampingGains(
+                admittance=balance.foot_damping_admittance if admittance is None else admittance,
+                leak=st.foot_damping_leak_s,
+                max_angle=st.foot_damping_max_angle,
+                max_rate=st.foot_damping_max_rate,
+                min_force=st.foot_damping_min_force,
+                margin=st.foot_damping_cop_margin,
+                split=st.zmp_split,
+            ),
+        )
+        #: the robot-CoM offset against the hand load the compensation does not carry
+        self.hand_wrench = HandWrenchOffset(
+            self.dt, st.hand_wrench_cutoff_hz, st.hand_wrench_max_offset
         )
         self.impedance = ArmImpedance(robot, cfg.arm_impedance, cfg.arm_torque_joints)
         self.impedance_active = False
@@ -405,7 +422,7 @@ class CarryController:
             v_target = (q_target - prev) / self.dt
         self._q_ref_prev = q_target.copy()
         if cfg.stabilizer.foot_damping:
-            self.foot_damping.update(readings, r.feet, r.zmp_ref)
+            self.foot_damping.update(readings, r.feet, r.zmp_ref, r.soles_down())
             self.foot_damping.apply(q_target)
         if self.impedance_active:
             self._arm_impedance(readings, q_target, tau_ff)
@@ -502,7 +519,8 @@ class CarryController:
         lifted = self.estimator.identifying or filtered_set_down
         holding_pose = r.hands_active or self.unload is not None
         mass, point, shift = 0.0, np.zeros(3), np.zeros(3)
-        if holding_pose and carrying and lifted and m_o > 0.0:
+        compensating = holding_pose and carrying and lifted and m_o > 0.0
+        if compensating:
             # Faded in over compensation_ramp_s: switched on at once, the CoM target jumped
             # 3 cm back at the lift's start and the ZMP hit the toes.
             now = self.readings.time if self.readings is not None else 0.0
@@ -527,10 +545,41 @@ class CarryController:
         bound = cfg.stabilizer.com_integral_max
         self.com_integral = np.clip(self.com_integral, -bound, bound)
         feedback = self.com_integral.copy()
+        if cfg.stabilizer.hand_wrench:  # before the DCM feedback: its reference includes it
+            # only for a box hanging in the hands: while it rests on a stand (the squeeze,
+            # the set-down) the arms are struts between the legs and the box, and a CoM
+            # following their wrenches closed a loop through the stand (the squeeze's load
+            # swung by 80 N, the ZMP from heel to toe)
+            hanging = compensating and not self.setting_down and self.unload is None
+            feedback += self._hand_wrench_offset(mass, point, hanging)
         feedback += self._dcm_offset(robot_com[:2] + feedback)
         if cfg.stabilizer.enabled and self.estimator.zmp is not None:
             feedback += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
         return com, feedback
+
+    def _hand_wrench_offset(self, mass: float, point: np.ndarray, active: bool) -> np.ndarray:
+        """The robot-CoM offset [m], shape (2,), against the ZMP shift of the measured hand
+        wrenches beyond the compensated object (``mass`` [kg] at ``point`` [m], shape (3,),
+        with the walk's planned acceleration; :mod:`wbc.control.hand_wrench`); decaying
+        while the hands hold nothing (``active`` False)."""
+        if not active:
+            return self.hand_wrench.fade()
+        r = self.refs
+        acc = None
+        if r.walking:  # the box accelerates with the augmented CoM (LIPM: omega^2 (c - p))
+            acc = (G / self.walk_height()) * (r.balance_xy[:2] - r.zmp_ref[:2])
+        hands = [self.estimator.hands[s] for s in SIDES]
+        shift = uncompensated_zmp_shift(
+            self.robot.mass,
+            r.zmp_ref,
+            np.array([h.point for h in hands]),
+            np.array([h.force for h in hands]),
+            np.array([h.torque for h in hands]),
+            mass,
+            point,
+            acc,
+        )
+        return self.hand_wrench.update(shift)
 
     def _dcm_offset(self, com_xy: np.ndarray) -> np.ndarray:
         """The DCM feedback's CoM offset [m], shape (2,) (``stabilizer.dcm_gain``, else the
@@ -549,14 +598,24 @@ class CarryController:
         if gain <= 0.0:
             return np.zeros(2)
         if self.dcm is None:
+            k_i = st.dcm_integral_gain
             self.dcm = DcmFeedback(
-                gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
+                gain,
+                self.walk_height(),
+                self.dt,
+                st.dcm_cutoff_hz,
+                st.dcm_max_offset,
+                self.robot.config.balance.dcm_integral_gain if k_i is None else k_i,
+                st.dcm_integral_leak_s,
+                st.dcm_integral_max,
             )
         self.dcm.set_height(self.walk_height())
         target = 1.0 if self.refs.walking else 0.0
         rate = self.dt / st.dcm_fade_s if st.dcm_fade_s > 0.0 else 1.0
         self._dcm_weight += float(np.clip(target - self._dcm_weight, -rate, rate))
-        offset = self.dcm.update(com_xy, self.data.com[0][:2], self._support_shift())
+        offset = self.dcm.update(
+            com_xy, self.data.com[0][:2], self._support_shift(), self._dcm_weight > 0.0
+        )
         return self._dcm_weight * offset
 
     def _measured_sole(self, side: str) -> pin.SE3:

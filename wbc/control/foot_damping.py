@@ -1,12 +1,18 @@
-"""Foot damping control (HRP-2's ankle strategy) on position-controlled ankles.
+"""Foot damping (ankle CoP admittance, HRP-2's and mc_rtc's) on position-controlled ankles.
 
-For each foot carrying weight, the measured centre of pressure (its ankle F/T
-sensor) is driven to a desired one (the reference ZMP clipped into that sole) by
-offsetting the ankle pitch and roll joint targets:
-``d(delta)/dt = k (cop_desired - cop_measured) - delta / T``, clamped. A stiff
-position-controlled ankle shifts the CoP by centimetres for milliradians, so this
-keeps each sole flat on the floor and its CoP off the edges, where the foot would
-start to tip.
+For each foot carrying weight, the measured centre of pressure (its ankle F/T sensor) is
+driven to its desired one (:mod:`wbc.control.zmp_split`: the desired ZMP split between the
+feet) by offsetting the ankle pitch and roll joint targets as an admittance on the ankle
+torque error:
+
+``d(delta)/dt = A f_z (cop_desired - cop_measured) - delta / T``
+
+``A`` [rad/(N m s)] the ankle's angular velocity per N m of torque error (mc_rtc's CoP
+admittance, 0.01 on HRP-4, acts the same way on its foot tasks' couple error), ``f_z`` the
+foot's measured vertical force [N], ``T`` [s] the leak that brings the offsets back to the
+IK's ankles; the rate and the angle are bounded. A stiff position-controlled ankle moves
+the CoP by centimetres for milliradians: this keeps each CoP where the split wants it and
+off the sole's edges, where the foot would start to tip.
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wbc.control.zmp_split import Sole, center_targets, split_zmp
 from wbc.models.zmp import cop_from_foot_wrenches
 from wbc.robot.model import Robot
 from wbc.sim.sensors import SensorReadings
@@ -24,20 +31,26 @@ SIDES = ("left", "right")
 
 @dataclass
 class FootDampingGains:
-    """Gains: ``k`` [rad/(m s)] on the CoP error, leak time ``T`` [s], bound [rad]."""
+    """Admittance ``A`` [rad/(N m s)], leak ``T`` [s], bounds of the angle [rad] and of its
+    rate [rad/s], the least vertical force [N] of a regulated foot, the desired CoPs' margin
+    inside the sole [m], and whether the desired ZMP is split between the feet in double
+    support (False: each desired CoP at its sole centre)."""
 
-    k: float = 2.0
+    admittance: float = 0.01
     leak: float = 1.0
-    max_angle: float = 0.08
-    min_force: float = 50.0  # [N] a foot with less is not regulated
+    max_angle: float = 0.05
+    max_rate: float = 0.2
+    min_force: float = 50.0
+    margin: float = 0.02
+    split: bool = True
 
 
 class FootDamping:
     """Ankle pitch/roll target offsets from the ankle F/T sensors.
 
     Args:
-        robot: the robot (ankle joints ``leg_<side>_5/6_joint``-like: found as the joints
-            moving the sole frame about y and x).
+        robot: the robot (ankle joints found as the joints moving the sole frame about y
+            and x).
         dt: control period [s].
         gains: controller gains.
     """
@@ -55,35 +68,53 @@ class FootDamping:
             self.joints[side] = (pitch, roll)
         self.delta = {s: np.zeros(2) for s in SIDES}  # (pitch, roll) [rad]
         sole = robot.config.sole
-        self.half = np.array([0.5 * sole.length, 0.5 * sole.width]) - 0.02
+        self.half = np.array([0.5 * sole.length, 0.5 * sole.width])
         self.center = np.array(sole.center)
+        #: this tick's desired and measured CoPs [m], shape (2,), and desired shares, by side
+        self.cop_desired = {s: np.zeros(2) for s in SIDES}
+        self.cop_measured = {s: np.full(2, np.nan) for s in SIDES}
+        self.share = {s: 0.0 for s in SIDES}
+
+    def soles(self, feet: dict[str, np.ndarray]) -> dict[str, Sole]:
+        """The soles of the reference foot poses (4, 4) by side."""
+        out = {}
+        for s in SIDES:
+            T = feet[s]
+            c, sn = T[0, 0], T[1, 0]
+            norm = float(np.hypot(c, sn)) or 1.0
+            R = np.array([[c, -sn], [sn, c]]) / norm
+            out[s] = Sole(T[:2, 3] + R @ self.center, R, self.half)
+        return out
 
     def update(
-        self, readings: SensorReadings, soles: dict[str, np.ndarray], zmp_ref: np.ndarray
+        self,
+        readings: SensorReadings,
+        feet: dict[str, np.ndarray],
+        zmp_ref: np.ndarray,
+        down: tuple[str, ...] = SIDES,
     ) -> None:
-        """One tick; ``soles`` are the reference sole poses (4, 4) by side."""
+        """One tick; ``feet`` are the reference sole poses (4, 4) by side, ``zmp_ref`` the
+        desired ZMP [m], shape (2,), ``down`` the sides the contact schedule has down."""
         g = self.gains
-        fz = {s: readings.wrenches[f"{s}_ankle_ft"].force[2] for s in SIDES}
-        total = max(fz["left"] + fz["right"], 1e-6)
+        soles = self.soles(feet)
+        targets = (split_zmp if g.split else center_targets)(zmp_ref, soles, down, g.margin)
         for side in SIDES:
             w = readings.wrenches[f"{side}_ankle_ft"]
             d = self.delta[side]
-            if w.force[2] < g.min_force:
+            self.cop_desired[side] = targets[side].cop
+            self.share[side] = targets[side].share
+            fz = float(w.force[2])
+            if fz < g.min_force or side not in down:
+                self.cop_measured[side] = np.full(2, np.nan)
                 d -= self.dt * d / g.leak
                 continue
             cop = cop_from_foot_wrenches([w.point], [w.force], [w.torque])[:2]
-            T = soles[side]
-            centre = T[:2, 3] + T[:2, :2] @ self.center
-            local_ref = T[:2, :2].T @ (np.asarray(zmp_ref)[:2] - centre)
-            # Single support: the stance foot's CoP at the reference ZMP; double support:
-            # each CoP at its sole centre (the split between the feet is the body's).
-            share = fz[side] / total
-            local_ref = local_ref * np.clip((share - 0.6) / 0.3, 0.0, 1.0)
-            desired = centre + T[:2, :2] @ np.clip(local_ref, -self.half, self.half)
-            err = T[:2, :2].T @ (desired - cop)  # in the sole frame
+            self.cop_measured[side] = cop
+            err = soles[side].rotation.T @ (targets[side].cop - cop)  # in the sole frame [m]
             # pitch (about y): +angle presses the toe (+x); roll (about x): +angle presses -y
-            rate = np.array([g.k * err[0], -g.k * err[1]]) - d / g.leak
-            d += self.dt * rate
+            torque_error = fz * np.array([err[0], -err[1]])  # [N m]
+            rate = g.admittance * torque_error - d / g.leak
+            d += self.dt * np.clip(rate, -g.max_rate, g.max_rate)
             np.clip(d, -g.max_angle, g.max_angle, out=d)
 
     def apply(self, q_target: np.ndarray) -> None:

@@ -163,6 +163,7 @@ class MetricsTracker:
             lifted=float(est.lifted),
             waist_offset=c.waist_offset,
             stabilizer_offset=c.stabilizer.offset,
+            **_balance_columns(c),
             gap=np.array([refs.gap["left"], refs.gap["right"]]),
             hand_target_left=refs.hand_target("left"),
             hand_target_right=refs.hand_target("right"),
@@ -319,3 +320,26 @@ class MetricsTracker:
         start = self.start_feet if self.start_feet is not None else mid
         self._max_walk = max(getattr(self, "_max_walk", 0.0), float(mid[0] - start[0]))
         return self._max_walk
+
+
+def _balance_columns(c: CarryController) -> dict[str, Any]:
+    """The balance feedback's quantities this tick (docs/architecture.md, log.npz): the DCM
+    error and the integral's CoM offset [m], (2,); the hand wrenches' uncompensated ZMP
+    shift and its CoM offset [m], (2,); each foot's desired and measured CoP [m], (2,), its
+    desired force share, and its ankle offsets (pitch, roll) [rad], (2,)."""
+    dcm = c.dcm
+    fd = c.foot_damping
+    out: dict[str, Any] = dict(
+        dcm_error=dcm.error.copy() if dcm is not None else np.zeros(2),
+        dcm_integral_offset=(
+            -dcm.integral_gain * dcm.integral.value if dcm is not None else np.zeros(2)
+        ),
+        hand_wrench_shift=c.hand_wrench.shift.copy(),
+        hand_wrench_offset=c.hand_wrench.offset.copy(),
+    )
+    for s in ("left", "right"):
+        out[f"cop_desired_{s}"] = np.asarray(fd.cop_desired[s], float).copy()
+        out[f"cop_measured_{s}"] = np.asarray(fd.cop_measured[s], float).copy()
+        out[f"foot_share_{s}"] = float(fd.share[s])
+        out[f"ankle_offset_{s}"] = fd.delta[s].copy()
+    return out

@@ -118,6 +118,10 @@ class BalanceConfig(StrictModel):
     #: [m/m] DCM feedback on the CoM reference while walking: on Talos with the 10 kg box
     #: it moved the side step's min ZMP margin 1.7 -> 3.6 cm
     dcm_gain: NonNegative = 1.0
+    #: [1/s] the DCM error's leaky integral [m s] on the CoM reference (0: off)
+    dcm_integral_gain: NonNegative = 0.0
+    #: [rad/(N m s)] foot damping's ankle admittance (used with ``stabilizer.foot_damping``)
+    foot_damping_admittance: NonNegative = 0.01
 
 
 class PalmConfig(StrictModel):

@@ -44,27 +44,67 @@ class Action(str, Enum):
 
 
 class StabilizerConfig(StrictModel):
-    """Balance feedback on the CoM reference: the DCM feedback while walking (on by default),
-    a slow integral of the measured CoM error, and, off by default, the ZMP feedback (HRP-2
-    style: ``dcom = -zmp_gain (zmp_measured - zmp_ref)`` low-passed, clamped to
-    ``max_offset``; on, gain 0.1-1.0, the G1 fell in the squat or dropped the box) and foot
-    damping.
+    """Balance feedback of the carry controller, every gain in one place (robot-specific
+    values ``None`` here: the robot file's ``balance:`` section, robots/*.yaml).
+
+    The parts, each of them off by its switch or a zero gain (docs/results.md, "Balance
+    feedback", measures each):
+
+    - DCM feedback on the CoM reference while walking (:mod:`wbc.control.dcm`):
+      ``c_c = c_r - k e - k_I I(e)``, ``e`` the measured minus the planned DCM [m], ``I``
+      its leaky integral [m s] (time constant ``dcm_integral_leak_s``, bounded so that
+      ``k_I |I| <= dcm_integral_max``, reset when the plan's frame moves and when no walk
+      runs), the whole offset bounded by ``dcm_max_offset``.
+    - the measured hand wrenches as external wrenches of the balance model
+      (:mod:`wbc.control.hand_wrench`, eqs. 9/10): the robot CoM moved against the ZMP
+      shift of the part of the measured load the compensation's object model does not
+      carry (low-passed, bounded), so that the load counts once.
+    - the desired ZMP split between the feet in double support (:mod:`wbc.control.zmp_split`:
+      each foot's desired CoP and force share), which foot damping tracks.
+    - foot damping (:mod:`wbc.control.foot_damping`): ankle admittance from each ankle F/T
+      sensor, ``d(delta)/dt = A f_z (cop_desired - cop_measured) - delta / T``, rate and
+      angle bounded.
+    - a slow integral of the measured CoM error while not walking, and, off by default, the
+      ZMP feedback (HRP-2 style: ``dcom = -zmp_gain (zmp_measured - zmp_ref)`` low-passed,
+      clamped to ``max_offset``; on, gain 0.1-1.0, the G1 fell in the squat or dropped the
+      box).
     """
 
     enabled: bool = False  # the ZMP feedback
     zmp_gain: NonNegative = 0.3  # [m/m]
     cutoff_hz: Positive = 4.0  # low-pass on the measured ZMP [Hz]
     max_offset: NonNegative = 0.02  # [m]
-    foot_damping: bool = False  # ankle CoP regulation from the ankle F/T sensors
-    foot_damping_gain: NonNegative = 2.0  # [rad / (m s)]
     com_integral_gain: NonNegative = 1.0  # [1/s] on the measured-CoM error
     com_integral_max: NonNegative = 0.05  # [m]
     #: [m/m] DCM feedback on the CoM reference while walking (wbc.control.dcm; 0: off);
     #: None: the robot file's (``balance.dcm_gain`` in robots/*.yaml)
     dcm_gain: NonNegative | None = None
+    #: [1/s] the DCM error's leaky integral [m s] on the CoM reference (0: off); None: the
+    #: robot file's ``balance.dcm_integral_gain``
+    dcm_integral_gain: NonNegative | None = None
+    dcm_integral_leak_s: Positive = 10.0  # [s] time constant of the integral's leak
+    dcm_integral_max: NonNegative = 0.02  # [m] bound of the integral's CoM offset
     dcm_cutoff_hz: Positive = 8.0  # low-pass of the measured CoM velocity [Hz]
     dcm_max_offset: NonNegative = 0.04  # [m]
     dcm_fade_s: NonNegative = 1.0  # [s] the feedback fades in as a walk starts, out after it
+    #: the measured hand wrenches in the balance model (the CoM moved against the ZMP shift
+    #: of the load the compensation does not carry)
+    hand_wrench: bool = False
+    hand_wrench_cutoff_hz: Positive = 1.0  # [Hz] low-pass of that CoM offset
+    hand_wrench_max_offset: NonNegative = 0.02  # [m] its bound
+    #: in double support the desired ZMP is split into each foot's CoP and force share
+    #: (False: each foot's desired CoP at its sole centre, the ZMP reference in single
+    #: support); what foot damping tracks
+    zmp_split: bool = True
+    foot_damping: bool = False  # ankle CoP admittance from the ankle F/T sensors
+    #: [rad/(N m s)] ankle angular velocity per N m of ankle torque error; None: the robot
+    #: file's ``balance.foot_damping_admittance``
+    foot_damping_admittance: NonNegative | None = None
+    foot_damping_leak_s: Positive = 1.0  # [s] the ankle offsets decay with this time constant
+    foot_damping_max_angle: NonNegative = 0.05  # [rad] bound of each ankle offset
+    foot_damping_max_rate: Positive = 0.2  # [rad/s] bound of its rate
+    foot_damping_min_force: NonNegative = 50.0  # [N] a foot carrying less is not regulated
+    foot_damping_cop_margin: NonNegative = 0.02  # [m] desired CoPs this far inside the sole
 
 
 class FTConfig(StrictModel):
