@@ -158,9 +158,7 @@ def test_split_conserves_the_total_wrench(seed):
         zmp = s_true * c_l + (1 - s_true) * c_r + r
         t = split_zmp(zmp, soles, ("left", "right"))
         assert t["left"].share + t["right"].share == pytest.approx(1.0)
-        moment = t["left"].share * (t["left"].cop - zmp) + t["right"].share * (
-            t["right"].cop - zmp
-        )
+        moment = t["left"].share * (t["left"].cop - zmp) + t["right"].share * (t["right"].cop - zmp)
         np.testing.assert_allclose(moment, 0.0, atol=1e-12)
         for side in ("left", "right"):  # each CoP inside its sole
             local = soles[side].rotation.T @ (t[side].cop - soles[side].center)
@@ -235,3 +233,14 @@ def test_foot_damping_leaves_an_unloaded_foot_alone(talos):
     fd.update(_readings(talos, cop_x=-0.05), _feet(), np.zeros(2), down=("right",))
     assert not fd.delta["left"].any() and fd.delta["right"].any()
     assert fd.share["right"] == 1.0
+
+
+def test_foot_damping_hands_over_to_the_dcm_feedback_while_walking(talos):
+    fd = FootDamping(talos, DT, FootDampingGains(admittance=0.05, fade_s=0.1))
+    readings = _readings(talos, cop_x=-0.05)
+    for _ in range(300):  # 1.5 s of walking: faded out, the offsets leak away
+        fd.update(readings, _feet(), np.zeros(2), walking=True)
+    assert fd.weight == 0.0
+    assert np.abs(fd.delta["left"]).max() < 1e-6
+    fd.update(readings, _feet(), np.zeros(2), walking=False)  # back in, at the fade's rate
+    assert fd.weight == pytest.approx(DT / 0.1)

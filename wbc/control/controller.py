@@ -158,6 +158,7 @@ class CarryController:
                 min_force=st.foot_damping_min_force,
                 margin=st.foot_damping_cop_margin,
                 split=st.zmp_split,
+                fade_s=st.dcm_fade_s,
             ),
         )
         #: the robot-CoM offset against the hand load the compensation does not carry
@@ -422,7 +423,7 @@ class CarryController:
             v_target = (q_target - prev) / self.dt
         self._q_ref_prev = q_target.copy()
         if cfg.stabilizer.foot_damping:
-            self.foot_damping.update(readings, r.feet, r.zmp_ref, r.soles_down())
+            self.foot_damping.update(readings, r.feet, r.zmp_ref, r.soles_down(), r.walking)
             self.foot_damping.apply(q_target)
         if self.impedance_active:
             self._arm_impedance(readings, q_target, tau_ff)
@@ -546,11 +547,15 @@ class CarryController:
         self.com_integral = np.clip(self.com_integral, -bound, bound)
         feedback = self.com_integral.copy()
         if cfg.stabilizer.hand_wrench:  # before the DCM feedback: its reference includes it
-            # only for a box hanging in the hands: while it rests on a stand (the squeeze,
-            # the set-down) the arms are struts between the legs and the box, and a CoM
-            # following their wrenches closed a loop through the stand (the squeeze's load
-            # swung by 80 N, the ZMP from heel to toe)
-            hanging = compensating and not self.setting_down and self.unload is None
+            # only for an identified box hanging in the hands: while it rests on a stand (the
+            # squeeze, the set-down) the arms are struts between the legs and the box, and a
+            # CoM following their wrenches closed a loop through the stand (the squeeze's
+            # load swung by 80 N, the ZMP from heel to toe); before the identification the
+            # model is the measured load, low-passed on purpose (the lift's load arrives as
+            # a step), and undoing that low-pass rocked the robot heel to toe in the lift
+            est = self.estimator.estimate
+            identified = est is not None and est.lifted and bool(np.isfinite(est.mass))
+            hanging = compensating and identified and not self.setting_down and self.unload is None
             feedback += self._hand_wrench_offset(mass, point, hanging)
         feedback += self._dcm_offset(robot_com[:2] + feedback)
         if cfg.stabilizer.enabled and self.estimator.zmp is not None:

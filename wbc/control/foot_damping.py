@@ -13,6 +13,14 @@ foot's measured vertical force [N], ``T`` [s] the leak that brings the offsets b
 IK's ankles; the rate and the angle are bounded. A stiff position-controlled ankle moves
 the CoP by centimetres for milliradians: this keeps each CoP where the split wants it and
 off the sole's edges, where the foot would start to tip.
+
+On stiff position-controlled legs the ankles and the DCM feedback act on the same ZMP: in
+single support the stance foot's CoP is the ZMP, and an ankle offset held for longer than a
+moment leans the whole body (the feet stay flat), moving the CoM and with it the CoP the
+other way (with a 1 s leak the squat's CoP ran to the toes while the ankles pressed the
+heels, 0.05 rad). So the leak is short (0.1 s: a damper, not a posture), and the ankles hand
+the ZMP over to the DCM feedback while walking: the admittance fades out as a walk starts
+and back in after it, over ``fade_s``.
 """
 
 from __future__ import annotations
@@ -34,15 +42,17 @@ class FootDampingGains:
     """Admittance ``A`` [rad/(N m s)], leak ``T`` [s], bounds of the angle [rad] and of its
     rate [rad/s], the least vertical force [N] of a regulated foot, the desired CoPs' margin
     inside the sole [m], and whether the desired ZMP is split between the feet in double
-    support (False: each desired CoP at its sole centre)."""
+    support (False: each desired CoP at its sole centre), and the fade [s] of the admittance
+    out as a walk starts and back in after it."""
 
     admittance: float = 0.01
-    leak: float = 1.0
+    leak: float = 0.1
     max_angle: float = 0.05
     max_rate: float = 0.2
     min_force: float = 50.0
     margin: float = 0.02
     split: bool = True
+    fade_s: float = 1.0
 
 
 class FootDamping:
@@ -74,6 +84,7 @@ class FootDamping:
         self.cop_desired = {s: np.zeros(2) for s in SIDES}
         self.cop_measured = {s: np.full(2, np.nan) for s in SIDES}
         self.share = {s: 0.0 for s in SIDES}
+        self.weight = 1.0  # of the admittance: 0 while walking, 1 standing
 
     def soles(self, feet: dict[str, np.ndarray]) -> dict[str, Sole]:
         """The soles of the reference foot poses (4, 4) by side."""
@@ -92,10 +103,14 @@ class FootDamping:
         feet: dict[str, np.ndarray],
         zmp_ref: np.ndarray,
         down: tuple[str, ...] = SIDES,
+        walking: bool = False,
     ) -> None:
         """One tick; ``feet`` are the reference sole poses (4, 4) by side, ``zmp_ref`` the
-        desired ZMP [m], shape (2,), ``down`` the sides the contact schedule has down."""
+        desired ZMP [m], shape (2,), ``down`` the sides the contact schedule has down,
+        ``walking`` whether a walk runs (the admittance fades out)."""
         g = self.gains
+        step = self.dt / g.fade_s if g.fade_s > 0.0 else 1.0
+        self.weight += float(np.clip((0.0 if walking else 1.0) - self.weight, -step, step))
         soles = self.soles(feet)
         targets = (split_zmp if g.split else center_targets)(zmp_ref, soles, down, g.margin)
         for side in SIDES:
@@ -113,7 +128,7 @@ class FootDamping:
             err = soles[side].rotation.T @ (targets[side].cop - cop)  # in the sole frame [m]
             # pitch (about y): +angle presses the toe (+x); roll (about x): +angle presses -y
             torque_error = fz * np.array([err[0], -err[1]])  # [N m]
-            rate = g.admittance * torque_error - d / g.leak
+            rate = self.weight * g.admittance * torque_error - d / g.leak
             d += self.dt * np.clip(rate, -g.max_rate, g.max_rate)
             np.clip(d, -g.max_angle, g.max_angle, out=d)
 

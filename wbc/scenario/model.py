@@ -63,7 +63,7 @@ class StabilizerConfig(StrictModel):
       each foot's desired CoP and force share), which foot damping tracks.
     - foot damping (:mod:`wbc.control.foot_damping`): ankle admittance from each ankle F/T
       sensor, ``d(delta)/dt = A f_z (cop_desired - cop_measured) - delta / T``, rate and
-      angle bounded.
+      angle bounded, faded out while walking (the DCM feedback's turn).
     - a slow integral of the measured CoM error while not walking, and, off by default, the
       ZMP feedback (HRP-2 style: ``dcom = -zmp_gain (zmp_measured - zmp_ref)`` low-passed,
       clamped to ``max_offset``; on, gain 0.1-1.0, the G1 fell in the squat or dropped the
@@ -86,11 +86,13 @@ class StabilizerConfig(StrictModel):
     dcm_integral_max: NonNegative = 0.02  # [m] bound of the integral's CoM offset
     dcm_cutoff_hz: Positive = 8.0  # low-pass of the measured CoM velocity [Hz]
     dcm_max_offset: NonNegative = 0.04  # [m]
-    dcm_fade_s: NonNegative = 1.0  # [s] the feedback fades in as a walk starts, out after it
+    #: [s] the DCM feedback fades in as a walk starts and out after it, foot damping the
+    #: other way round
+    dcm_fade_s: NonNegative = 1.0
     #: the measured hand wrenches in the balance model (the CoM moved against the ZMP shift
     #: of the load the compensation does not carry)
     hand_wrench: bool = False
-    hand_wrench_cutoff_hz: Positive = 1.0  # [Hz] low-pass of that CoM offset
+    hand_wrench_cutoff_hz: Positive = 0.5  # [Hz] low-pass of that CoM offset
     hand_wrench_max_offset: NonNegative = 0.02  # [m] its bound
     #: in double support the desired ZMP is split into each foot's CoP and force share
     #: (False: each foot's desired CoP at its sole centre, the ZMP reference in single
@@ -100,7 +102,7 @@ class StabilizerConfig(StrictModel):
     #: [rad/(N m s)] ankle angular velocity per N m of ankle torque error; None: the robot
     #: file's ``balance.foot_damping_admittance``
     foot_damping_admittance: NonNegative | None = None
-    foot_damping_leak_s: Positive = 1.0  # [s] the ankle offsets decay with this time constant
+    foot_damping_leak_s: Positive = 0.1  # [s] the ankle offsets decay with this time constant
     foot_damping_max_angle: NonNegative = 0.05  # [rad] bound of each ankle offset
     foot_damping_max_rate: Positive = 0.2  # [rad/s] bound of its rate
     foot_damping_min_force: NonNegative = 50.0  # [N] a foot carrying less is not regulated
