@@ -92,7 +92,7 @@ class StabilizerConfig(StrictModel):
     #: the measured hand wrenches in the balance model (the CoM moved against the ZMP shift
     #: of the load the compensation does not carry)
     hand_wrench: bool = False
-    hand_wrench_cutoff_hz: Positive = 0.5  # [Hz] low-pass of that CoM offset
+    hand_wrench_cutoff_hz: Positive = 0.1  # [Hz] low-pass of that CoM offset
     hand_wrench_max_offset: NonNegative = 0.02  # [m] its bound
     #: in double support the desired ZMP is split into each foot's CoP and force share
     #: (False: each foot's desired CoP at its sole centre, the ZMP reference in single
