@@ -27,6 +27,10 @@ sole:
   center: [-0.0058, 0.0]
 balance:             # the carry controller's balance feedback (docs/theory.md section 7)
   dcm_gain: 1.0              # [m/m] DCM feedback while walking (off: carry_box 3.00 -> 1.71 cm)
+  dcm_integral_gain: 0.0     # [1/s] DCM integral off (1.5: carry_box 3.00 -> 0.95 cm, the place)
+  # [rad/(N m s)] with stabilizer.foot_damping (off by default: carry_box 3.00 -> 2.94 cm, the
+  # place; the lift 3.45 -> 5.18 cm); 0.01 with a 0.05 rad bound: 0.92 cm, the step back
+  foot_damping_admittance: 0.005
 gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
   step_duration: 1.2         # [s] (with the 10 kg box: at 0.9 s the weight transfer overshot)
   double_support_ratio: 0.4

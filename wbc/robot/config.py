@@ -121,7 +121,7 @@ class BalanceConfig(StrictModel):
     #: [1/s] the DCM error's leaky integral [m s] on the CoM reference (0: off)
     dcm_integral_gain: NonNegative = 0.0
     #: [rad/(N m s)] foot damping's ankle admittance (used with ``stabilizer.foot_damping``)
-    foot_damping_admittance: NonNegative = 0.01
+    foot_damping_admittance: NonNegative = 0.005
 
 
 class PalmConfig(StrictModel):

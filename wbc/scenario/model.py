@@ -103,7 +103,7 @@ class StabilizerConfig(StrictModel):
     #: file's ``balance.foot_damping_admittance``
     foot_damping_admittance: NonNegative | None = None
     foot_damping_leak_s: Positive = 0.1  # [s] the ankle offsets decay with this time constant
-    foot_damping_max_angle: NonNegative = 0.05  # [rad] bound of each ankle offset
+    foot_damping_max_angle: NonNegative = 0.02  # [rad] bound of each ankle offset
     foot_damping_max_rate: Positive = 0.2  # [rad/s] bound of its rate
     foot_damping_min_force: NonNegative = 50.0  # [N] a foot carrying less is not regulated
     foot_damping_cop_margin: NonNegative = 0.02  # [m] desired CoPs this far inside the sole
