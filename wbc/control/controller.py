@@ -145,26 +145,10 @@ class CarryController:
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
         self.f_squeeze = 0.0  # [N] commanded push per hand
-        st, balance = cfg.stabilizer, robot.config.balance
-        admittance = st.foot_damping_admittance
-        self.foot_damping = FootDamping(
-            robot,
-            self.dt,
-            FootDampingGains(
-                admittance=balance.foot_damping_admittance if admittance is None else admittance,
-                leak=st.foot_damping_leak_s,
-                max_angle=st.foot_damping_max_angle,
-                max_rate=st.foot_damping_max_rate,
-                min_force=st.foot_damping_min_force,
-                margin=st.foot_damping_cop_margin,
-                split=st.zmp_split,
-                fade_s=st.dcm_fade_s,
-            ),
-        )
+        gains = FootDampingGains.of(cfg.stabilizer, robot.config.balance)
+        self.foot_damping = FootDamping(robot, self.dt, gains)
         #: the robot-CoM offset against the hand load the compensation does not carry
-        self.hand_wrench = HandWrenchOffset(
-            self.dt, st.hand_wrench_cutoff_hz, st.hand_wrench_max_offset
-        )
+        self.hand_wrench = HandWrenchOffset.of(cfg.stabilizer, self.dt)
         self.impedance = ArmImpedance(robot, cfg.arm_impedance, cfg.arm_torque_joints)
         self.impedance_active = False
         #: arm joint values [rad] the IK holds (stiff, position-controlled arms while walking)
@@ -603,17 +587,8 @@ class CarryController:
         if gain <= 0.0:
             return np.zeros(2)
         if self.dcm is None:
-            k_i = st.dcm_integral_gain
-            self.dcm = DcmFeedback(
-                gain,
-                self.walk_height(),
-                self.dt,
-                st.dcm_cutoff_hz,
-                st.dcm_max_offset,
-                self.robot.config.balance.dcm_integral_gain if k_i is None else k_i,
-                st.dcm_integral_leak_s,
-                st.dcm_integral_max,
-            )
+            balance = self.robot.config.balance
+            self.dcm = DcmFeedback.of(st, balance, gain, self.walk_height(), self.dt)
         self.dcm.set_height(self.walk_height())
         target = 1.0 if self.refs.walking else 0.0
         rate = self.dt / st.dcm_fade_s if st.dcm_fade_s > 0.0 else 1.0

@@ -44,6 +44,8 @@ import numpy as np
 
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import lowpass_alpha
+from wbc.robot.config import BalanceConfig
+from wbc.scenario.model import StabilizerConfig
 
 
 class LeakyIntegrator:
@@ -110,6 +112,19 @@ class DcmFeedback:
         self.cd_meas = np.zeros(2)  # [m/s] filtered
         self.error = np.zeros(2)  # [m] DCM error
         self.offset = np.zeros(2)  # [m]
+
+    @classmethod
+    def of(
+        cls, st: StabilizerConfig, balance: BalanceConfig, gain: float, height: float, dt: float
+    ) -> DcmFeedback:
+        """The feedback of a scenario's ``controller.stabilizer`` with proportional ``gain``
+        [m/m] (the integral gain, if None there, the robot file's ``balance``), pendulum
+        ``height`` [m], control period ``dt`` [s]."""
+        k_i = balance.dcm_integral_gain if st.dcm_integral_gain is None else st.dcm_integral_gain
+        return cls(
+            gain, height, dt, st.dcm_cutoff_hz, st.dcm_max_offset, k_i,
+            st.dcm_integral_leak_s, st.dcm_integral_max,
+        )  # fmt: skip
 
     def set_height(self, height: float) -> None:
         """The pendulum's height [m] (it changes with the identified object)."""

@@ -31,7 +31,9 @@ import numpy as np
 
 from wbc.control.zmp_split import Sole, center_targets, split_zmp
 from wbc.models.zmp import cop_from_foot_wrenches
+from wbc.robot.config import BalanceConfig
 from wbc.robot.model import Robot
+from wbc.scenario.model import StabilizerConfig
 from wbc.sim.sensors import SensorReadings
 
 SIDES = ("left", "right")
@@ -53,6 +55,22 @@ class FootDampingGains:
     margin: float = 0.02
     split: bool = True
     fade_s: float = 1.0
+
+    @classmethod
+    def of(cls, st: StabilizerConfig, balance: BalanceConfig) -> FootDampingGains:
+        """The gains of a scenario's ``controller.stabilizer`` (the admittance, if None
+        there, the robot file's ``balance``)."""
+        admittance = st.foot_damping_admittance
+        return cls(
+            admittance=balance.foot_damping_admittance if admittance is None else admittance,
+            leak=st.foot_damping_leak_s,
+            max_angle=st.foot_damping_max_angle,
+            max_rate=st.foot_damping_max_rate,
+            min_force=st.foot_damping_min_force,
+            margin=st.foot_damping_cop_margin,
+            split=st.zmp_split,
+            fade_s=st.dcm_fade_s,
+        )
 
 
 class FootDamping:

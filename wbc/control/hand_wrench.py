@@ -25,6 +25,7 @@ import numpy as np
 from wbc.models._common import GRAVITY as G
 from wbc.models._common import lowpass_alpha
 from wbc.models.zmp import zmp_shift_from_hand_load
+from wbc.scenario.model import StabilizerConfig
 
 
 def uncompensated_zmp_shift(
@@ -77,6 +78,11 @@ class HandWrenchOffset:
         self.max_offset = max_offset
         self.shift = np.zeros(2)  # [m] the raw uncompensated ZMP shift, this tick
         self.offset = np.zeros(2)  # [m]
+
+    @classmethod
+    def of(cls, st: StabilizerConfig, dt: float) -> HandWrenchOffset:
+        """The one of a scenario's ``controller.stabilizer``, at control period ``dt`` [s]."""
+        return cls(dt, st.hand_wrench_cutoff_hz, st.hand_wrench_max_offset)
 
     def update(self, shift: np.ndarray) -> np.ndarray:
         """One tick with the uncompensated ZMP shift [m], shape (2,); the offset [m]."""
