@@ -18,7 +18,9 @@ from wbc.control.dcm import DcmFeedback
 from wbc.control.statics import standing_torques
 from wbc.ik.constraints import VelocityLimits
 from wbc.models._common import GRAVITY
+from wbc.robot.config import BalanceConfig
 from wbc.robot.model import load_robot
+from wbc.scenario.model import StabilizerConfig
 
 
 @pytest.fixture(scope="module")
@@ -85,9 +87,10 @@ def test_the_dcm_error_is_measured_against_the_support():
 
 def _dcm_controller(walking: bool, error: float):  # type: ignore[no-untyped-def]
     """A stand-in controller whose robot CoM is ``error`` [m] ahead (x) of the asked one."""
-    st = SimpleNamespace(dcm_gain=1.0, dcm_fade_s=1.0, dcm_cutoff_hz=8.0, dcm_max_offset=0.04)
+    st = StabilizerConfig(dcm_gain=1.0, dcm_fade_s=1.0, dcm_cutoff_hz=8.0, dcm_max_offset=0.04)
     return SimpleNamespace(
         config=SimpleNamespace(controller=SimpleNamespace(stabilizer=st)),
+        robot=SimpleNamespace(config=SimpleNamespace(balance=BalanceConfig())),
         refs=SimpleNamespace(walking=walking),
         dt=0.01,
         dcm=None,
