@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import fnmatch
 import time
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -31,6 +32,7 @@ from wbc.control.effort import EffortFit
 from wbc.control.estimation import Estimator
 from wbc.control.filters import FallingLowPass
 from wbc.control.foot_damping import FootDamping, FootDampingGains
+from wbc.control.hand_wrench import HandWrenchOffset, uncompensated_zmp_shift
 from wbc.control.modes import ArmsHeld, Carried, LiftRefused, Load, Modes, SettingDown, Unloading
 from wbc.control.phase_io import Body, Command, Estimates, PhaseView, walk_height
 from wbc.control.phases import Behaviour, make_behaviour
@@ -156,9 +158,10 @@ class CarryController:
         self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
         self.f_squeeze = 0.0  # [N] commanded push per hand
-        self.foot_damping = FootDamping(
-            robot, self.dt, FootDampingGains(k=cfg.stabilizer.foot_damping_gain)
-        )
+        gains = FootDampingGains.of(cfg.stabilizer, robot.config.balance)
+        self.foot_damping = FootDamping(robot, self.dt, gains)
+        #: the robot-CoM offset against the hand load the compensation does not carry
+        self.hand_wrench = HandWrenchOffset.of(cfg.stabilizer, self.dt)
         self.impedance = ArmImpedance(robot, cfg.arm_impedance, cfg.arm_torque_joints)
         #: an infeasible or failed IK solve: relax the lowest levels (wbc engine), else hold the
         #: last reference (up to 50 ticks, then the run ends as a failure), every event logged
@@ -525,7 +528,7 @@ class CarryController:
             v_target = (q_target - prev) / self.dt
         self._q_ref_prev = q_target.copy()
         if cfg.stabilizer.foot_damping:
-            self.foot_damping.update(readings, r.feet, r.zmp_ref)
+            self.foot_damping.update(readings, r.feet, r.zmp_ref, r.soles_down(), r.walking)
             self.foot_damping.apply(q_target)
         if self.modes.impedance:
             self._arm_impedance(readings, q_target, tau_ff)
@@ -573,11 +576,34 @@ class CarryController:
             effort_ratio=self.effort.ratio,
             effort_pull=self.effort.pulled,
             squeeze_limit=self.squeeze_limit,
+            balance=self._balance_columns(),
             ik=self.ik.diagnostics(),
             ik_levels=levels,
             walk=self.walk_plan,
             solve_time_s=solve_time,
         )
+
+    def _balance_columns(self) -> dict[str, Any]:
+        """The balance feedback's quantities this tick (docs/architecture.md, log.npz): the DCM
+        error and the integral's CoM offset [m], (2,); the hand wrenches' uncompensated ZMP
+        shift and its CoM offset [m], (2,); each foot's desired and measured CoP [m], (2,), its
+        desired force share, and its ankle offsets (pitch, roll) [rad], (2,)."""
+        dcm = self.dcm
+        fd = self.foot_damping
+        out: dict[str, Any] = dict(
+            dcm_error=dcm.error.copy() if dcm is not None else np.zeros(2),
+            dcm_integral_offset=(
+                -dcm.integral_gain * dcm.integral.value if dcm is not None else np.zeros(2)
+            ),
+            hand_wrench_shift=self.hand_wrench.shift.copy(),
+            hand_wrench_offset=self.hand_wrench.offset.copy(),
+        )
+        for s in SIDES:
+            out[f"cop_desired_{s}"] = np.asarray(fd.cop_desired[s], float).copy()
+            out[f"cop_measured_{s}"] = np.asarray(fd.cop_measured[s], float).copy()
+            out[f"foot_share_{s}"] = float(fd.share[s])
+            out[f"ankle_offset_{s}"] = fd.delta[s].copy()
+        return out
 
     def outcome(self) -> Outcome:
         """What the controller did over the run so far (see
@@ -681,7 +707,8 @@ class CarryController:
         lifted = self.estimator.identifying or filtered_set_down
         holding_pose = r.hands_active or self.modes.unload is not None
         mass, point, shift = 0.0, np.zeros(3), np.zeros(3)
-        if holding_pose and carrying and lifted and m_o > 0.0:
+        compensating = holding_pose and carrying and lifted and m_o > 0.0
+        if compensating:
             # Faded in over compensation_ramp_s: switched on at once, the CoM target jumped
             # 3 cm back at the lift's start and the ZMP hit the toes.
             now = self.readings.time if self.readings is not None else 0.0
@@ -706,10 +733,46 @@ class CarryController:
         bound = cfg.stabilizer.com_integral_max
         self.com_integral = np.clip(self.com_integral, -bound, bound)
         feedback = self.com_integral.copy()
+        if cfg.stabilizer.hand_wrench:  # before the DCM feedback: its reference includes it
+            # only for an identified box hanging in the hands: while it rests on a stand (the
+            # squeeze, the set-down) the arms are struts between the legs and the box, and a
+            # CoM following their wrenches closed a loop through the stand (the squeeze's
+            # load swung by 80 N, the ZMP from heel to toe); before the identification the
+            # model is the measured load, low-passed on purpose (the lift's load arrives as
+            # a step), and undoing that low-pass rocked the robot heel to toe in the lift
+            est = self.estimator.estimate
+            identified = est is not None and est.lifted and bool(np.isfinite(est.mass))
+            hanging = compensating and identified and not self.modes.setting_down
+            hanging = hanging and self.modes.unload is None
+            feedback += self._hand_wrench_offset(mass, point, hanging)
         feedback += self._dcm_offset(robot_com[:2] + feedback)
         if cfg.stabilizer.enabled and self.estimator.zmp is not None:
             feedback += self.stabilizer.update(self.estimator.zmp[:2], r.zmp_ref)
         return com, feedback
+
+    def _hand_wrench_offset(self, mass: float, point: np.ndarray, active: bool) -> np.ndarray:
+        """The robot-CoM offset [m], shape (2,), against the ZMP shift of the measured hand
+        wrenches beyond the compensated object (``mass`` [kg] at ``point`` [m], shape (3,),
+        with the walk's planned acceleration; :mod:`wbc.control.hand_wrench`); decaying
+        while the hands hold nothing (``active`` False)."""
+        if not active:
+            return self.hand_wrench.fade()
+        r = self.refs
+        acc = None
+        if r.walking:  # the box accelerates with the augmented CoM (LIPM: omega^2 (c - p))
+            acc = (G / self.walk_height()) * (r.balance_xy[:2] - r.zmp_ref[:2])
+        hands = [self.estimator.hands[s] for s in SIDES]
+        shift = uncompensated_zmp_shift(
+            self.robot.mass,
+            r.zmp_ref,
+            np.array([h.point for h in hands]),
+            np.array([h.force for h in hands]),
+            np.array([h.torque for h in hands]),
+            mass,
+            point,
+            acc,
+        )
+        return self.hand_wrench.update(shift)
 
     def _dcm_offset(self, com_xy: np.ndarray) -> np.ndarray:
         """The DCM feedback's CoM offset [m], shape (2,) (``stabilizer.dcm_gain``, else the
@@ -728,14 +791,15 @@ class CarryController:
         if gain <= 0.0:
             return np.zeros(2)
         if self.dcm is None:
-            self.dcm = DcmFeedback(
-                gain, self.walk_height(), self.dt, st.dcm_cutoff_hz, st.dcm_max_offset
-            )
+            balance = self.robot.config.balance
+            self.dcm = DcmFeedback.of(st, balance, gain, self.walk_height(), self.dt)
         self.dcm.set_height(self.walk_height())
         target = 1.0 if self.refs.walking else 0.0
         rate = self.dt / st.dcm_fade_s if st.dcm_fade_s > 0.0 else 1.0
         self._dcm_weight += float(np.clip(target - self._dcm_weight, -rate, rate))
-        offset = self.dcm.update(com_xy, self.data.com[0][:2], self._support_shift())
+        offset = self.dcm.update(
+            com_xy, self.data.com[0][:2], self._support_shift(), self._dcm_weight > 0.0
+        )
         return self._dcm_weight * offset
 
     def _measured_sole(self, side: str) -> pin.SE3:

@@ -169,6 +169,7 @@ class MetricsTracker:
             effort_ratio=o.effort_ratio,
             effort_pull=o.effort_pull,
             squeeze_limit=o.squeeze_limit,
+            **o.balance,
             gap=np.array([refs.gap["left"], refs.gap["right"]]),
             hand_target_left=refs.hand_target("left"),
             hand_target_right=refs.hand_target("right"),

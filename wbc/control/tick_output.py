@@ -62,6 +62,9 @@ class TickOutput:
             [1] (:mod:`wbc.control.effort`).
         effort_pull: how far the held box was brought towards the body for it [m].
         squeeze_limit: the squeeze per hand the arms can add within the effort ratio [N].
+        balance: the balance feedback's log columns by name (DCM error and integral offset,
+            hand-wrench shift and offset, each foot's desired and measured CoP, force share
+            and ankle offsets; units in docs/architecture.md).
         ik: the IK's last solve: role errors, level residuals, active rows, role levels.
         ik_levels: the priority level of each task of the stack solved, by task name.
         walk: the walk being followed (or last followed), None before any.
@@ -97,6 +100,7 @@ class TickOutput:
     effort_ratio: float
     effort_pull: float
     squeeze_limit: float
+    balance: dict[str, Any]
     ik: Diagnostics
     ik_levels: dict[str, int]
     walk: CarryWalk | None

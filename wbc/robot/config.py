@@ -121,6 +121,10 @@ class BalanceConfig(StrictModel):
     #: [1] share of each joint's effort limit the standing posture holding a box may ask for
     #: before the box is brought in (wbc.control.effort; 0: never)
     effort_ratio: NonNegative = 0.0
+    #: [1/s] the DCM error's leaky integral [m s] on the CoM reference (0: off)
+    dcm_integral_gain: NonNegative = 0.0
+    #: [rad/(N m s)] foot damping's ankle admittance (used with ``stabilizer.foot_damping``)
+    foot_damping_admittance: NonNegative = 0.005
 
 
 #: [rad] the forearm's default angle above horizontal while holding (robots/*.yaml palm)
