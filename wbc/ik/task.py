@@ -176,12 +176,22 @@ class Task(ABC):
         ``A`` and ``b`` are views into the level's preallocated rows, so a tick stacks
         no arrays; tasks override it to skip intermediate arrays.
         """
+        if self._rows is None and self._write_unmasked(configuration, dt, A, b):
+            return
         e, J = self.compute_error_and_jacobian(configuration)
         scale = math.sqrt(self.weight)
         if self._rows is not None:
             e, J = e.take(self._rows), J.take(self._rows, axis=0)
         np.multiply(J, scale, out=A)
         np.multiply(e, -scale * self.gain / dt, out=b)
+
+    def _write_unmasked(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> bool:
+        """Write an unmasked task's rows in place, with :meth:`write_qp_objective`'s
+        arithmetic (the same bits), for the tasks the carry calls most; False: not written,
+        the generic path runs (no target yet, or a task without a fast path)."""
+        return False
 
     def masked_error(self, configuration: Configuration) -> np.ndarray:
         """Error on the controlled rows only, shape (m_masked,)."""

@@ -107,20 +107,19 @@ class AxisAlignTask(PairedTask):
         J = pin.skew(-a_world).dot(configuration.frame_jacobian(self.frame_id)[3:])
         return a_world - self._target, J
 
-    def write_qp_objective(
+    def _write_unmasked(
         self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
-    ) -> None:
-        # Task.write_qp_objective's arithmetic, in place (four of them in the carry stack)
+    ) -> bool:
         target = self._target
-        if self._rows is not None or target is None:
-            super().write_qp_objective(configuration, dt, A, b)
-            return
+        if target is None:
+            return False
         a_world = configuration.T_world_frame(self.frame_id).rotation.dot(self._axis)
         scale = math.sqrt(self.weight)
         np.dot(pin.skew(-a_world), configuration.frame_jacobian(self.frame_id)[3:], out=A)
         np.multiply(A, scale, out=A)
         np.subtract(a_world, target, out=b)
         np.multiply(b, -scale * self.gain / dt, out=b)
+        return True
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> AxisAlignTask:

@@ -174,18 +174,17 @@ class PositionTask(_FrameTask):
     def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
         return configuration.frame_jacobian(self.frame_id)[:3]
 
-    def write_qp_objective(
+    def _write_unmasked(
         self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
-    ) -> None:
-        # Task.write_qp_objective's arithmetic, in place (one of the carry's most called)
+    ) -> bool:
         target = self.target
-        if self._rows is not None or target is None:
-            super().write_qp_objective(configuration, dt, A, b)
-            return
+        if target is None:
+            return False
         scale = math.sqrt(self.weight)
         np.multiply(configuration.frame_jacobian(self.frame_id)[:3], scale, out=A)
         np.subtract(configuration.T_world_frame(self.frame_id).translation, target, out=b)
         np.multiply(b, -scale * self.gain / dt, out=b)
+        return True
 
 
 @TASKS.register("orientation")
@@ -220,16 +219,15 @@ class OrientationTask(_FrameTask, PairedTask):
         e, D = rotation_error(R, self.target)
         return e, D.dot(configuration.frame_jacobian(self.frame_id)[3:])
 
-    def write_qp_objective(
+    def _write_unmasked(
         self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
-    ) -> None:
-        # Task.write_qp_objective's arithmetic, in place (one of the carry's most called)
+    ) -> bool:
         target = self.target
-        if self._rows is not None or target is None:
-            super().write_qp_objective(configuration, dt, A, b)
-            return
+        if target is None:
+            return False
         e, D = rotation_error(configuration.T_world_frame(self.frame_id).rotation, target)
         scale = math.sqrt(self.weight)
         np.dot(D, configuration.frame_jacobian(self.frame_id)[3:], out=A)
         np.multiply(A, scale, out=A)
         np.multiply(e, -scale * self.gain / dt, out=b)
+        return True
