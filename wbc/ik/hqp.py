@@ -25,7 +25,9 @@ How a task level ``min ||A_k v - b_k||^2`` becomes such a group, exactly:
   its rows' norms. Each tick is therefore solved first with the levels' rows as they are
   (no eigendecomposition, no metric); only when a soft level is left with a residual above
   :data:`FEASIBLE_TOL` is the tick solved again with every soft level's rows normalised.
-  Measured on the default carry (10 kg): the second solve runs on a few percent of the ticks.
+  Measured: on the default carry's stack (one soft level, the CoM) the second solve never
+  ran; on `wbc bench ik`'s reach stack it ran on a quarter of the Talos ticks and 5 % of the
+  G1's.
 - **The lowest level as the cost.** A lowest level whose rows have full column rank (the
   posture and damping regularisers) leaves no freedom below it: it is the cost
   ``c/2 ||A v - b||^2 + eps ||v||^2``, scaled by :data:`COST_SCALE` so that it never trades
@@ -151,20 +153,22 @@ class HierarchicalQP:
             H = EPS * np.eye(nv)
             metric = _LazyMetric(H)
         soft = levels[:n_soft]
-        x = self._call(H, f, hard, [(lv.A, lv.b) for lv in soft])
-        self.normalised = False
-        if not all(_met(lv, x) for lv in soft):
-            x = self._call(H, f, hard, [_equal_rows(lv.A, lv.b, metric()) for lv in soft])
-            self.normalised = True
-        v = np.array(x, dtype=float)
+        v = self._call(H, f, hard, [(lv.A, lv.b) for lv in soft])
+        residuals = [_residual(lv, v) for lv in soft]
+        self.normalised = not all(
+            r <= FEASIBLE_TOL * (1.0 + math.sqrt(float(lv.b.dot(lv.b))))
+            for lv, r in zip(soft, residuals, strict=True)
+        )
+        if self.normalised:
+            v = self._call(H, f, hard, [_equal_rows(lv.A, lv.b, metric()) for lv in soft])
+            residuals = [_residual(lv, v) for lv in soft]
+        residuals += [_residual(lv, v) for lv in levels[n_soft:]]
         elapsed = (time.perf_counter() - t0) / max(len(levels), 1)
         active = _ActiveRows(v, hard)
-        results = []
-        for k, lv in enumerate(levels):
-            e = lv.A.dot(v) - lv.b
-            results.append(
-                LevelResult(k, nv, 0, math.sqrt(float(e.dot(e))), self.name, active, elapsed, hard)
-            )
+        results = [
+            LevelResult(k, nv, 0, r, self.name, active, elapsed, hard)
+            for k, r in enumerate(residuals)
+        ]
         return v, results
 
     def _call(
@@ -210,15 +214,13 @@ class HierarchicalQP:
                     conflicts=conflicts,
                 )
             raise QPError(f"DAQP's hierarchical solve failed (exit flag {flag})")
-        return np.asarray(x)
+        return np.array(x, dtype=float)
 
 
-def _met(level: Level, x: np.ndarray) -> bool:
-    """Whether ``level``'s rows all hold at ``x`` (to :data:`FEASIBLE_TOL`)."""
-    e = level.A.dot(x) - level.b
-    return math.sqrt(float(e.dot(e))) <= FEASIBLE_TOL * (
-        1.0 + math.sqrt(float(level.b.dot(level.b)))
-    )
+def _residual(level: Level, v: np.ndarray) -> float:
+    """``||A v - b||`` of ``level`` at ``v`` [its rows' units]."""
+    e = level.A.dot(v) - level.b
+    return math.sqrt(float(e.dot(e)))
 
 
 class _Buffers:

@@ -174,7 +174,7 @@ class Task(ABC):
         """:meth:`compute_qp_objective` written into ``A`` (shape (n_rows, nv)) and ``b``.
 
         ``A`` and ``b`` are views into the level's preallocated rows, so a tick stacks
-        no arrays; tasks override it to skip intermediate arrays.
+        no arrays; tasks override :meth:`_write_unmasked` to skip intermediate arrays.
         """
         if self._rows is None and self._write_unmasked(configuration, dt, A, b):
             return

@@ -126,12 +126,11 @@ class PoseTask(_FrameTask, PairedTask):
         e = np.concatenate((T.translation - self._target.translation, e_rot))
         return e, np.vstack((J[:3], D.dot(J[3:])))
 
-    def write_qp_objective(
+    def _write_unmasked(
         self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
-    ) -> None:
-        if self._mask is not None or self._target is None:
-            super().write_qp_objective(configuration, dt, A, b)
-            return
+    ) -> bool:
+        if self._target is None:
+            return False
         # the rows straight into the level's buffer: no stacked error or Jacobian
         T = configuration.T_world_frame(self.frame_id)
         J = configuration.frame_jacobian(self.frame_id)
@@ -142,6 +141,7 @@ class PoseTask(_FrameTask, PairedTask):
         np.dot(scale * D, J[3:], out=A[3:])
         np.multiply(T.translation - self._target.translation, k, out=b[:3])
         np.multiply(e_rot, k, out=b[3:])
+        return True
 
 
 @TASKS.register("position")
