@@ -912,6 +912,12 @@ class CarryController:
     #: [s] between two evaluations of the arms' squeeze bound (two inverse statics)
     SQUEEZE_BOUND_PERIOD = 0.1
 
+    def _reference_share(self) -> float:
+        """The left foot's share of the weight [1] where the ZMP reference splits it between
+        the reference soles (:func:`wbc.control.statics.support_share`)."""
+        r = self.refs
+        return support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+
     def _squeeze_bound(self) -> float:
         """The squeeze per hand [N] the arms can add to the posture's load within the
         effort ratio (:meth:`wbc.control.effort.EffortFit.squeeze_bound`), refreshed every
@@ -919,7 +925,7 @@ class CarryController:
         now = self.readings.time if self.readings is not None else 0.0
         if self._bound_time is None or now - self._bound_time >= self.SQUEEZE_BOUND_PERIOD:
             r = self.refs
-            share = support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+            share = self._reference_share()
             f = self._hand_load()
             self.squeeze_limit = self.effort.squeeze_bound(
                 self.ik.q, share, {s: f for s in SIDES}, r.normals
@@ -938,7 +944,7 @@ class CarryController:
         standing = standing and self.phases[self.index].action is Action.STAND and not r.walking
         step = 0.0
         if standing:
-            share = support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+            share = self._reference_share()
             f = self._hand_load()
             step = self.effort.step(self.ik.q, share, {s: f for s in SIDES})
         if step > 0.0:
@@ -960,7 +966,7 @@ class CarryController:
             forces = {s: f for s in SIDES}
         if self.config.controller.leg_feedforward:
             r = self.refs
-            share = support_share(r.zmp_ref, r.feet["left"][:2, 3], r.feet["right"][:2, 3])
+            share = self._reference_share()
             rd = self.readings
             if self.config.controller.leg_feedforward_share == "measured" and rd is not None:
                 # the split the ankle sensors see: the feed-forward holds what each leg
