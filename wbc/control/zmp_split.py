@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SIDES = ("left", "right")
+from wbc.control.references import SIDES
+from wbc.control.statics import support_share
 
 
 @dataclass(frozen=True)
@@ -69,9 +70,7 @@ def split_zmp(
         out[stance] = FootTarget(soles[stance].clip(p, margin), 1.0)
         return out
     c_l, c_r = soles["left"].center, soles["right"].center
-    d = c_l - c_r
-    n2 = float(d @ d)
-    share = 0.5 if n2 < 1e-12 else float(np.clip((p - c_r) @ d / n2, 0.0, 1.0))
+    share = support_share(p, c_l, c_r)
     residual = p - (share * c_l + (1.0 - share) * c_r)
     return {
         "left": FootTarget(soles["left"].clip(c_l + residual, margin), share),
