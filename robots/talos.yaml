@@ -44,7 +44,10 @@ gait:                # how its walks are planned (wbc.gait); a walk phase's targ
 pd:
   default: {kp: 300.0, kd: 10.0}
   overrides:
-    "leg_*": {kp: 3000.0, kd: 120.0}
+    # Stiff leg servos: with the pelvis upright (tasks/carry.yaml), at kp 3000 carry_box's walk
+    # with the 10 kg box fell, at 5000 the ZMP spent 42 % of it within 2 cm of a sole edge, at
+    # 8000 12 %.
+    "leg_*": {kp: 8000.0, kd: 250.0}
     "torso_*": {kp: 2000.0, kd: 40.0}
     "arm_*_[1234]_joint": {kp: 3000.0, kd: 30.0}   # stiff enough to squeeze a box by position
     "arm_*_[567]_joint": {kp: 1000.0, kd: 10.0}
@@ -66,6 +69,13 @@ effort_limits:
   "arm_right_5_joint": 80.0
   "arm_right_6_joint": 80.0
   "arm_right_7_joint": 80.0
+  # The URDF's 78 N m at the torso joints cannot hold the upper body with the arms forward
+  # (45-57 N m measured without a box) and a 10 kg box (111-146 N m): in carry_box the torso
+  # rested on its joint stop, the pelvis pitched 45 deg back, and walking drove the hip yaw
+  # joints into their limits. 200 N m, as the arms' above (PAL: 6 kg per outstretched arm,
+  # which needs more than 78 N m at the torso too).
+  "torso_1_joint": 200.0
+  "torso_2_joint": 200.0
 # The carry controller adds the gravity torques of the upper body to these joints' targets
 # (the legs are loaded through the feet: their feed-forward is the inverse statics).
 gravity_feedforward_joints: ["arm_*", "torso_*", "head_*", "gripper_*"]

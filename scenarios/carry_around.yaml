@@ -5,16 +5,6 @@
 #   wbc run carry_around
 name: carry_around
 description: lift the box, walk backwards 0.5 m, turn 90 deg on the spot, walk 0.95 m, place, release, step back
-robot_overrides:
-  # The URDF's 78 N m at the torso joints cannot hold the upper body with the arms forward
-  # (45-57 N m measured without a box) and the 10 kg box (111-146 N m): the torso rested on
-  # its joint stop, the pelvis pitched 45 deg back, and walking drove the hip yaw joints into
-  # their limits. 200 N m, as robots/talos.yaml raises the arms' (PAL: 6 kg per
-  # outstretched arm, which needs more than 78 N m at the torso too).
-  effort_limits: {torso_1_joint: 200.0, torso_2_joint: 200.0}
-  # Stiffer leg servos: with the pelvis upright, at kp 3000 the walk with the box fell, at
-  # 5000 the ZMP spent 42 % of it within 2 cm of a sole edge, at 8000 12 %.
-  pd: {"leg_*": {kp: 8000.0, kd: 250.0}}
 world:
   stands:
     - {name: pick, size: [0.15, 0.15, 0.375], position: [0.45, 0.0, 0.1875]}

@@ -7,16 +7,6 @@
 #   wbc run carry_box --set controller.compensation=none
 name: carry_box
 description: squat, grasp by squeezing, lift with identification, side-step 0.5 m, walk 1.1 m, place, release, step back 0.3 m
-robot_overrides:
-  # The URDF's 78 N m at the torso joints cannot hold the upper body with the arms forward
-  # (45-57 N m measured without a box) and the 10 kg box (111-146 N m): the torso rested on
-  # its joint stop, the pelvis pitched 45 deg back, and walking drove the hip yaw joints into
-  # their limits. 200 N m, as robots/talos.yaml raises the arms' (PAL: 6 kg per
-  # outstretched arm, which needs more than 78 N m at the torso too).
-  effort_limits: {torso_1_joint: 200.0, torso_2_joint: 200.0}
-  # Stiffer leg servos: with the pelvis upright, at kp 3000 the walk with the box fell, at
-  # 5000 the ZMP spent 42 % of it within 2 cm of a sole edge, at 8000 12 %.
-  pd: {"leg_*": {kp: 8000.0, kd: 250.0}}
 world:
   stands:
     # 0.15 m deep: a box with its CoG 5 cm off its centre still rests on it
