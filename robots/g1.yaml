@@ -42,6 +42,18 @@ balance:             # the carry controller's balance feedback (docs/theory.md s
   # reached the sole edges; gain 0.6: 1.66 cm, 1.0: 1.95 cm, 1.3: 1.87 cm (walking generator
   # before wbc.gait); 0.8 kept
   dcm_gain: 0.8              # [m/m]
+squeeze:             # how its hands squeeze a box (a scenario's controller.squeeze overrides)
+  # 40 N per hand at least: at 30 N the 2 kg box crept 0.6 cm back in the hands in the
+  # stand-up and hold, and slid 0.5 cm more when the place started (slip 1.2 cm). More once
+  # the box is identified (safety 2, the controller's friction 0.8, the studs' 3 cm lever, at
+  # most 60 N): a CoG 3 cm forward of the grasp tipped the box 10 degrees in the hands as it
+  # was lowered and it was set down 6-9 cm off target (carry_box_g1).
+  force: 40.0                # [N]
+  approach_speed: 0.06       # [m/s]
+  max_offset: 0.04           # [m]
+  safety: 2.0                # [1]
+  pad_radius: 0.03           # [m]
+  max_force: 60.0            # [N]
 gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
   step_duration: 0.7         # [s]
   double_support_ratio: 0.25

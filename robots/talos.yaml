@@ -36,6 +36,18 @@ balance:             # the carry controller's balance feedback (docs/theory.md s
   # [rad/(N m s)] with stabilizer.foot_damping (off by default: carry_box 3.00 -> 2.94 cm, the
   # place; the lift 3.45 -> 5.18 cm); 0.01 with a 0.05 rad bound: 0.92 cm, the step back
   foot_damping_admittance: 0.005
+squeeze:             # how its hands squeeze a box (a scenario's controller.squeeze overrides)
+  # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
+  # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
+  # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
+  # at most what the arms can add within balance.effort_ratio of their effort limits
+  # (wbc.control.effort: 190-220 N in the carry posture; at 240 N the shoulders saturated and
+  # the arms dropped a 15 kg box).
+  force: 150.0               # [N]
+  max_offset: 0.05           # [m]
+  safety: 1.5                # [1]
+  # Ramped up from the contact force: started at 150 N the palms jolted the body.
+  ramp_from_contact: true
 gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
   step_duration: 1.2         # [s] (with the 10 kg box: at 0.9 s the weight transfer overshot)
   double_support_ratio: 0.4

@@ -16,22 +16,6 @@ world:
 perception:
   place_position: [-0.5, 1.35, 0.58]
 controller:
-  # While the arms are held at their encoders (grasp impedance, stiff while walking) only the
-  # body can move the IK's hands: their targets are followed at 0.1 m/s, not in one tick
-  # (a reset target jolted the body, the ankles' load fell to 300 N). Walk: 11 % of the time
-  # within 2 cm of a sole edge -> 0 %; at 0.05 m/s the box slipped 12 cm and the robot fell.
-  ik_hand_speed: 0.1
-  # The arms go back to grasp impedance at the place: the compensation's box moves from its
-  # old reference to the palms (5 cm) over 1 s, not in one tick (the CoM target jumped 5 mm,
-  # the ZMP 8 cm towards the toes: place margin 1.7 -> 4.1 cm).
-  box_reference_blend_s: 1.0
-  # The lift as a gradual hand-over too: the hands' load in the feed-forward and the arms'
-  # impedance is none before the lift and rises at most 60 N/s (followed as measured it is a
-  # positive feedback through the stretched arms: the 15 kg box jumped onto the hands in
-  # 0.15 s, before the compensation could follow), and the compensation goes from the
-  # measured load to the identified box over 1.5 s (it jumped 3 cm at the lift-off).
-  load_rise_rate: 60.0
-  identified_blend_s: 1.5
   # Inverse statics on the soles as the legs' feed-forward: without it the stance hip sags
   # (kp 3000) and the swing foot touches down early; the 10 kg side step fell every time.
   leg_feedforward: true
@@ -41,51 +25,21 @@ controller:
   # pivoting on its toe turned the robot by 12 degrees): each walk and the place start from
   # the measured feet, so the place stand (a world target) is met where the robot stands.
   reanchor: true
-  # Faded in over 1 s as the lift starts: switched on at once the CoM target jumped 3 cm back
-  # and the ZMP hit the toes (the lift spent 28 % of its time within 2 cm of an edge, now 7 %).
-  compensation_ramp_s: 1.0
-  # com_integral_gain 0.3 (default 1.0): with the legs' feed-forward there is little static
-  # sag left, and at 1.0 the integral rocked the robot toe-to-heel after the release (5 kg
-  # and 10 kg; at 0 the 5 kg box was released off the stand).
-  stabilizer: {com_integral_gain: 0.3}
-  # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
-  # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
-  # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
-  # at most what the arms can add within robots/talos.yaml's balance.effort_ratio of their
-  # effort limits (wbc.control.effort; at 240 N the shoulders saturated and the arms dropped a
-  # 15 kg box).
-  # Ramped up from the contact force: started at 150 N the palms jolted the body.
-  squeeze: {force: 150.0, max_offset: 0.05, safety: 1.5, ramp_from_contact: true}
-  # More damping of the grasp point than the default 60 N s/m: at 15 kg the box swung sideways
-  # between the palms in the hold and the robot fell.
-  arm_impedance: {d_linear: 150.0}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat
     action: squat
-    duration: 3.0
     targets: {com_drop: 0.18, com_shift: -0.02}
   - name: approach
     action: approach
     exit: {done: true}
-    max_duration: 3.0
-  - name: squeeze
-    action: squeeze
-    duration: 1.0
-    # The squeeze ramps up from the contact force at squeeze.rate (60 N/s): the lift starts
-    # once it is near its target.
-    exit: {all: [{timeout: 1.0}, {force_above: 135.0}]}
-    max_duration: 4.0
+  - {name: squeeze, action: squeeze}
   - name: lift
     action: lift
-    duration: 1.5
     # from the reference's height, not the palms' (docs/results.md, item 22)
     targets: {lift_height: 0.06, lift_from_reference: true}
-    exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}   # an empty box never lifts off
-    max_duration: 4.0
   - name: stand_up
     action: stand_up
-    duration: 3.0
     targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.34}
   # Still, with the box: the identification restarts (the lift's transient biased it by 6 %)
   # and converges; it is frozen while walking (controller.identify_while_walking). The box is

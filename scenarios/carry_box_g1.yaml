@@ -43,59 +43,42 @@ controller:
   # Each walk and the place start from the measured feet: the feet slid 2.5 cm back when the
   # palms met the box, and the robot turns by up to 12 degrees while walking.
   reanchor: true
-  # com_integral_gain 0.3 (as carry_box; default 1.0).
-  stabilizer: {com_integral_gain: 0.3}
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
   arm_torque_joints: 0
-  # As carry_box: the compensation fades in over 1 s, the measured load rises at most 60 N/s
-  # and the identified box blends in over 1.5 s (the CoM target jumped 1.5 cm at the lift).
-  compensation_ramp_s: 1.0
-  load_rise_rate: 60.0
-  identified_blend_s: 1.5
   # Stack changes (the pelvis of carry_g1_upright) blend in over 1.5 s: a sudden pelvis
   # weight at the walk start lifted both feet off the floor.
   weight_blend_s: 1.5
-  # 40 N per hand at least: at 30 N the box crept 0.6 cm back in the hands in the stand-up
-  # and hold, and slid 0.5 cm more when the place started (slip 1.2 cm). More once the box
-  # is identified (safety 2, the controller's friction 0.8, the studs' 3 cm lever, at most
-  # 60 N): a CoG 3 cm forward of the grasp tipped the box 10 degrees in the hands as it
-  # was lowered and it was set down 6-9 cm off target.
-  squeeze: {force: 40.0, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
+  # The IK's hand targets at once (tuned without the rate limit of carry_box's Talos), and
+  # the compensation's box at once when the arms are released at the place.
+  ik_hand_speed: 0.0
+  box_reference_blend_s: 0.0
 phases:
   - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat
     action: squat
     stack: carry_g1
-    duration: 3.0
     targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05}
   - name: approach
     action: approach
     stack: carry_g1
     targets: {contact_force: 6.0}
     exit: {done: true}
-    max_duration: 3.0
   - name: squeeze
     action: squeeze
     stack: carry_g1
-    duration: 1.0
     exit: {all: [{timeout: 1.0}, {force_above: 15.0}]}
-    max_duration: 4.0
   - name: lift
     action: lift
     stack: carry_g1
-    duration: 1.5
     # From the held point's reference height (as carry_box), not from the palms'.
     targets: {lift_from_reference: true}
-    exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}
-    max_duration: 4.0
   # The pelvis upright (weight 1) from here on: without it the G1 stood up bent over (pelvis
   # pitched 36 degrees forward, hips flexed 68) and rolled its pelvis 40 degrees at the
   # first step; with it the pelvis stays within 5 degrees of upright until the walk.
   - name: stand_up
     action: stand_up
     stack: carry_g1_upright
-    duration: 3.0
     targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
   # Still, with the box: the identification converges; it is frozen while walking.
   - {name: hold, action: stand, stack: carry_g1_upright, duration: 2.0}

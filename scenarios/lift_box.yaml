@@ -19,30 +19,22 @@ controller:
   # The pelvis free (tasks/carry.yaml holds it upright, for carry_box's walk): this
   # scenario's lift and its load check (eq. 11) were measured with it free.
   stack_override: {pelvis: {weight: 0.0}}
-  squeeze: {force: 110.0, max_offset: 0.05}
+  squeeze: {force: 110.0}
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat
     action: squat
-    duration: 3.0
     targets: {com_drop: 0.18, com_shift: -0.02, grasp_offset: [0.0, 0.0, 0.04]}
   - name: approach
     action: approach
     exit: {done: true}
-    max_duration: 3.0
   - name: squeeze
     action: squeeze
-    duration: 1.0
     exit: {all: [{timeout: 1.0}, {force_above: 45.0}]}
-    max_duration: 4.0
   - name: lift
     action: lift
-    duration: 1.5
     targets: {lift_height: 0.06}
-    exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}   # an empty box never lifts off
-    max_duration: 4.0
   - name: stand_up
     action: stand_up
-    duration: 3.0
     targets: {com_drop: 0.07, carry_height: 0.75, carry_reach: 0.38}
   - {name: hold, action: stand, duration: 2.0}

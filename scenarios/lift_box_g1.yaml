@@ -21,42 +21,34 @@ controller:
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls
   arm_torque_joints: 0
-  compensation_ramp_s: 1.0
-  load_rise_rate: 60.0
-  identified_blend_s: 1.5
   leg_feedforward: true
   weight_blend_s: 1.5
-  squeeze: {force: 40.0, approach_speed: 0.06, max_offset: 0.04, safety: 2.0, pad_radius: 0.03, max_force: 60.0}
+  # Tuned before carry_box's defaults: the IK's hand targets at once, the CoM integral at
+  # 1/s (carry_box_g1: 0.3 as the default).
+  ik_hand_speed: 0.0
+  stabilizer: {com_integral_gain: 1.0}
 phases:
   - {name: stand, action: stand, stack: carry_g1, duration: 0.5}
   - name: squat
     action: squat
     stack: carry_g1
-    duration: 3.0
     targets: {com_drop: 0.12, com_shift: -0.01, hand_clearance: 0.05}
   - name: approach
     action: approach
     stack: carry_g1
     targets: {contact_force: 6.0}
     exit: {done: true}
-    max_duration: 3.0
   - name: squeeze
     action: squeeze
     stack: carry_g1
-    duration: 1.0
     exit: {all: [{timeout: 1.0}, {force_above: 15.0}]}
-    max_duration: 4.0
   - name: lift
     action: lift
     stack: carry_g1
-    duration: 1.5
     targets: {lift_from_reference: true}
-    exit: {all: [{timeout: 1.5}, {any: [{lifted: true}, {timeout: 3.0}]}]}
-    max_duration: 4.0
   # The pelvis upright from the stand-up on (as carry_box_g1).
   - name: stand_up
     action: stand_up
     stack: carry_g1_upright
-    duration: 3.0
     targets: {com_drop: 0.05, carry_height: 0.55, carry_reach: 0.28}
   - {name: hold, action: stand, stack: carry_g1_upright, duration: 2.0}

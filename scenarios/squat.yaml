@@ -8,7 +8,7 @@ controller:
   identification: false
 phases:
   - {name: stand, action: stand, duration: 0.5}
-  - {name: squat, action: squat, duration: 3.0, targets: {com_drop: 0.18, com_shift: -0.02}}
+  - {name: squat, action: squat, targets: {com_drop: 0.18, com_shift: -0.02}}
   - {name: hold, action: stand, duration: 1.0}
-  - {name: stand_up, action: stand_up, duration: 3.0}
+  - {name: stand_up, action: stand_up}
 settle_time: 1.0

@@ -11,7 +11,8 @@ import numpy as np
 
 from wbc.control.phase_io import Body, Estimates, PhaseView
 from wbc.control.references import References
-from wbc.robot.config import GaitConfig
+from wbc.control.squeeze import SqueezeGains
+from wbc.robot.config import GaitConfig, SqueezeDefaults
 from wbc.scenario.model import Action, ControllerConfig, PhaseConfig, PhaseTargets
 
 COM = np.array([0.0, 0.0, 0.85])  # [m] nominal CoM
@@ -87,9 +88,11 @@ def view(
         T = np.eye(4)
         T[:3, 3] = p
         ik_hands[s] = T
+    config = ControllerConfig(**(controller or {}))
     fields: dict[str, Any] = dict(
         phase=phase,
-        controller=ControllerConfig(**(controller or {})),
+        controller=config,
+        squeeze=SqueezeGains.of(config.squeeze, SqueezeDefaults()),
         t=t,
         dt=0.005,
         time=10.0 + t,

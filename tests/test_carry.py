@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from wbc.control.runner import run_scenario
+from wbc.control.squeeze import SqueezeGains
+from wbc.robot.config import load_robot_config
 from wbc.scenario import load_scenario
 
 
@@ -41,7 +43,10 @@ def test_lift_box_squeezes_lifts_and_identifies(tmp_path):
     m = result.metrics
     assert not m["fell"] and not m["object_dropped"]
     assert "lift" in m["phases_completed"] and "stand_up" in m["phases_completed"]
-    assert m["squeeze_force_n"] > 0.7 * scenario.controller.squeeze.force
+    squeeze = SqueezeGains.of(
+        scenario.controller.squeeze, load_robot_config(scenario.robot).squeeze
+    )
+    assert m["squeeze_force_n"] > 0.7 * squeeze.force
     assert m["mass_error_pct"] is not None and m["mass_error_pct"] < 25.0
 
     log = np.load(tmp_path / "log.npz")

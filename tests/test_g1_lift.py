@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from wbc.control.runner import run_scenario
+from wbc.control.squeeze import SqueezeGains
+from wbc.robot.config import load_robot_config
 from wbc.scenario import load_scenario
 
 #: [m] box motion relative to the hands from stand-up on; 0.03-0.3 cm measured over 0-3 kg,
@@ -27,7 +29,10 @@ def test_g1_lifts_box_and_identifies_its_mass(tmp_path, mass):
     assert m["phases_completed"][-1] == "hold"
     assert m["mass_error_pct"] is not None and m["mass_error_pct"] < 5.0
     assert m["object_slip_m"] is not None and m["object_slip_m"] < SLIP_BOUND
-    assert m["squeeze_force_n"] > 0.8 * scenario.controller.squeeze.force
+    squeeze = SqueezeGains.of(
+        scenario.controller.squeeze, load_robot_config(scenario.robot).squeeze
+    )
+    assert m["squeeze_force_n"] > 0.8 * squeeze.force
     log = np.load(tmp_path / "log.npz")
     z = log["true_object_position"][:, 2]
     assert z[-1] > z[0] + 0.08  # off the stand and carried up, not left behind

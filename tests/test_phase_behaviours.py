@@ -125,7 +125,7 @@ def test_the_approach_closes_the_palms_until_the_contact_force() -> None:
     b = make_behaviour(v.phase)
     assert b.start(v).grasp is Grasp.CONTACT
     cmd = b.update(v)
-    speed = v.controller.squeeze.approach_speed
+    speed = v.squeeze.approach_speed
     assert cmd.refs.gap["left"] == pytest.approx(0.05 - speed * v.dt)  # type: ignore[union-attr]
     touching = at(v, 1.0, estimates=estimates(squeeze={"left": 10.0, "right": 22.0}))
     assert b.update(touching) == Command(done=True)
@@ -142,7 +142,7 @@ def test_the_squeeze_holds_where_the_palms_met_the_box(ramp: bool) -> None:
     assert cmd.squeeze_from == (16.0 if ramp else None)
     mid = v.palm_midpoint
     assert cmd.refs.box_center == pytest.approx([mid[0], BOX[1], mid[2]])  # type: ignore[union-attr]
-    force = v.controller.squeeze.force
+    force = v.squeeze.force
     full = estimates(squeeze={"left": 0.9 * force, "right": force})
     assert not b.update(at(v, 0.4, estimates=full)).done  # too early
     assert b.update(at(v, 0.5, estimates=full)).done

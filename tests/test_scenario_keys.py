@@ -33,7 +33,14 @@ from pydantic import BaseModel
 
 from wbc.paths import data_dir
 from wbc.scenario.load import load_scenario
-from wbc.scenario.model import ACTION_TARGETS, Action, PhaseConfig, PhaseTargets, Scenario
+from wbc.scenario.model import (
+    ACTION_PHASE_DEFAULTS,
+    ACTION_TARGETS,
+    Action,
+    PhaseConfig,
+    PhaseTargets,
+    Scenario,
+)
 
 WBC = Path(__file__).resolve().parents[1] / "wbc"
 
@@ -542,9 +549,18 @@ def test_an_explained_key_is_read(key):
 def _defaults_written(node: Any, model: type[BaseModel], value: BaseModel, key: str) -> list[str]:
     """Keys of the raw mapping ``node`` (validated into ``value``) written at their default."""
     found: list[str] = []
+    # a phase's duration, exit and max_duration default to its action's
+    action_default = (
+        PhaseConfig(name="default", action=value.action) if isinstance(value, PhaseConfig) else None
+    )
     for name, raw in node.items():
         field = model.model_fields[name]
         here, sub = getattr(value, name), _models(field.annotation)
+        default = (
+            getattr(action_default, name)
+            if action_default is not None and name in ACTION_PHASE_DEFAULTS.get(value.action, {})
+            else field.get_default(call_default_factory=True)
+        )
         where = f"{key}.{name}" if key else name
         if sub and isinstance(raw, dict) and isinstance(here, BaseModel):
             # an empty section (``stabilizer: {}``) is the defaults written out, too
@@ -553,7 +569,7 @@ def _defaults_written(node: Any, model: type[BaseModel], value: BaseModel, key: 
             for i, (r, h) in enumerate(zip(raw, here, strict=True)):
                 if isinstance(r, dict):
                     found += _defaults_written(r, type(h), h, f"{where}[{i}]")
-        elif not field.is_required() and here == field.get_default(call_default_factory=True):
+        elif not field.is_required() and here == default:
             found.append(where)
     return found
 
@@ -568,3 +584,25 @@ def test_shipped_scenarios_write_no_default(name):
     raw = yaml.safe_load((data_dir("scenarios") / f"{name}.yaml").read_text())
     written = _defaults_written(raw, Scenario, load_scenario(name), "")
     assert not written, f"{name}.yaml restates defaults: {written}"
+
+
+def _numbers(node: Any) -> int:
+    """How many numbers ``node`` holds (each list element counts; booleans are no numbers)."""
+    if isinstance(node, dict):
+        return sum(_numbers(v) for v in node.values())
+    if isinstance(node, list):
+        return sum(_numbers(v) for v in node)
+    return int(isinstance(node, int | float) and not isinstance(node, bool))
+
+
+#: The default mission's numbers outside ``world`` and ``perception`` (issue 17, item 4: the
+#: controller's defaults are the behaviour the scenarios ship, so a scenario says what
+#: differs about its task, not how to keep the robot up): 53 before, 28 now.
+CARRY_BOX_NUMBERS = 35
+
+
+def test_the_default_mission_says_what_its_task_is():
+    raw = yaml.safe_load((data_dir("scenarios") / "carry_box.yaml").read_text())
+    assert _numbers({"a": [1, 2.5, True], "b": {"c": 3}}) == 3  # the count counts
+    task = {k: v for k, v in raw.items() if k not in ("world", "perception")}
+    assert _numbers(task) <= CARRY_BOX_NUMBERS

@@ -37,6 +37,7 @@ from wbc.control.modes import ArmsHeld, Carried, LiftRefused, Load, Modes, Setti
 from wbc.control.phase_io import Body, Command, Estimates, PhaseView, walk_height
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
+from wbc.control.squeeze import SqueezeGains
 from wbc.control.stabilizer import ZmpStabilizer
 from wbc.control.statics import standing_torques, support_share
 from wbc.control.tick_output import Outcome, TickOutput
@@ -49,7 +50,7 @@ from wbc.models.load_limit import check_lift
 from wbc.robot.config import WRIST_PITCH
 from wbc.robot.model import Robot
 from wbc.scenario.conditions import PhaseStatus, evaluate
-from wbc.scenario.model import Action, Scenario, SqueezeConfig
+from wbc.scenario.model import Action, Scenario
 from wbc.sim.command import JointCommand
 from wbc.sim.sensors import SensorReadings
 
@@ -57,9 +58,7 @@ from wbc.sim.sensors import SensorReadings
 _REANCHOR_ACTIONS = (Action.WALK, Action.PLACE, Action.STEP_BACK)
 
 
-def squeeze_needed(
-    mass: float, offset: np.ndarray, normal: np.ndarray, cfg: SqueezeConfig
-) -> float:
+def squeeze_needed(mass: float, offset: np.ndarray, normal: np.ndarray, cfg: SqueezeGains) -> float:
     """Squeeze per hand [N] that holds a box of ``mass`` [kg] by friction: ``safety * m g (1 +
     |d| / pad_radius) / (2 friction)``, ``d`` the CoG's ``offset`` [m], shape (3,), from the
     grasp across the palm ``normal`` (its torque about the normal is resisted by the pads'
@@ -155,7 +154,9 @@ class CarryController:
         self.squeeze_limit = float("inf")  # [N] per hand, what the arms can squeeze
         self._bound_time: float | None = None
         self._dcm_weight = 0.0  # 0 -> 1 while walking (see _dcm_offset)
-        self.f_squeeze_des = cfg.squeeze.force  # [N] per hand
+        #: controller.squeeze, its robot-specific values the robot file's (squeeze:)
+        self.squeeze = SqueezeGains.of(cfg.squeeze, robot.config.squeeze)
+        self.f_squeeze_des = self.squeeze.force  # [N] per hand
         self.f_integral = 0.0  # [N]
         self.f_squeeze = 0.0  # [N] commanded push per hand
         gains = FootDampingGains.of(cfg.stabilizer, robot.config.balance)
@@ -293,6 +294,7 @@ class CarryController:
         return PhaseView(
             phase=self.phases[self.index],
             controller=self.config.controller,
+            squeeze=self.squeeze,
             t=t,
             dt=self.dt,
             time=self.readings.time if self.readings is not None else None,
@@ -662,7 +664,7 @@ class CarryController:
         if not self.modes.squeezing:
             self.f_squeeze = 0.0
             return
-        cfg = self.config.controller.squeeze
+        cfg = self.squeeze
         target = cfg.force
         if cfg.safety > 0.0 and self.estimator.lifted:  # friction carries the identified box
             m_o, p_o = self.estimator.object_model()

@@ -17,6 +17,7 @@ import numpy as np
 from wbc.control.filters import Unload
 from wbc.control.modes import Grasp, Load
 from wbc.control.references import References
+from wbc.control.squeeze import SqueezeGains
 from wbc.control.walking import CarryWalk
 from wbc.robot.config import GaitConfig
 from wbc.scenario.model import ControllerConfig, PhaseConfig
@@ -91,6 +92,7 @@ class PhaseView:
     Attributes:
         phase: the phase's configuration (``targets``, ``duration``, ...).
         controller: the scenario's controller settings.
+        squeeze: the squeeze's settings (``controller.squeeze`` over the robot file's).
         t: time since the phase began [s].
         dt: control period [s].
         time: the sensor readings' time [s] (None before the first reading).
@@ -117,6 +119,7 @@ class PhaseView:
 
     phase: PhaseConfig
     controller: ControllerConfig
+    squeeze: SqueezeGains
     t: float
     dt: float
     time: float | None

@@ -186,7 +186,7 @@ class Approach(Behaviour):
         return Command(grasp=Grasp.CONTACT)
 
     def update(self, v: PhaseView) -> Command:
-        cfg = v.controller.squeeze
+        cfg = v.squeeze
         if v.estimates.squeeze_mean >= self.targets.contact_force:
             return Command(done=True)
         r = v.refs.copy()
@@ -196,14 +196,14 @@ class Approach(Behaviour):
 
 
 class Squeeze(Behaviour):
-    """Regulate the inward force to ``controller.squeeze.force``."""
+    """Regulate the inward force to ``controller.squeeze.force`` (or the robot file's)."""
 
     def start(self, v: PhaseView) -> Command:
         super().start(v)
         cmd = Command(grasp=Grasp.SQUEEZE)
         # From the contact force up, at squeeze.rate: started at the full force, the palms
         # jolted the body (the ankles' load fell from 1000 to 200 N for a tick).
-        if v.controller.squeeze.ramp_from_contact:
+        if v.squeeze.ramp_from_contact:
             cmd.squeeze_from = v.estimates.squeeze_min
         cmd.refs = v.refs.copy()
         comply(cmd.refs, v.palm_midpoint)  # hold the box where the palms met it
@@ -211,7 +211,7 @@ class Squeeze(Behaviour):
 
     def update(self, v: PhaseView) -> Command:
         f = v.estimates.squeeze_min
-        return Command(done=f >= 0.9 * v.controller.squeeze.force and v.t >= self.duration)
+        return Command(done=f >= 0.9 * v.squeeze.force and v.t >= self.duration)
 
 
 class Lift(Behaviour):

@@ -127,6 +127,20 @@ class BalanceConfig(StrictModel):
     foot_damping_admittance: NonNegative = 0.005
 
 
+class SqueezeDefaults(StrictModel):
+    """How the robot's hands squeeze a box (``squeeze:`` in robots/*.yaml): the robot's
+    values of the carry controller's squeeze, which a scenario's ``controller.squeeze``
+    overrides (the meaning of each: :class:`wbc.scenario.model.SqueezeConfig`)."""
+
+    force: Positive = 100.0  # [N] desired inward force per hand
+    approach_speed: Positive = 0.08  # [m/s] inward speed before contact
+    max_offset: Positive = 0.12  # [m] bound of the inward hand offset
+    safety: NonNegative = 0.0  # [1] of the adaptive squeeze once the box is identified (0: off)
+    pad_radius: Positive = 0.04  # [m] torsional lever of a palm's contact
+    max_force: Positive = 400.0  # [N] bound of the adaptive squeeze per hand
+    ramp_from_contact: bool = False  # the squeeze rises from the contact force (False: at once)
+
+
 #: [rad] the forearm's default angle above horizontal while holding (robots/*.yaml palm)
 WRIST_PITCH = 0.3
 
@@ -170,6 +184,7 @@ class RobotConfig(StrictModel):
     sole: SoleConfig
     gait: GaitConfig = Field(default_factory=GaitConfig)
     balance: BalanceConfig = Field(default_factory=BalanceConfig)
+    squeeze: SqueezeDefaults = Field(default_factory=SqueezeDefaults)
     pd: PDConfig
     effort_limits: dict[str, Positive] = Field(default_factory=dict)  # [N m] overrides of the URDF
     locked_joints: list[str] = Field(default_factory=list)  # held at their nominal value

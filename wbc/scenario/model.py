@@ -13,7 +13,7 @@ from __future__ import annotations
 from enum import Enum
 from typing import Annotated, Any, Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from wbc.config.loader import StrictModel
 from wbc.models.compensation import Compensation
@@ -74,7 +74,10 @@ class StabilizerConfig(StrictModel):
     zmp_gain: NonNegative = 0.3  # [m/m]
     cutoff_hz: Positive = 4.0  # low-pass on the measured ZMP [Hz]
     max_offset: NonNegative = 0.02  # [m]
-    com_integral_gain: NonNegative = 1.0  # [1/s] on the measured-CoM error
+    #: [1/s] on the measured-CoM error. 0.3: with the legs' feed-forward there is little
+    #: static sag left, and at 1.0 the integral rocked Talos toe-to-heel after carry_box's
+    #: release (5 kg and 10 kg; at 0 the 5 kg box was released off the stand)
+    com_integral_gain: NonNegative = 0.3
     com_integral_max: NonNegative = 0.05  # [m]
     #: [m/m] DCM feedback on the CoM reference while walking (wbc.control.dcm; 0: off);
     #: None: the robot file's (``balance.dcm_gain`` in robots/*.yaml)
@@ -117,26 +120,33 @@ class FTConfig(StrictModel):
 
 
 class SqueezeConfig(StrictModel):
-    """The squeeze (internal) force task, regulated from the wrist sensors."""
+    """The squeeze (internal) force task, regulated from the wrist sensors.
 
-    force: Positive = 100.0  # desired inward force per hand [N]
+    The values ``None`` here are the robot's: the robot file's ``squeeze:`` section
+    (:class:`wbc.robot.config.SqueezeDefaults`; Talos and the G1 squeeze boxes of 10 and
+    2 kg with hands of their own), resolved by :meth:`wbc.control.squeeze.SqueezeGains.of`.
+    """
+
+    #: [N] desired inward force per hand (before the box is identified)
+    force: Positive | None = None
     gain: NonNegative = 2.0  # integral gain on the force error [1/s]
     integral_limit: NonNegative = 0.5  # |integral| <= this fraction of the force
     preload: NonNegative = 0.005  # [m] palm target inside the measured palm position
-    approach_speed: Positive = 0.08  # inward speed before contact [m/s]
-    max_offset: Positive = 0.12  # bound of the inward hand offset [m]
-    #: squeeze at least ``safety * m g (1 + |d| / pad_radius) / (2 friction)`` per hand once
-    #: the box's mass m and CoG offset d (horizontal, from the grasp midpoint) are identified
-    #: (0: ``force`` only); ``friction`` is the controller's assumption, not the truth
-    safety: NonNegative = 0.0
+    approach_speed: Positive | None = None  # [m/s] inward speed before contact
+    max_offset: Positive | None = None  # [m] bound of the inward hand offset
+    #: [1] squeeze at least ``safety * m g (1 + |d| / pad_radius) / (2 friction)`` per hand
+    #: once the box's mass m and CoG offset d (horizontal, from the grasp midpoint) are
+    #: identified (0: ``force`` only); ``friction`` is the controller's assumption, not the
+    #: truth
+    safety: NonNegative | None = None
     friction: Positive = 0.8
     #: [m] torsional lever of a palm's contact: an identified CoG offset d from the grasp
     #: needs ``(1 + |d| / pad_radius)`` times the squeeze, or the box turns in the grasp
-    pad_radius: Positive = 0.04
+    pad_radius: Positive | None = None
     rate: Positive = 60.0  # [N/s] at which the desired squeeze may change
     #: ramp up from the contact force at ``rate`` when the squeeze starts (False: at once)
-    ramp_from_contact: bool = False
-    max_force: Positive = 400.0  # [N] bound of the adaptive squeeze per hand
+    ramp_from_contact: bool | None = None
+    max_force: Positive | None = None  # [N] bound of the adaptive squeeze per hand
 
 
 class EffortConfig(StrictModel):
@@ -159,7 +169,9 @@ class ArmImpedanceConfig(StrictModel):
     k_normal: NonNegative = 1500.0  # [N/m] along the palm normal before contact
     k_mid: NonNegative = 1500.0  # [N/m] on the midpoint of both palms, while squeezing
     k_tangent: NonNegative = 2500.0  # [N/m]
-    d_linear: NonNegative = 60.0  # [N s/m]
+    #: [N s/m] 150 rather than 60: at 15 kg the box swung sideways between Talos's palms in
+    #: carry_box's hold and the robot fell
+    d_linear: NonNegative = 150.0
     k_tilt: NonNegative = 300.0  # [N m/rad] palm normal alignment
     k_twist: NonNegative = 300.0  # [N m/rad] rotation about the palm normal
     d_rot: NonNegative = 6.0  # [N m s/rad]
@@ -179,25 +191,37 @@ class ControllerConfig(StrictModel):
     #: file's ``override:``; docs/tasks.md)
     stack_override: dict[str, dict[str, Any]] = Field(default_factory=dict)
     compensation: Compensation = Compensation.AUGMENTED_COM
-    compensation_ramp_s: NonNegative = 0.0  # [s] the compensation fades in over this at the lift
+    #: [s] the compensation fades in over this as the lift starts (0: at once). 1.0: switched
+    #: on at once in carry_box the CoM target jumped 3 cm back and the ZMP hit the toes (the
+    #: lift spent 28 % of its time within 2 cm of a sole edge, faded in 7 %)
+    compensation_ramp_s: NonNegative = 1.0
     #: while the box is set down, the compensated mass follows the wrist load through a
     #: low-pass that never rises (from 30 % of the descent, and on through the release);
     #: False: the load as measured, from the place's start, dropped at the release
     set_down_filter: bool = True
     set_down_cutoff_hz: NonNegative = 0.5  # [Hz] of that low-pass (0: follows falls at once)
     #: [s] when the arms go back to grasp impedance at the place, the compensation's box
-    #: moves from its old reference to the palms over this time (0: at once)
-    box_reference_blend_s: NonNegative = 0.0
+    #: moves from its old reference to the palms over this time (0: at once). 1.0: in
+    #: carry_box at once (5 cm) the CoM target jumped 5 mm, the ZMP 8 cm towards the toes
+    #: (place margin 1.7 -> 4.1 cm)
+    box_reference_blend_s: NonNegative = 1.0
     #: [N/s] the hands' load in the feed-forward and the arms' impedance: none before the
     #: lift, then the measured load rising at most this fast (both hands together; 0: the
-    #: measured load throughout)
-    load_rise_rate: NonNegative = 0.0
+    #: measured load throughout), the lift as a gradual hand-over. 60: followed as measured
+    #: it is a positive feedback through the stretched arms (carry_box: the 15 kg box jumped
+    #: onto the hands in 0.15 s, before the compensation could follow)
+    load_rise_rate: NonNegative = 60.0
     #: [s] at the lift-off the compensated object goes from the measured load at the hands'
-    #: midpoint to the identified mass and CoG over this time (0: at once)
-    identified_blend_s: NonNegative = 0.0
+    #: midpoint to the identified mass and CoG over this time (0: at once). 1.5: at once it
+    #: jumped 3 cm at carry_box's lift-off (the G1's CoM target 1.5 cm)
+    identified_blend_s: NonNegative = 1.5
     identification: bool = True
-    #: [m/s] the IK's grasp-point targets follow the references at most this fast (0: at once)
-    ik_hand_speed: NonNegative = 0.0
+    #: [m/s] the IK's grasp-point targets follow the references at most this fast (0: at
+    #: once). While the arms are held at their encoders (grasp impedance, stiff while
+    #: walking) only the body can move the IK's hands: 0.1, as a reset target jolted the body
+    #: (carry_box: the ankles' load fell to 300 N; the walk spent 11 % of its time within
+    #: 2 cm of a sole edge, at 0.1 m/s 0 %; at 0.05 m/s the box slipped 12 cm and Talos fell)
+    ik_hand_speed: NonNegative = 0.1
     stabilizer: StabilizerConfig = Field(default_factory=StabilizerConfig)
     ft: FTConfig = Field(default_factory=FTConfig)
     squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
@@ -323,8 +347,30 @@ ACTION_TARGETS: dict[Action, tuple[str, ...]] = {
 }
 
 
+#: How long a phase of an action lasts and how it ends when the scenario leaves out its
+#: ``duration`` [s], ``exit`` or ``max_duration`` [s] (a phase that writes one keeps its own;
+#: ``exit: null`` is no exit, the action's own end). The grasp and the lift as every shipped
+#: scenario runs them: the squeeze for 1 s and until it is at 0.9 of its force (the
+#: action's own end, wbc.control.phases.Squeeze; it ramps up from the contact force at
+#: ``squeeze.rate``, and the lift starts once it is near its target), the lift's motion over
+#: and the box lifted off (an empty box never lifts off: 3 s), the grasp's phases failed
+#: past 3-4 s.
+ACTION_PHASE_DEFAULTS: dict[Action, dict[str, Any]] = {
+    Action.SQUAT: {"duration": 3.0},
+    Action.APPROACH: {"max_duration": 3.0},
+    Action.SQUEEZE: {"duration": 1.0, "max_duration": 4.0},
+    Action.LIFT: {
+        "duration": 1.5,
+        "exit": {"all": [{"done": True}, {"any": [{"lifted": True}, {"timeout": 3.0}]}]},
+        "max_duration": 4.0,
+    },
+    Action.STAND_UP: {"duration": 3.0},
+}
+
+
 class PhaseConfig(StrictModel):
-    """One phase: a name, an action, its task stack and targets, how it ends."""
+    """One phase: a name, an action, its task stack and targets, how it ends (``duration``,
+    ``exit`` and ``max_duration`` left out: the action's, :data:`ACTION_PHASE_DEFAULTS`)."""
 
     name: str
     action: Action
@@ -335,6 +381,17 @@ class PhaseConfig(StrictModel):
     duration: Positive | None = None  # [s] motion time (and the exit when ``exit`` is unset)
     exit: ExitCondition | None = None
     max_duration: Positive | None = None  # [s] without reaching ``exit``: the phase fails
+
+    @model_validator(mode="after")
+    def _action_defaults(self) -> PhaseConfig:
+        """Fill what the phase leaves out from its action's defaults."""
+        for name, value in ACTION_PHASE_DEFAULTS.get(self.action, {}).items():
+            if name not in self.model_fields_set:
+                # set as validated, not assigned (an assignment validates the model again)
+                self.__dict__[name] = (
+                    ExitCondition.model_validate(value) if name == "exit" else value
+                )
+        return self
 
 
 class RobotOverrides(StrictModel):
