@@ -25,6 +25,10 @@ controller:
   # scenario's lift and its load check (eq. 11) were measured with it free.
   stack_override: {pelvis: {weight: 0.0}}
   squeeze: {force: 180.0}
+  # The IK's hand targets at once: the stand-up brings the box 0.4 m up and out in 3 s,
+  # faster than the default 0.1 m/s, and with the IK's hands lagging the box slipped 3.3 cm
+  # in the grasp (at once 0.04 cm).
+  ik_hand_speed: 0.0
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat

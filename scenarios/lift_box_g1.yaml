@@ -15,8 +15,8 @@ world:
     position: [0.3, 0.0, 0.39]  # [m] centre, resting on the pick stand
 controller:
   # The IK's weights and joint speeds are the G1 stacks' (tasks/carry_g1.yaml, the reasons
-  # there); the rest of this block as scenarios/carry_box_g1.yaml, each reason commented
-  # there. Before (a stiffer posture alone, 30 N): the squeeze and lift rocked toe to heel
+  # there), the squeeze the G1's (robots/g1.yaml); the rest of this block as
+  # scenarios/carry_box_g1.yaml, each reason commented there. Before (a stiffer posture alone, 30 N): the squeeze and lift rocked toe to heel
   # (the ZMP at the sole edges for 80-95 % of them), slip 1.9-3 cm, and an empty box fell.
   # position-controlled arms pushed by the squeeze torques: the grasp impedance gains
   # (wbc/control/arm_impedance.py, sized for Talos) shake the light G1 arms and it falls

@@ -1,7 +1,7 @@
 # Stand still for 10 s: one `stand` phase whose IK holds the nominal posture (only the CoM
 # and the posture tasks count: the hands, palms, torso, pelvis and waist weigh 0), no
 # feedback, no feed-forward; joint PD in MuJoCo at 1 kHz, controller at 200 Hz.
-#   wbc run stand                     (Talos: success, min ZMP margin 9.34 cm)
+#   wbc run stand                     (Talos: success, min ZMP margin 9.17 cm)
 #   wbc run stand --set robot=g1      (G1: success, min ZMP margin 8.60 cm)
 name: stand
 description: hold the nominal posture on flat ground; the ankle sensors give the ZMP

@@ -12,8 +12,9 @@ from wbc.scenario.load import load_scenario
 @pytest.mark.slow
 @pytest.mark.parametrize(
     ("robot", "min_margin"),
-    # the margins of the plain runner that held q_nominal before (9.34 cm, 8.60 cm): kept
-    [("talos", 0.0933), ("g1", 0.0859)],
+    # the margins of the plain runner that held q_nominal before (9.34 cm, 8.60 cm): kept;
+    # Talos 9.17 cm since its legs' servos are kp 8000 (robots/talos.yaml; 9.34 at 3000)
+    [("talos", 0.0916), ("g1", 0.0859)],
 )
 def test_robot_stands_10_s(robot, min_margin, tmp_path):
     scenario = load_scenario("stand", [f"robot={robot}"])
