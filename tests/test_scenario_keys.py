@@ -112,12 +112,13 @@ PUSHES = ("faults.pushes=[{force: 300.0, duration: 0.01}]",)
 STAB = ("controller.stabilizer.enabled=true",)
 DCM = ("controller.stabilizer.dcm_gain=0.5",)
 DCMI = (*DCM, "controller.stabilizer.dcm_integral_gain=3.0")
+LEGS = ("robot_overrides.pd.leg_*={kp: 8000.0, kd: 250.0}",)  # Talos's, as a scenario's
 GUARD = ("controller.stabilizer.enabled=true", "controller.stabilizer.foot_damping=true")
 
 PROBES: dict[str, Probe] = {
     "robot": _p("robot=g1", scenario=S),
-    "robot_overrides.pd{}.kp": _p("robot_overrides.pd.leg_*.kp=7000.0"),
-    "robot_overrides.pd{}.kd": _p("robot_overrides.pd.leg_*.kd=200.0"),
+    "robot_overrides.pd{}.kp": _p("robot_overrides.pd.leg_*.kp=7000.0", base=LEGS),
+    "robot_overrides.pd{}.kd": _p("robot_overrides.pd.leg_*.kd=200.0", base=LEGS),
     "robot_overrides.effort_limits": _p("robot_overrides.effort_limits.torso_1_joint=150.0"),
     "world.floor_friction": _p("world.floor_friction=0.8"),
     "world.stands[].size": _p("world.stands.0.size=[0.15, 0.15, 0.3]"),
