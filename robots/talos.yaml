@@ -36,6 +36,18 @@ balance:             # the carry controller's balance feedback (docs/theory.md s
   # [rad/(N m s)] with stabilizer.foot_damping (off by default: carry_box 3.00 -> 2.94 cm, the
   # place; the lift 3.45 -> 5.18 cm); 0.01 with a 0.05 rad bound: 0.92 cm, the step back
   foot_damping_admittance: 0.005
+squeeze:             # how its hands squeeze a box (a scenario's controller.squeeze overrides)
+  # At least 150 N per hand (at 110 N a 10 kg box with its CoG 4 cm off turned 37 degrees in
+  # the grasp as it was lifted); more once the box is identified: 1.5 times what friction 0.8
+  # needs for its weight and for the torque of its CoG offset (wbc.scenario.model.SqueezeConfig),
+  # at most what the arms can add within balance.effort_ratio of their effort limits
+  # (wbc.control.effort: 190-220 N in the carry posture; at 240 N the shoulders saturated and
+  # the arms dropped a 15 kg box).
+  force: 150.0               # [N]
+  max_offset: 0.05           # [m]
+  safety: 1.5                # [1]
+  # Ramped up from the contact force: started at 150 N the palms jolted the body.
+  ramp_from_contact: true
 gait:                # how its walks are planned (wbc.gait); a walk phase's targets override
   step_duration: 1.2         # [s] (with the 10 kg box: at 0.9 s the weight transfer overshot)
   double_support_ratio: 0.4
@@ -44,7 +56,10 @@ gait:                # how its walks are planned (wbc.gait); a walk phase's targ
 pd:
   default: {kp: 300.0, kd: 10.0}
   overrides:
-    "leg_*": {kp: 3000.0, kd: 120.0}
+    # Stiff leg servos: with the pelvis upright (tasks/carry.yaml), at kp 3000 carry_box's walk
+    # with the 10 kg box fell, at 5000 the ZMP spent 42 % of it within 2 cm of a sole edge, at
+    # 8000 12 %.
+    "leg_*": {kp: 8000.0, kd: 250.0}
     "torso_*": {kp: 2000.0, kd: 40.0}
     "arm_*_[1234]_joint": {kp: 3000.0, kd: 30.0}   # stiff enough to squeeze a box by position
     "arm_*_[567]_joint": {kp: 1000.0, kd: 10.0}
@@ -66,6 +81,13 @@ effort_limits:
   "arm_right_5_joint": 80.0
   "arm_right_6_joint": 80.0
   "arm_right_7_joint": 80.0
+  # The URDF's 78 N m at the torso joints cannot hold the upper body with the arms forward
+  # (45-57 N m measured without a box) and a 10 kg box (111-146 N m): in carry_box the torso
+  # rested on its joint stop, the pelvis pitched 45 deg back, and walking drove the hip yaw
+  # joints into their limits. 200 N m, as the arms' above (PAL: 6 kg per outstretched arm,
+  # which needs more than 78 N m at the torso too).
+  "torso_1_joint": 200.0
+  "torso_2_joint": 200.0
 # The carry controller adds the gravity torques of the upper body to these joints' targets
 # (the legs are loaded through the feet: their feed-forward is the inverse statics).
 gravity_feedforward_joints: ["arm_*", "torso_*", "head_*", "gripper_*"]
