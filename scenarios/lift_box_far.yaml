@@ -16,6 +16,13 @@ world:
     size: [0.25, 0.35, 0.25]   # [m] x (depth), y (width, between the palms), z
     friction: 1.5
     position: [0.45, 0.0, 0.5]  # [m] centre, resting on the pick stand
+robot_overrides:
+  # The URDF's 78 N m at the torso joints, which the Fig. 8 ablation (docs/figures.md) and
+  # tests/test_ablation.py were measured with. With robots/talos.yaml's 200 N m the 22.5 kg
+  # box stays on its stand at 160-200 N of its 220 N through the lift, comes off in the
+  # stand-up with a 350 N spike and the ZMP swings heel to toe (min margin -0.05 cm after
+  # the lift, with augmented_com): a known problem of the heavy lift (docs/results.md).
+  effort_limits: {torso_1_joint: 78.0, torso_2_joint: 78.0}
 perception:
   # object_position/object_size default to the box's initial pose and size (the grasp
   # planner's perception input); never its mass or CoG.
