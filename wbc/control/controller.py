@@ -488,7 +488,8 @@ class CarryController:
             s: self.data.oMf[self.robot.frame_id(self.robot.frame(f"{s}_hand"))].translation.copy()
             for s in SIDES
         }
-        self.estimator.update(readings, self.data.com[0].copy())
+        # the estimator and its support monitor read these placements (no kinematics of their own)
+        self.estimator.update(readings, self.data.com[0].copy(), kinematics=self.data)
         self._phase_step(readings.time)
         self._squeeze_step()
         r = self.refs

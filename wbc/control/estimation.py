@@ -143,6 +143,8 @@ class Estimator:
         #: grasp frame (origin [m], shape (3,); rotation, shape (3, 3)) this tick, encoders
         self.grasp_pose: tuple[np.ndarray, np.ndarray] | None = None
         self._R_sensors = np.tile(np.eye(3), (2, 1, 1))
+        #: (data, q): this tick's placements at the encoders' q, from the caller (update)
+        self._shared: tuple[pin.Data, np.ndarray] | None = None
         #: from :meth:`restart_identification` on, the mass [kg] and grasp-frame CoG [m],
         #: shape (3,), the controller is served: low-passed towards the estimate
         self._served: tuple[float, np.ndarray] | None = None
@@ -189,12 +191,20 @@ class Estimator:
     def _kinematics(self, r: SensorReadings) -> None:
         """Wrist sensor orientations and the grasp frame from the encoders and base pose."""
         model, data = self.robot.model, self._data
-        pin.forwardKinematics(model, data, r.q)
+        shared = self._shared
         hands = {}
-        for k, s in enumerate(SIDES):
-            hand, sensor = self._frames[s]
-            hands[s] = pin.updateFramePlacement(model, data, hand)
-            self._R_sensors[k] = pin.updateFramePlacement(model, data, sensor).rotation
+        if shared is not None and r.q is shared[1]:  # this tick's placements, read back
+            oMf = shared[0].oMf
+            for k, s in enumerate(SIDES):
+                hand, sensor = self._frames[s]
+                hands[s] = oMf[hand]
+                self._R_sensors[k] = oMf[sensor].rotation
+        else:
+            pin.forwardKinematics(model, data, r.q)
+            for k, s in enumerate(SIDES):
+                hand, sensor = self._frames[s]
+                hands[s] = pin.updateFramePlacement(model, data, hand)
+                self._R_sensors[k] = pin.updateFramePlacement(model, data, sensor).rotation
         o = 0.5 * (hands["left"].translation + hands["right"].translation)
         if self._hand_grasp is None:
             axes = _grasp_axes(hands["left"].translation, hands["right"].translation)
@@ -217,10 +227,17 @@ class Estimator:
             R_world_hands=self._R_sensors.copy(),
         )
 
-    def update(self, readings: SensorReadings, com: np.ndarray) -> None:
-        """Process one tick of sensor readings; ``com`` is the robot CoM of the encoders [m]."""
+    def update(
+        self, readings: SensorReadings, com: np.ndarray, kinematics: pin.Data | None = None
+    ) -> None:
+        """Process one tick of sensor readings; ``com`` is the robot CoM of the encoders [m];
+        ``kinematics``, if given, holds the joint and frame placements at ``readings.q``
+        (``framesForwardKinematics``, unchanged until the next update): read, not redone."""
         self.readings = readings
         self._com = com
+        self._shared = None if kinematics is None else (kinematics, readings.q)
+        if kinematics is not None:
+            self.support.share_kinematics(kinematics, readings.q)
         for s in SIDES:
             w = readings.wrenches[f"{s}_wrist_ft"]
             raw = np.r_[w.force, w.torque] - (self._tare[s] if self.tared else 0.0)

@@ -64,6 +64,8 @@ class SupportMonitor:
         )
         self.foot_gravity = foot_gravity
         self._kinematics_q: np.ndarray | None = None
+        #: (data, q): a caller's frame placements at q (:meth:`share_kinematics`)
+        self._shared: tuple[pin.Data, np.ndarray] | None = None
         self._polygon_key: tuple[object, ...] | None = None
         self._polygon: np.ndarray | None = None
         self._edges: tuple[np.ndarray, np.ndarray] = (np.zeros((0, 2)), np.zeros(0))
@@ -88,11 +90,23 @@ class SupportMonitor:
         self._sole_local = _sole_local(robot)
         self._sole_ids = {s: robot.frame_id(robot.frame(f"{s}_sole")) for s in SIDES}
 
-    def _kinematics(self, q: np.ndarray) -> None:
-        """Joint and frame placements at ``q`` in :attr:`data` (once per configuration)."""
+    def share_kinematics(self, data: pin.Data, q: np.ndarray) -> None:
+        """Read the joint and frame placements at ``q``, shape (nq,), from ``data`` (the
+        caller's ``framesForwardKinematics``, kept at ``q`` until the next call) rather
+        than computing them again."""
+        self._shared = (data, q)
+
+    def _kinematics(self, q: np.ndarray) -> pin.Data:
+        """The joint and frame placements at ``q``: the shared ones
+        (:meth:`share_kinematics`), else :attr:`data`'s (computed once per configuration)."""
+        if self._shared is not None and (
+            q is self._shared[1] or np.array_equal(q, self._shared[1])
+        ):
+            return self._shared[0]
         if self._kinematics_q is None or not np.array_equal(q, self._kinematics_q):
             pin.framesForwardKinematics(self.robot.model, self.data, q)
             self._kinematics_q = np.array(q, copy=True)
+        return self.data
 
     def feet_in_contact(self, readings: SensorReadings) -> list[str]:
         """Sides whose ankle sensor carries more than :attr:`contact_force` upwards."""
@@ -116,9 +130,9 @@ class SupportMonitor:
         torques = [w.torque for w in wrenches]
         if self.foot_gravity:
             # Ground on foot = reading - gravity on foot: the foot weight acts at its CoG.
-            self._kinematics(readings.q)
+            oMi = self._kinematics(readings.q).oMi
             for j, lever, weight in self._foot_weights:
-                points.append(self.data.oMi[j].act(lever))
+                points.append(oMi[j].act(lever))
                 forces.append(np.array([0.0, 0.0, weight]))
                 torques.append(np.zeros(3))
         return cop_from_foot_wrenches(points, forces, torques, min_force=self.contact_force)
@@ -128,8 +142,7 @@ class SupportMonitor:
         sides = self.feet_in_contact(readings)
         if not sides:
             return None
-        self._kinematics(readings.q)
-        oMf, local = self.data.oMf, self._sole_local
+        oMf, local = self._kinematics(readings.q).oMf, self._sole_local
         ids = self._sole_ids
         points = np.vstack(
             [(local @ oMf[ids[s]].rotation.T + oMf[ids[s]].translation)[:, :2] for s in sides]
