@@ -44,6 +44,9 @@ class HardConstraints:
     ub_names: list[str] = field(default_factory=list)
     _rows: tuple[np.ndarray, np.ndarray, list[str] | None] | None = field(default=None, repr=False)
     _sources: tuple[list[Any], list[Any], list[Any]] | None = field(default=None, repr=False)
+    #: the last :meth:`inequality_names_at` (its rows, their names): the levels of one solve
+    #: share one array of active rows, the log asks each level for its names
+    _names_at: tuple[np.ndarray, list[str]] | None = field(default=None, repr=False)
 
     @property
     def n_eq(self) -> int:
@@ -145,6 +148,14 @@ class HardConstraints:
         """Names of some rows of :meth:`inequality_rows` (indices, shape (k,)), the same as
         ``[inequality_names()[i] for i in rows]`` but building only those: the log asks
         for the few active rows every tick, and all the names cost more than the solve."""
+        last = self._names_at
+        if last is not None and last[0] is rows:
+            return list(last[1])
+        names_at = self._names_at_uncached(rows)
+        self._names_at = (rows, names_at)
+        return list(names_at)
+
+    def _names_at_uncached(self, rows: np.ndarray) -> list[str]:
         if self._sources is None or (self._rows is not None and self._rows[2] is not None):
             names = self.inequality_names()
             return [names[i] for i in rows]

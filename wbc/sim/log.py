@@ -34,7 +34,8 @@ class LogWriter:
 
     def __init__(self, meta: dict[str, Any] | None = None) -> None:
         self.meta = dict(meta or {})
-        self._columns: dict[str, list[np.ndarray]] = {}
+        self._columns: dict[str, list[Any]] = {}
+        self._text: set[str] = set()  # the text columns (numpy ``U`` dtype)
         self._rows = 0
 
     def __len__(self) -> int:
@@ -46,16 +47,31 @@ class LogWriter:
         if self._rows and columns.keys() != self._columns.keys():
             missing = set(self._columns) ^ set(columns)
             raise SimulationError(f"log row has different columns: {sorted(missing)}")
+        store = self._columns
         for name, value in columns.items():
-            text = isinstance(value, np.ndarray) and value.dtype.kind == "U"
-            row = np.asarray(value) if text else np.asarray(value, dtype=float)
-            self._columns.setdefault(name, []).append(row)
+            # a float or a float array is kept as it is (np.asarray(value, dtype=float) would
+            # return the same array; arrays() converts the floats): the other values now
+            if type(value) is not float and not (
+                type(value) is np.ndarray and value.dtype == np.float64
+            ):
+                if isinstance(value, np.ndarray) and value.dtype.kind == "U":
+                    self._text.add(name)
+                    value = np.asarray(value)
+                else:
+                    value = np.asarray(value, dtype=float)
+            if self._rows:
+                store[name].append(value)
+            else:
+                store[name] = [value]
         self._rows += 1
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The columns as arrays, shape (T,) or (T, k)."""
         # np.array, not np.stack: the same array, 8x faster on a run's 10^4 small rows
-        return {name: np.array(values) for name, values in self._columns.items()}
+        return {
+            name: np.array(values) if name in self._text else np.array(values, dtype=float)
+            for name, values in self._columns.items()
+        }
 
     def save(self, path: str | Path) -> Path:
         """Write ``log.npz`` (compressed); returns the path."""
