@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from wbc.models._common import cross3
+from wbc.models._common import cross3, norm
 from wbc.robot.model import Robot
 from wbc.scenario.model import ArmImpedanceConfig
 
@@ -138,17 +138,17 @@ class ArmImpedance:
             force = k_err - g.d_linear * twist[:3]
             if free_normal:  # both palms free to close on the box, their midpoint held
                 force += g.k_mid * e_mid * axis
-            norm = float(np.linalg.norm(force))
-            if norm > g.max_force:
-                force *= g.max_force / norm
+            length = norm(force)
+            if length > g.max_force:
+                force *= g.max_force / length
             force += f_load[side] + (0.0 if push_offset is not None else f_push) * n
             (palm_local, palm_des), (wrist_local, wrist_des) = axes[side]
             e_tilt = cross3(T.rotation @ palm_local, palm_des)
             e_twist = float(cross3(T.rotation @ wrist_local, wrist_des) @ n) * n
             moment = g.k_tilt * e_tilt + g.k_twist * e_twist - g.d_rot * twist[3:]
-            norm = float(np.linalg.norm(moment))
-            if norm > g.max_moment:
-                moment *= g.max_moment / norm
+            length = norm(moment)
+            if length > g.max_moment:
+                moment *= g.max_moment / length
             out[side] = tau_all[idx] + Ja.T @ np.concatenate((force, moment))
             if f_push and push_offset is not None:
                 r = T.rotation @ push_offset[side]

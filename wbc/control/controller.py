@@ -43,7 +43,7 @@ from wbc.control.tick_output import Outcome, TickOutput
 from wbc.control.walking import CarryWalk, body_pose, yaw_of
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
-from wbc.models._common import ModelError
+from wbc.models._common import ModelError, clamp, norm
 from wbc.models.compensation import Compensation, WaistShiftCompensator
 from wbc.models.load_limit import check_lift
 from wbc.robot.config import WRIST_PITCH
@@ -66,7 +66,7 @@ def squeeze_needed(
     spread)."""
     d = np.asarray(offset, dtype=float)
     n = np.asarray(normal, dtype=float)
-    lever = 1.0 + float(np.linalg.norm(d - (d @ n) * n)) / cfg.pad_radius
+    lever = 1.0 + norm(d - (d @ n) * n) / cfg.pad_radius
     return float(cfg.safety * mass * G * lever / (2.0 * cfg.friction))
 
 
@@ -271,11 +271,11 @@ class CarryController:
         s.time, s.done, s.lifted = t, done, self.estimator.lifted
         s.squeeze_force = min(self.squeeze_force(side) for side in SIDES)
         s.task_errors = {
-            f"{side}_hand": float(np.linalg.norm(
-                self.ik.frame_pose(f"{side}_hand")[:3, 3] - self.refs.hand_target(side)))
+            f"{side}_hand": norm(
+                self.ik.frame_pose(f"{side}_hand")[:3, 3] - self.refs.hand_target(side))
             for side in SIDES
         }  # fmt: skip
-        s.task_errors["com"] = float(np.linalg.norm(self.ik.com_position() - self.com_target))
+        s.task_errors["com"] = norm(self.ik.com_position() - self.com_target)
         if self.modes.refused is not None:  # lowering the refused box: no exit
             return
         exit_ok = evaluate(phase.exit, s) if phase.exit is not None else done
@@ -670,11 +670,11 @@ class CarryController:
             need = squeeze_needed(m_o, self._grasp_offset(p_o), self.refs.normal("right"), cfg)
             target = max(target, min(need, cfg.max_force, self._squeeze_bound()))
         step = cfg.rate * self.dt
-        self.f_squeeze_des += float(np.clip(target - self.f_squeeze_des, -step, step))
+        self.f_squeeze_des += float(clamp(target - self.f_squeeze_des, -step, step))
         f_meas = 0.5 * sum(self.squeeze_force(s) for s in SIDES)
         self.f_integral += cfg.gain * (self.f_squeeze_des - f_meas) * self.dt
         bound = cfg.integral_limit * self.f_squeeze_des
-        self.f_integral = float(np.clip(self.f_integral, -bound, bound))
+        self.f_integral = float(clamp(self.f_integral, -bound, bound))
         self.f_squeeze = max(self.f_squeeze_des + self.f_integral, 0.0)
         if self.impedance.n_torque_joints == 0:
             # Position-controlled arms: the palm target follows the measured palm (pressed in
@@ -683,7 +683,7 @@ class CarryController:
             for s in SIDES:
                 gap = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
                 gap -= r.half_width + cfg.preload
-                r.gap[s] = float(np.clip(gap, -cfg.max_offset, cfg.max_offset))
+                r.gap[s] = float(clamp(gap, -cfg.max_offset, cfg.max_offset))
 
     def _com_target(self) -> tuple[np.ndarray, np.ndarray]:
         """The balance task's inputs: the phase's balance point and height [m], shape (3,),
@@ -797,7 +797,7 @@ class CarryController:
         self.dcm.set_height(self.walk_height())
         target = 1.0 if self.refs.walking else 0.0
         rate = self.dt / st.dcm_fade_s if st.dcm_fade_s > 0.0 else 1.0
-        self._dcm_weight += float(np.clip(target - self._dcm_weight, -rate, rate))
+        self._dcm_weight += float(clamp(target - self._dcm_weight, -rate, rate))
         offset = self.dcm.update(
             com_xy, self.data.com[0][:2], self._support_shift(), self._dcm_weight > 0.0
         )
@@ -840,9 +840,9 @@ class CarryController:
         if self.ik_hand is None:
             self.ik_hand = {s: self.ik.frame_pose(f"{s}_hand")[:3, 3] for s in SIDES}
         step = target - self.ik_hand[side]
-        norm = float(np.linalg.norm(step))
-        if norm > v_max * self.dt:
-            step *= v_max * self.dt / norm
+        length = norm(step)
+        if length > v_max * self.dt:
+            step *= v_max * self.dt / length
         self.ik_hand[side] = self.ik_hand[side] + step
         return self.ik_hand[side].copy()
 

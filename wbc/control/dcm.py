@@ -43,7 +43,7 @@ from __future__ import annotations
 import numpy as np
 
 from wbc.models._common import GRAVITY as G
-from wbc.models._common import lowpass_alpha
+from wbc.models._common import lowpass_alpha, norm
 from wbc.robot.config import BalanceConfig
 from wbc.scenario.model import StabilizerConfig
 
@@ -169,8 +169,8 @@ class DcmFeedback:
             offset -= self.integral_gain * self.integral.add(self.error, self.dt)
         else:
             self.integral.reset()
-        norm = float(np.linalg.norm(offset))
-        if norm > self.max_offset:
-            offset *= self.max_offset / norm
+        length = norm(offset)
+        if length > self.max_offset:
+            offset *= self.max_offset / length
         self.offset = offset
         return offset.copy()

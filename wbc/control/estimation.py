@@ -240,7 +240,7 @@ class Estimator:
             self.support.share_kinematics(kinematics, readings.q)
         for s in SIDES:
             w = readings.wrenches[f"{s}_wrist_ft"]
-            raw = np.r_[w.force, w.torque] - (self._tare[s] if self.tared else 0.0)
+            raw = np.concatenate((w.force, w.torque)) - (self._tare[s] if self.tared else 0.0)
             h = self.hands[s]
             h.force = h.force + self.alpha * (raw[:3] - h.force)
             h.torque = h.torque + self.alpha * (raw[3:] - h.torque)

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbc.control.zmp_split import Sole, center_targets, split_zmp
+from wbc.models._common import clamp
 from wbc.models.zmp import cop_from_foot_wrenches
 from wbc.robot.config import BalanceConfig
 from wbc.robot.model import Robot
@@ -128,7 +129,7 @@ class FootDamping:
         ``walking`` whether a walk runs (the admittance fades out)."""
         g = self.gains
         step = self.dt / g.fade_s if g.fade_s > 0.0 else 1.0
-        self.weight += float(np.clip((0.0 if walking else 1.0) - self.weight, -step, step))
+        self.weight += float(clamp((0.0 if walking else 1.0) - self.weight, -step, step))
         soles = self.soles(feet)
         targets = (split_zmp if g.split else center_targets)(zmp_ref, soles, down, g.margin)
         for side in SIDES:

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from wbc.models._common import GRAVITY as G
-from wbc.models._common import lowpass_alpha
+from wbc.models._common import lowpass_alpha, norm
 from wbc.models.zmp import zmp_shift_from_hand_load
 from wbc.scenario.model import StabilizerConfig
 
@@ -88,9 +88,9 @@ class HandWrenchOffset:
         """One tick with the uncompensated ZMP shift [m], shape (2,); the offset [m]."""
         self.shift = np.asarray(shift, float)[:2].copy()
         self.offset = self.offset + self.alpha * (-self.shift - self.offset)
-        norm = float(np.linalg.norm(self.offset))
-        if norm > self.max_offset:
-            self.offset *= self.max_offset / norm
+        length = norm(self.offset)
+        if length > self.max_offset:
+            self.offset *= self.max_offset / length
         return self.offset.copy()
 
     def fade(self) -> np.ndarray:

@@ -13,6 +13,7 @@ import numpy as np
 from wbc.control.carry_ik import LOGGED_ROLES
 from wbc.control.modes import MODES
 from wbc.control.tick_output import Outcome, TickOutput
+from wbc.models._common import norm
 from wbc.robot.model import Robot
 from wbc.scenario.model import Action, Scenario
 from wbc.sim.sensors import SensorReadings
@@ -105,7 +106,7 @@ class MetricsTracker:
             rel = self._in_grasp(obj_pos)
             if self.slip_ref is None:
                 self.slip_ref = rel
-            self.slip_max = max(self.slip_max, float(np.linalg.norm(rel - self.slip_ref)))
+            self.slip_max = max(self.slip_max, norm(rel - self.slip_ref))
             self.squeeze.append(min(o.squeeze[s] for s in SIDES))
             if self.slip_max > 0.15:
                 self.object_dropped = True
@@ -114,7 +115,7 @@ class MetricsTracker:
         if (o.lifted and o.holding and o.estimate is not None and action is not None
                 and action not in (Action.LIFT, Action.RELEASE, Action.STEP_BACK)):  # fmt: skip
             p = o.object_com  # the last estimate while the box is held
-            self.com_error = float(np.linalg.norm(p[:2] - obj_com[:2]))
+            self.com_error = norm(p[:2] - obj_com[:2])
         if (obj is not None and self.obj_z0 is not None and o.lifted
                 and action is not None and obj_pos[2] < 0.3 * self.obj_z0):  # fmt: skip
             self.object_dropped = True

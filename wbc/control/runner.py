@@ -35,6 +35,7 @@ import yaml
 from wbc.control.controller import CarryController
 from wbc.control.metrics import MetricsTracker
 from wbc.errors import ConfigError, WbcError
+from wbc.models._common import norm
 from wbc.robot.model import load_robot
 from wbc.scenario.load import check_output_dir, load_scenario, override_scenario
 from wbc.scenario.model import Scenario, scenario_robot_config
@@ -243,7 +244,7 @@ def run_scenario(
             row.update(_sensed_forces(sensed))
         cop = sim.ground_truth.foot_cop()
         if cop is not None and np.all(np.isfinite(row["zmp"])):
-            cop_errors.append(float(np.linalg.norm(row["zmp"] - cop[:2])))
+            cop_errors.append(norm(row["zmp"] - cop[:2]))
         log.record(**row)
         if observers is not None:
             observers.tick(readings, ctrl.output)

@@ -32,6 +32,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from wbc.models._common import clamp
 from wbc.robot.model import Robot
 
 SIDES = ("left", "right")
@@ -45,7 +46,7 @@ def support_share(zmp: np.ndarray, left: np.ndarray, right: np.ndarray) -> float
     n2 = float(d @ d)
     if n2 < 1e-12:
         return 0.5
-    return float(np.clip((np.asarray(zmp, float)[:2] - right[:2]) @ d / n2, 0.0, 1.0))
+    return float(clamp((np.asarray(zmp, float)[:2] - right[:2]) @ d / n2, 0.0, 1.0))
 
 
 def standing_torques(
@@ -85,7 +86,7 @@ def standing_torques(
         pin.getFrameJacobian(model, data, robot.frame_id(robot.frame(f"{s}_sole")), frame)
         for s in SIDES
     ]
-    share = np.clip(share_left, 0.0, 1.0)
+    share = clamp(share_left, 0.0, 1.0)
     weights = np.repeat([share + _EPS, 1.0 - share + _EPS], 6)
     A = np.hstack([J[:, :6].T for J in J_feet])  # (6, 12): base rows of the sole wrenches
     AD = A * weights

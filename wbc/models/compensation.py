@@ -15,7 +15,7 @@ import enum
 import numpy as np
 from numpy.typing import ArrayLike
 
-from wbc.models._common import GRAVITY, FloatArray, ModelError, lowpass_alpha, points, vector
+from wbc.models._common import GRAVITY, FloatArray, ModelError, lowpass_alpha, norm, points, vector
 
 
 class Compensation(enum.Enum):
@@ -87,9 +87,9 @@ class WaistShiftCompensator:
         else:
             self._f_filtered += self._alpha * (f_H - self._f_filtered)
         self._offset = self.gain * waist_shift(z, self.mass, p_H, self._f_filtered, self.g)
-        norm = np.linalg.norm(self._offset[:2])
-        if norm > self.max_offset:
-            self._offset *= self.max_offset / norm
+        length = norm(self._offset[:2])
+        if length > self.max_offset:
+            self._offset *= self.max_offset / length
         return self.offset
 
 

@@ -28,6 +28,7 @@ Sensor values are read and converted (sign, frame) in one place only:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import mujoco
@@ -203,12 +204,17 @@ class MujocoModel:
         """The Pinocchio configuration, shape (nq,), of a MuJoCo ``qpos``."""
         r = self.root_qpos
         w, x, y, z = qpos[r + 3 : r + 7]
-        quat = np.array([x, y, z, w]) / np.linalg.norm([x, y, z, w])
+        quat = np.array([x, y, z, w])
+        quat /= math.sqrt(quat.dot(quat))  # np.linalg.norm, the same bits, 2 us less
         return np.concatenate([qpos[r : r + 3], quat, qpos[self.qpos_index]])
 
-    def v_from_qvel(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
-        """The Pinocchio velocity, shape (nv,), of MuJoCo ``qpos``, ``qvel``."""
-        q = self.q_from_qpos(qpos)
+    def v_from_qvel(
+        self, qpos: np.ndarray, qvel: np.ndarray, q: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The Pinocchio velocity, shape (nv,), of MuJoCo ``qpos``, ``qvel`` (``q``, shape
+        (nq,): ``q_from_qpos(qpos)`` if the caller has it)."""
+        if q is None:
+            q = self.q_from_qpos(qpos)
         R = pin.Quaternion(q[3:7]).toRotationMatrix()
         r = self.root_qvel
         return np.concatenate([R.T @ qvel[r : r + 3], qvel[r + 3 : r + 6], qvel[self.qvel_index]])

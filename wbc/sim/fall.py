@@ -8,6 +8,7 @@ import numpy as np
 from pydantic import Field
 
 from wbc.config.loader import StrictModel
+from wbc.models._common import clamp
 
 
 class FallConfig(StrictModel):
@@ -45,7 +46,7 @@ class FallDetector:
         ``tilt_body``; returns fell."""
         if self.fell:
             return True
-        tilt = float(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0)))
+        tilt = float(np.arccos(clamp(rotation[2, 2], -1.0, 1.0)))
         if position[2] < self.config.min_height_ratio * self.nominal_height:
             self.fell, self.reason = True, f"pelvis height {position[2]:.3f} m"
         elif tilt > self.config.max_tilt:

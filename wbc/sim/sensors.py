@@ -167,8 +167,9 @@ class SensorReader:
     def read(self, data: mujoco.MjData) -> SensorReadings:
         """Sensor values of ``data`` (after ``mj_step`` or ``mj_forward``)."""
         mm, nz = self.mm, self.noise
-        q = mm.q_from_qpos(data.qpos)
-        v = mm.v_from_qvel(data.qpos, data.qvel)
+        qpos = data.qpos
+        q = mm.q_from_qpos(qpos)
+        v = mm.v_from_qvel(qpos, data.qvel, q)  # before the encoder noise is added to q
         if nz.encoder_std:
             q[7:] += self._rng.normal(0.0, nz.encoder_std, len(q) - 7)
         if nz.velocity_std:

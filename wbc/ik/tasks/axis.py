@@ -18,6 +18,7 @@ from wbc.ik.naming import resolve_frame
 from wbc.ik.params import BuildContext, TaskParams
 from wbc.ik.registry import TASKS
 from wbc.ik.task import PairedTask
+from wbc.models._common import norm
 
 if TYPE_CHECKING:
     from wbc.robot import Robot
@@ -27,10 +28,10 @@ def _unit(value: Any, what: str) -> np.ndarray:
     arr = np.array(value, dtype=float).reshape(-1)
     if arr.shape != (3,):
         raise ValueError(f"{what} must have shape (3,), got shape {arr.shape}")
-    norm = float(np.linalg.norm(arr))
-    if norm < 1e-9:
+    length = norm(arr)
+    if length < 1e-9:
         raise ValueError(f"{what} must be a non-zero vector, got {arr.tolist()}")
-    return arr / norm
+    return arr / length
 
 
 @TASKS.register("axis_align")

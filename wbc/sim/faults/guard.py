@@ -40,7 +40,7 @@ def _finite(*arrays: np.ndarray) -> bool:
     """Every entry finite (a sum of finite numbers is finite unless it overflows, which a
     sensor reading never does; NaN and Inf propagate into it): one reduction per array."""
     for a in arrays:
-        total = float(np.sum(a))
+        total = float(a.sum())
         if total != total or total in (math.inf, -math.inf):
             return False
     return True
