@@ -270,12 +270,8 @@ class CarryController:
         s = self.status
         s.time, s.done, s.lifted = t, done, self.estimator.lifted
         s.squeeze_force = min(self.squeeze_force(side) for side in SIDES)
-        s.task_errors = {
-            f"{side}_hand": norm(
-                self.ik.frame_pose(f"{side}_hand")[:3, 3] - self.refs.hand_target(side))
-            for side in SIDES
-        }  # fmt: skip
-        s.task_errors["com"] = norm(self.ik.com_position() - self.com_target)
+        if phase.exit is not None and phase.exit.reads_task_errors():
+            self._task_errors(s)
         if self.modes.refused is not None:  # lowering the refused box: no exit
             return
         exit_ok = evaluate(phase.exit, s) if phase.exit is not None else done
@@ -284,6 +280,17 @@ class CarryController:
             self._next_phase(now)
         elif phase.max_duration is not None and t > phase.max_duration:
             self.failed = phase.name
+
+    def _task_errors(self, s: PhaseStatus) -> None:
+        """The task errors an exit condition may read (``task_error:``): the hands' [m]
+        from their targets and the CoM's [m], at the IK's reference (only for a phase whose
+        exit reads them)."""
+        s.task_errors = {
+            f"{side}_hand": norm(
+                self.ik.frame_pose(f"{side}_hand")[:3, 3] - self.refs.hand_target(side))
+            for side in SIDES
+        }  # fmt: skip
+        s.task_errors["com"] = norm(self.ik.com_position() - self.com_target)
 
     def _view(self, t: float) -> PhaseView:
         """What the current phase's behaviour may read, ``t`` [s] into the phase."""

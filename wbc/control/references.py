@@ -95,6 +95,10 @@ class References:
     wrist_axis: dict[str, np.ndarray | None] = field(default_factory=lambda: dict.fromkeys(SIDES))
     #: [rad] heading of the grasp: the palm normals turn with it (see :meth:`move`)
     yaw: float = 0.0
+    #: the palm normals at the heading they were turned to (yaw, by side), see :meth:`normal`
+    _normals: tuple[float, dict[str, np.ndarray]] | None = field(
+        default=None, init=False, repr=False, compare=False
+    )
 
     def copy(self) -> References:
         """A deep copy (new arrays and dicts: editing it leaves this one as it is)."""
@@ -122,9 +126,15 @@ class References:
     def normal(self, side: str) -> np.ndarray:
         """Palm normal of one hand (world, unit, into the box) at the current heading (a new
         array; the phases and the squeeze ask for it many times a tick)."""
-        n = PALM_NORMALS[side]
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        return np.array([c * n[0] - s * n[1], s * n[0] + c * n[1], n[2]])
+        cached = self._normals
+        if cached is None or cached[0] != self.yaw:  # the heading changed: turn them again
+            c, s = math.cos(self.yaw), math.sin(self.yaw)
+            turned = {
+                k: np.array([c * n[0] - s * n[1], s * n[0] + c * n[1], n[2]])
+                for k, n in PALM_NORMALS.items()
+            }
+            cached = self._normals = (self.yaw, turned)
+        return cached[1][side].copy()
 
     @property
     def normals(self) -> dict[str, np.ndarray]:

@@ -38,6 +38,12 @@ class ExitCondition(StrictModel):
     all: list[ExitCondition] | None = None
     any: list[ExitCondition] | None = None
 
+    def reads_task_errors(self) -> bool:
+        """Whether this condition (or one it combines) looks at a task error."""
+        if self.task_error is not None:
+            return True
+        return any(c.reads_task_errors() for c in (self.all or self.any or ()))
+
     @model_validator(mode="after")
     def _one_key(self) -> ExitCondition:
         keys = [k for k, v in self.__dict__.items() if v is not None]

@@ -147,9 +147,12 @@ class SupportMonitor:
         points = np.vstack(
             [(local @ oMf[ids[s]].rotation.T + oMf[ids[s]].translation)[:, :2] for s in sides]
         )
-        # The hull is the costly part; feet rarely move: reuse it within 0.1 mm.
-        key = (tuple(sides), *np.round(points.ravel(), 4))
-        if key != self._polygon_key:
+        # The hull is the costly part; feet rarely move: reuse it within 0.1 mm. The key is
+        # the rounded corners' bytes (+ 0.0: -0.0 and 0.0, equal, get the same bytes; a NaN,
+        # equal to nothing, gets no key)
+        rounded = np.round(points, 4) + 0.0
+        key = (tuple(sides), rounded.tobytes()) if np.isfinite(rounded).all() else None
+        if key is None or key != self._polygon_key:
             polygon = convex_hull(points)
             edge = np.roll(polygon, -1, axis=0) - polygon
             normal = np.stack([edge[:, 1], -edge[:, 0]], axis=1)  # outward (CCW polygon)
