@@ -73,9 +73,9 @@ class ArmImpedance:
             fid, idx = self.frame_ids[side], self.joints[side]
             J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
             Ja = J[:, 6 + idx]
-            r = data.oMf[fid].rotation @ push_offset[side]
-            J_push = Ja[:3] - pin.skew(r) @ Ja[3:]
-            out[side] = J_push.T @ (f_push * normals[side])
+            r = data.oMf[fid].rotation.dot(push_offset[side])
+            J_push = Ja[:3] - pin.skew(r).dot(Ja[3:])
+            out[side] = J_push.T.dot(f_push * normals[side])
         return out
 
     def torques(
@@ -126,10 +126,10 @@ class ArmImpedance:
             T = data.oMf[fid]
             J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
             Ja = J[:, 6 + idx]
-            twist = Ja @ v[6 + idx]
+            twist = Ja.dot(v[6 + idx])
             n = normals[side]
             err = targets[side] - T.translation
-            e_n = float(err @ n)
+            e_n = float(err.dot(n))
             if free_normal:  # squeezing: the force sets the normal; height (and x) held
                 tangent = err - e_n * n if hold_x else np.zeros(3)
                 k_err = g.k_tangent * tangent
@@ -143,15 +143,15 @@ class ArmImpedance:
                 force *= g.max_force / length
             force += f_load[side] + (0.0 if push_offset is not None else f_push) * n
             (palm_local, palm_des), (wrist_local, wrist_des) = axes[side]
-            e_tilt = cross3(T.rotation @ palm_local, palm_des)
-            e_twist = float(cross3(T.rotation @ wrist_local, wrist_des) @ n) * n
+            e_tilt = cross3(T.rotation.dot(palm_local), palm_des)
+            e_twist = float(cross3(T.rotation.dot(wrist_local), wrist_des).dot(n)) * n
             moment = g.k_tilt * e_tilt + g.k_twist * e_twist - g.d_rot * twist[3:]
             length = norm(moment)
             if length > g.max_moment:
                 moment *= g.max_moment / length
-            out[side] = tau_all[idx] + Ja.T @ np.concatenate((force, moment))
+            out[side] = tau_all[idx] + Ja.T.dot(np.concatenate((force, moment)))
             if f_push and push_offset is not None:
-                r = T.rotation @ push_offset[side]
-                J_push = Ja[:3] - pin.skew(r) @ Ja[3:]
-                out[side] += J_push.T @ (f_push * n)
+                r = T.rotation.dot(push_offset[side])
+                J_push = Ja[:3] - pin.skew(r).dot(Ja[3:])
+                out[side] += J_push.T.dot(f_push * n)
         return out

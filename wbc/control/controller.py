@@ -688,7 +688,7 @@ class CarryController:
             # by ``preload``), so the joint PD holds the posture without fighting the push.
             r = self.refs
             for s in SIDES:
-                gap = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
+                gap = float((self.hand_measured[s] - r.box_center).dot(-r.normal(s)))
                 gap -= r.half_width + cfg.preload
                 r.gap[s] = float(clamp(gap, -cfg.max_offset, cfg.max_offset))
 
@@ -822,7 +822,7 @@ class CarryController:
         share = support_share(r.zmp_ref, planned[0], planned[1])
         measured = [self._measured_sole(s).translation[:2] for s in SIDES]
         w = np.array([share, 1.0 - share])
-        return w @ np.array(planned) - w @ np.array(measured)
+        return w.dot(np.array(planned)) - w.dot(np.array(measured))
 
     def _ik_hand_target(self, side: str) -> np.ndarray:
         """The IK's grasp-point target [m], shape (3,): the reference's, followed at most at
@@ -994,6 +994,6 @@ class CarryController:
             for s in SIDES:
                 fid = self.robot.frame_id(self.robot.frame(f"{s}_hand"))
                 J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-                tau -= J[:3, 6:].T @ forces[s]
+                tau -= J[:3, 6:].T @ forces[s]  # @: .dot sums these strided rows in another order
         tau[~self._ff_mask] = 0.0
         return tau

@@ -210,8 +210,8 @@ class Estimator:
             axes = _grasp_axes(hands["left"].translation, hands["right"].translation)
             self._hand_grasp = {s: hands[s].rotation.T @ axes for s in SIDES}
         # the mean of both hands' view of the grasp frame, back onto a rotation
-        u, _, vt = np.linalg.svd(sum(hands[s].rotation @ self._hand_grasp[s] for s in SIDES))
-        self.grasp_pose = (o, u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt)
+        u, _, vt = np.linalg.svd(sum(hands[s].rotation.dot(self._hand_grasp[s]) for s in SIDES))
+        self.grasp_pose = (o, u.dot(np.diag([1.0, 1.0, np.linalg.det(u.dot(vt))])).dot(vt))
 
     def _sample(self, r: SensorReadings) -> WristSample:
         ws = [r.wrenches[f"{s}_wrist_ft"] for s in SIDES]
@@ -260,7 +260,7 @@ class Estimator:
 
     def squeeze_force(self, side: str, palm_normal: np.ndarray) -> float:
         """Inward force of one hand [N]: the box pushes the palm back along ``-palm_normal``."""
-        return float(-self.hands[side].force @ palm_normal)
+        return float((-self.hands[side].force).dot(palm_normal))
 
     @property
     def load(self) -> float:
@@ -290,7 +290,7 @@ class Estimator:
                 and self.grasp_pose is not None):  # fmt: skip
             o, R = self.grasp_pose
             mass, c = (float(est.mass), est.com_grasp) if self._served is None else self._served
-            com = o + R @ c
+            com = o + R.dot(c)
             if not est.vertical_observable:
                 com[2] = o[2]
             now = self.readings.time if self.readings is not None else 0.0

@@ -113,7 +113,7 @@ class FootDamping:
             c, sn = T[0, 0], T[1, 0]
             norm = float(np.hypot(c, sn)) or 1.0
             R = np.array([[c, -sn], [sn, c]]) / norm
-            out[s] = Sole(T[:2, 3] + R @ self.center, R, self.half)
+            out[s] = Sole(T[:2, 3] + R.dot(self.center), R, self.half)
         return out
 
     def update(
@@ -144,7 +144,7 @@ class FootDamping:
                 continue
             cop = cop_from_foot_wrenches([w.point], [w.force], [w.torque])[:2]
             self.cop_measured[side] = cop
-            err = soles[side].rotation.T @ (targets[side].cop - cop)  # in the sole frame [m]
+            err = soles[side].rotation.T.dot(targets[side].cop - cop)  # in the sole frame [m]
             # pitch (about y): +angle presses the toe (+x); roll (about x): +angle presses -y
             torque_error = fz * np.array([err[0], -err[1]])  # [N m]
             rate = self.weight * g.admittance * torque_error - d / g.leak

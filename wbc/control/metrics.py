@@ -127,7 +127,7 @@ class MetricsTracker:
         true_grasp, pitch = nan3, np.nan
         if o.grasp_pose is not None and o.identifying:
             origin, R = o.grasp_pose
-            true_grasp = R.T @ (obj_com - origin)
+            true_grasp = R.T.dot(obj_com - origin)
             pitch = float(np.arctan2(-R[2, 0], R[0, 0]))
             if (e is not None and e.lifted and np.isfinite(e.mass)
                     and not o.identification_frozen and action is not Action.LIFT):  # fmt: skip

@@ -26,7 +26,7 @@ def move_point(
     ``d`` [m], shape (2,), in the ground plane; a new array."""
     out = np.array(p, dtype=float)
     c = np.zeros(2) if pivot is None else np.asarray(pivot, dtype=float)[:2]
-    out[:2] = rot_z(dyaw)[:2, :2] @ (out[:2] - c) + c + np.asarray(d, dtype=float)[:2]
+    out[:2] = rot_z(dyaw)[:2, :2].dot(out[:2] - c) + c + np.asarray(d, dtype=float)[:2]
     return out
 
 
@@ -152,7 +152,7 @@ class References:
         shape (3,) by side, along the palm normals: the held point at their midpoint."""
         self.box_center = 0.5 * (hands["left"] + hands["right"])
         for side in SIDES:
-            out = float((hands[side] - self.box_center) @ (-self.normal(side)))
+            out = float((hands[side] - self.box_center).dot(-self.normal(side)))
             self.gap[side] = out - self.half_width
 
     def support_centre(self) -> np.ndarray:

@@ -43,10 +43,10 @@ def support_share(zmp: np.ndarray, left: np.ndarray, right: np.ndarray) -> float
     """The left foot's fraction of the weight: the ZMP projected on the segment between
     the soles [0, 1] (xy positions [m], shape (2,))."""
     d = np.asarray(left, float)[:2] - np.asarray(right, float)[:2]
-    n2 = float(d @ d)
+    n2 = float(d.dot(d))
     if n2 < 1e-12:
         return 0.5
-    return float(clamp((np.asarray(zmp, float)[:2] - right[:2]) @ d / n2, 0.0, 1.0))
+    return float(clamp((np.asarray(zmp, float)[:2] - right[:2]).dot(d) / n2, 0.0, 1.0))
 
 
 def standing_torques(
@@ -75,23 +75,27 @@ def standing_torques(
         a = np.zeros(3)
         a[: len(com_acceleration)] = com_acceleration
         J_com = pin.jacobianCenterOfMass(model, data, q)
-        g += robot.mass * (J_com.T @ a)
+        g += robot.mass * J_com.T.dot(a)
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     for side, f in (hand_forces or {}).items():
         J = pin.getFrameJacobian(model, data, robot.frame_id(robot.frame(f"{side}_hand")), frame)
-        g -= J[:3].T @ np.asarray(f, float)
+        g -= J[:3].T.dot(np.asarray(f, float))
     J_feet = [
         pin.getFrameJacobian(model, data, robot.frame_id(robot.frame(f"{s}_sole")), frame)
         for s in SIDES
     ]
     share = clamp(share_left, 0.0, 1.0)
-    weights = np.repeat([share + _EPS, 1.0 - share + _EPS], 6)
-    A = np.hstack([J[:, :6].T for J in J_feet])  # (6, 12): base rows of the sole wrenches
+    weights = np.array([share + _EPS] * 6 + [1.0 - share + _EPS] * 6)
+    A = np.concatenate(
+        [J[:, :6].T for J in J_feet], axis=1
+    )  # (6, 12): base rows of the sole wrenches
     AD = A * weights
-    wrenches = weights * (A.T @ np.linalg.solve(AD @ A.T, g[:6]))
+    wrenches = weights * A.T.dot(np.linalg.solve(AD.dot(A.T), g[:6]))
     tau = g[6:].copy()
     for k, J in enumerate(J_feet):
-        tau -= J[:, 6:].T @ wrenches[6 * k : 6 * k + 6]
+        tau -= (
+            J[:, 6:].T @ wrenches[6 * k : 6 * k + 6]
+        )  # @: .dot sums these strided rows in another order
     return tau

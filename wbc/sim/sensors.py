@@ -138,8 +138,8 @@ def _wrench(mm: MujocoModel, data: mujoco.MjData, role: str) -> Wrench:
     R_world_site = data.site_xmat[s.site_id].reshape(3, 3)
     # MuJoCo: wrench of the parent on the child subtree, in the site frame. Negate: the
     # child subtree (hand/foot side) acting on the robot above the sensor.
-    f = -R_world_site @ data.sensordata[s.force_adr : s.force_adr + 3]
-    tau = -R_world_site @ data.sensordata[s.torque_adr : s.torque_adr + 3]
+    f = (-R_world_site).dot(data.sensordata[s.force_adr : s.force_adr + 3])
+    tau = (-R_world_site).dot(data.sensordata[s.torque_adr : s.torque_adr + 3])
     return Wrench(force=f, torque=tau, point=data.site_xpos[s.site_id].copy())
 
 

@@ -145,7 +145,7 @@ class SupportMonitor:
         oMf, local = self._kinematics(readings.q).oMf, self._sole_local
         ids = self._sole_ids
         points = np.vstack(
-            [(local @ oMf[ids[s]].rotation.T + oMf[ids[s]].translation)[:, :2] for s in sides]
+            [(local.dot(oMf[ids[s]].rotation.T) + oMf[ids[s]].translation)[:, :2] for s in sides]
         )
         # The hull is the costly part; feet rarely move: reuse it within 0.1 mm. The key is
         # the rounded corners' bytes (+ 0.0: -0.0 and 0.0, equal, get the same bytes; a NaN,
@@ -173,4 +173,4 @@ class SupportMonitor:
         if zmp is None or polygon is None:
             return float("-inf"), zmp
         normal, offset = self._edges
-        return float((offset - normal @ zmp[:2]).min()), zmp
+        return float((offset - normal.dot(zmp[:2])).min()), zmp
