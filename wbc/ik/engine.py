@@ -209,7 +209,7 @@ class TaskPrioritySolver:
                 scale = math.sqrt(t.weight) * t.gain
                 if scale > 0.0:
                     b = level.b[start:stop]
-                    out[name] = math.sqrt(float(b @ b)) * dt / scale
+                    out[name] = math.sqrt(float(b.dot(b))) * dt / scale
         return out
 
     def report(self) -> Report:

@@ -11,7 +11,7 @@ The controller reads only :class:`SensorReadings`. Conventions:
   downwards (``-m_hand g``, see :attr:`wbc.robot.mujoco_model.FTSensor.mass_below`),
   and a held box adds its share of the box weight, downwards.
   MuJoCo's ``force``/``torque`` sensors give the opposite (the wrench of the
-  parent on the child subtree) in the site frame: :func:`_wrench` negates and rotates.
+  parent on the child subtree) in the site frame: :func:`_site_wrench` negates and rotates.
 - **IMU** at the pelvis: angular velocity [rad/s] and proper acceleration
   [m/s^2] (gravity included: ``+g`` up at rest) in the IMU (pelvis) frame, and the
   orientation quaternion ``xyzw`` of the pelvis in the world.
@@ -133,14 +133,18 @@ class SensorReadings:
         return self.wrenches["right_ankle_ft"]
 
 
-def _wrench(mm: MujocoModel, data: mujoco.MjData, role: str) -> Wrench:
+def _site_wrench(
+    mm: MujocoModel, role: str, xmat: np.ndarray, xpos: np.ndarray, sensordata: np.ndarray
+) -> Wrench:
+    """The F/T reading of ``role`` from MuJoCo's ``site_xmat``, ``site_xpos`` and
+    ``sensordata`` (read once for the four sensors: each access builds a new array)."""
     s = mm.ft[role]
-    R_world_site = data.site_xmat[s.site_id].reshape(3, 3)
+    R_world_site = xmat[s.site_id].reshape(3, 3)
     # MuJoCo: wrench of the parent on the child subtree, in the site frame. Negate: the
     # child subtree (hand/foot side) acting on the robot above the sensor.
-    f = (-R_world_site).dot(data.sensordata[s.force_adr : s.force_adr + 3])
-    tau = (-R_world_site).dot(data.sensordata[s.torque_adr : s.torque_adr + 3])
-    return Wrench(force=f, torque=tau, point=data.site_xpos[s.site_id].copy())
+    f = (-R_world_site).dot(sensordata[s.force_adr : s.force_adr + 3])
+    tau = (-R_world_site).dot(sensordata[s.torque_adr : s.torque_adr + 3])
+    return Wrench(force=f, torque=tau, point=xpos[s.site_id].copy())
 
 
 class SensorReader:
@@ -175,8 +179,9 @@ class SensorReader:
         if nz.velocity_std:
             v[6:] += self._rng.normal(0.0, nz.velocity_std, len(v) - 6)
         wrenches = {}
+        xmat, xpos, sensordata = data.site_xmat, data.site_xpos, data.sensordata
         for role in FT_ROLES:
-            w = _wrench(mm, data, role)
+            w = _site_wrench(mm, role, xmat, xpos, sensordata)
             if self._ft_noise:
                 w = Wrench(
                     force=w.force + nz.force_bias + self._rng.normal(0.0, nz.force_std, 3),
@@ -188,9 +193,9 @@ class SensorReader:
             self._last[role] = w
             wrenches[role] = w
         imu = mm.imu
-        gyro = data.sensordata[imu.gyro_adr : imu.gyro_adr + 3].copy()
-        accel = data.sensordata[imu.accel_adr : imu.accel_adr + 3].copy()
-        w_, x_, y_, z_ = data.sensordata[imu.quat_adr : imu.quat_adr + 4]
+        gyro = sensordata[imu.gyro_adr : imu.gyro_adr + 3].copy()
+        accel = sensordata[imu.accel_adr : imu.accel_adr + 3].copy()
+        w_, x_, y_, z_ = sensordata[imu.quat_adr : imu.quat_adr + 4]
         if nz.gyro_std:
             gyro += self._rng.normal(0.0, nz.gyro_std, 3)
         if nz.accel_std:
