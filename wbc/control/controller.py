@@ -114,6 +114,12 @@ class CarryController:
         self.perceived_box = perceived_box
         self.place_position = place_position if place_position is not None else np.zeros(3)
         self.data = robot.new_data()  # the measured state (encoders + base pose), each tick
+        #: the hands' and soles' frame indices, by role
+        self._frame_ids = {
+            f"{s}_{part}": robot.frame_id(robot.frame(f"{s}_{part}"))
+            for s in SIDES
+            for part in ("hand", "sole")
+        }
         self._ff_data = robot.new_data()  # the feed-forward's, at the IK's reference q
         self.com_nominal = self.ik.com_position()
         self.hand_nominal = {s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES}
@@ -489,11 +495,11 @@ class CarryController:
     def tick(self, readings: SensorReadings) -> JointCommand:
         """One control period: returns the joint targets to send."""
         self.readings = readings
-        pin.centerOfMass(self.robot.model, self.data, readings.q)
         pin.framesForwardKinematics(self.robot.model, self.data, readings.q)
+        # the CoM on the joint placements just computed (not a second forward kinematics)
+        pin.centerOfMass(self.robot.model, self.data, pin.KinematicLevel.POSITION, True)
         self.hand_measured = {
-            s: self.data.oMf[self.robot.frame_id(self.robot.frame(f"{s}_hand"))].translation.copy()
-            for s in SIDES
+            s: self.data.oMf[self._frame_ids[f"{s}_hand"]].translation.copy() for s in SIDES
         }
         # the estimator and its support monitor read these placements (no kinematics of their own)
         self.estimator.update(readings, self.data.com[0].copy(), kinematics=self.data)
@@ -812,7 +818,7 @@ class CarryController:
 
     def _measured_sole(self, side: str) -> pin.SE3:
         """Pose of one sole from the encoders and the base pose (this tick's kinematics)."""
-        return self.data.oMf[self.robot.frame_id(self.robot.frame(f"{side}_sole"))]
+        return self.data.oMf[self._frame_ids[f"{side}_sole"]]
 
     def _support_shift(self) -> np.ndarray:
         """Planned minus measured support point [m], shape (2,): the feet (references and
