@@ -205,7 +205,8 @@ class HierarchicalQP:
             rho_soft=self.rho_soft,
         )
         self.iterations = int(info["iterations"])
-        if flag not in _SOLVED or not math.isfinite(float(np.sum(x))):
+        x = np.array(x, dtype=float)  # summed as an array: np.sum of DAQP's buffer costs 10 us
+        if flag not in _SOLVED or not math.isfinite(float(x.sum())):
             conflicts = find_conflicts(hard, self.solver)
             if conflicts or flag == -1:
                 raise InfeasibleQP(
@@ -214,7 +215,7 @@ class HierarchicalQP:
                     conflicts=conflicts,
                 )
             raise QPError(f"DAQP's hierarchical solve failed (exit flag {flag})")
-        return np.array(x, dtype=float)
+        return x
 
 
 def _residual(level: Level, v: np.ndarray) -> float:

@@ -100,7 +100,7 @@ class SensorGuard:
         if not self.config.enabled:
             return readings
         t = readings.time
-        wrenches = dict(readings.wrenches)
+        wrenches: dict[str, Wrench] | None = None  # a copy, once a reading is replaced
         for role, w in readings.wrenches.items():
             if self.wrench_ok(w):
                 self._good_wrench[role] = w
@@ -111,9 +111,12 @@ class SensorGuard:
             if held is None:
                 point = w.point if _finite(w.point) else np.zeros(3)
                 held = Wrench(np.zeros(3), np.zeros(3), point)
+            if wrenches is None:
+                wrenches = dict(readings.wrenches)
             wrenches[role] = held
-        changes: dict[str, object] = {"wrenches": wrenches}
+        changes: dict[str, object] = {} if wrenches is None else {"wrenches": wrenches}
         good = self._good_state
+        state_finite = True  # q and v of the output (a held value was finite when kept)
         for name in ("q", "v"):
             if _finite(getattr(readings, name)):
                 self.consecutive[name] = 0
@@ -122,11 +125,13 @@ class SensorGuard:
                 changes[name] = getattr(good, name)
             else:
                 self._reject(name, t)
+                state_finite = False
         imu = readings.imu
         if imu is not None and not _finite(imu.gyro, imu.accel, imu.quat):
             self._reject("imu", t)
             changes["imu"] = good.imu if good is not None else None
-        out = dataclasses.replace(readings, **changes)  # type: ignore[arg-type]
-        if _finite(out.q, out.v):
+        # nothing replaced: the readings themselves (they are never modified)
+        out = dataclasses.replace(readings, **changes) if changes else readings  # type: ignore[arg-type]
+        if state_finite:
             self._good_state = out
         return out
