@@ -6,6 +6,7 @@ controller never sees it.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -90,7 +91,7 @@ class MetricsTracker:
         action = o.action
         solve_time = o.solve_time_s
         self.margin_now = o.zmp_margin
-        if np.isfinite(o.zmp_margin) or o.zmp_margin == -np.inf:
+        if math.isfinite(o.zmp_margin) or o.zmp_margin == -np.inf:
             self.margins.append(o.zmp_margin)
         self.solve_times.append(solve_time)
         if self.start_feet is None:
@@ -145,7 +146,7 @@ class MetricsTracker:
             mode=float(MODES.index(o.mode)),
             zmp=o.zmp[:2] if o.zmp is not None else np.full(2, np.nan),
             zmp_ref=refs.zmp_ref,
-            zmp_margin=o.zmp_margin if np.isfinite(o.zmp_margin) else np.nan,
+            zmp_margin=o.zmp_margin if math.isfinite(o.zmp_margin) else np.nan,
             com=o.com,
             com_target=o.com_target,
             com_ik=o.com_ik,
