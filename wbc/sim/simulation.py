@@ -201,8 +201,7 @@ class Simulation:
         self.data.ctrl[:] = self.mm.ctrl(
             q_t, self._check("v_target", v_target), self._check("tau_ff", tau_ff)
         )
-        for _ in range(self.substeps):
-            mujoco.mj_step(self.model, self.data)
+        mujoco.mj_step(self.model, self.data, self.substeps)  # the substeps in one call
         if not np.all(np.isfinite(self.data.qpos)):
             raise SimulationError(f"simulation diverged at t = {self.time:.3f} s")
 
