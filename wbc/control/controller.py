@@ -44,7 +44,7 @@ from wbc.control.tick_output import Outcome, TickOutput
 from wbc.control.walking import CarryWalk, body_pose, yaw_of
 from wbc.faults.recovery import QPFailureConfig, QPFailurePolicy, without_lowest_levels
 from wbc.models._common import GRAVITY as G
-from wbc.models._common import ModelError
+from wbc.models._common import ModelError, clamp, norm
 from wbc.models.compensation import Compensation, WaistShiftCompensator
 from wbc.models.load_limit import check_lift
 from wbc.robot.config import WRIST_PITCH
@@ -65,7 +65,7 @@ def squeeze_needed(mass: float, offset: np.ndarray, normal: np.ndarray, cfg: Squ
     spread)."""
     d = np.asarray(offset, dtype=float)
     n = np.asarray(normal, dtype=float)
-    lever = 1.0 + float(np.linalg.norm(d - (d @ n) * n)) / cfg.pad_radius
+    lever = 1.0 + norm(d - (d @ n) * n) / cfg.pad_radius
     return float(cfg.safety * mass * G * lever / (2.0 * cfg.friction))
 
 
@@ -113,6 +113,12 @@ class CarryController:
         self.perceived_box = perceived_box
         self.place_position = place_position if place_position is not None else np.zeros(3)
         self.data = robot.new_data()  # the measured state (encoders + base pose), each tick
+        #: the hands' and soles' frame indices, by role
+        self._frame_ids = {
+            f"{s}_{part}": robot.frame_id(robot.frame(f"{s}_{part}"))
+            for s in SIDES
+            for part in ("hand", "sole")
+        }
         self._ff_data = robot.new_data()  # the feed-forward's, at the IK's reference q
         self.com_nominal = self.ik.com_position()
         self.hand_nominal = {s: self.ik.frame_pose(f"{s}_hand")[:3, 3].copy() for s in SIDES}
@@ -271,12 +277,8 @@ class CarryController:
         s = self.status
         s.time, s.done, s.lifted = t, done, self.estimator.lifted
         s.squeeze_force = min(self.squeeze_force(side) for side in SIDES)
-        s.task_errors = {
-            f"{side}_hand": float(np.linalg.norm(
-                self.ik.frame_pose(f"{side}_hand")[:3, 3] - self.refs.hand_target(side)))
-            for side in SIDES
-        }  # fmt: skip
-        s.task_errors["com"] = float(np.linalg.norm(self.ik.com_position() - self.com_target))
+        if phase.exit is not None and phase.exit.reads_task_errors():
+            self._task_errors(s)
         if self.modes.refused is not None:  # lowering the refused box: no exit
             return
         exit_ok = evaluate(phase.exit, s) if phase.exit is not None else done
@@ -285,6 +287,17 @@ class CarryController:
             self._next_phase(now)
         elif phase.max_duration is not None and t > phase.max_duration:
             self.failed = phase.name
+
+    def _task_errors(self, s: PhaseStatus) -> None:
+        """The task errors an exit condition may read (``task_error:``): the hands' [m]
+        from their targets and the CoM's [m], at the IK's reference (only for a phase whose
+        exit reads them)."""
+        s.task_errors = {
+            f"{side}_hand": norm(
+                self.ik.frame_pose(f"{side}_hand")[:3, 3] - self.refs.hand_target(side))
+            for side in SIDES
+        }  # fmt: skip
+        s.task_errors["com"] = norm(self.ik.com_position() - self.com_target)
 
     def _view(self, t: float) -> PhaseView:
         """What the current phase's behaviour may read, ``t`` [s] into the phase."""
@@ -484,13 +497,14 @@ class CarryController:
     def tick(self, readings: SensorReadings) -> JointCommand:
         """One control period: returns the joint targets to send."""
         self.readings = readings
-        pin.centerOfMass(self.robot.model, self.data, readings.q)
         pin.framesForwardKinematics(self.robot.model, self.data, readings.q)
+        # the CoM on the joint placements just computed (not a second forward kinematics)
+        pin.centerOfMass(self.robot.model, self.data, pin.KinematicLevel.POSITION, True)
         self.hand_measured = {
-            s: self.data.oMf[self.robot.frame_id(self.robot.frame(f"{s}_hand"))].translation.copy()
-            for s in SIDES
+            s: self.data.oMf[self._frame_ids[f"{s}_hand"]].translation.copy() for s in SIDES
         }
-        self.estimator.update(readings, self.data.com[0].copy())
+        # the estimator and its support monitor read these placements (no kinematics of their own)
+        self.estimator.update(readings, self.data.com[0].copy(), kinematics=self.data)
         self._phase_step(readings.time)
         self._squeeze_step()
         r = self.refs
@@ -671,20 +685,20 @@ class CarryController:
             need = squeeze_needed(m_o, self._grasp_offset(p_o), self.refs.normal("right"), cfg)
             target = max(target, min(need, cfg.max_force, self._squeeze_bound()))
         step = cfg.rate * self.dt
-        self.f_squeeze_des += float(np.clip(target - self.f_squeeze_des, -step, step))
+        self.f_squeeze_des += float(clamp(target - self.f_squeeze_des, -step, step))
         f_meas = 0.5 * sum(self.squeeze_force(s) for s in SIDES)
         self.f_integral += cfg.gain * (self.f_squeeze_des - f_meas) * self.dt
         bound = cfg.integral_limit * self.f_squeeze_des
-        self.f_integral = float(np.clip(self.f_integral, -bound, bound))
+        self.f_integral = float(clamp(self.f_integral, -bound, bound))
         self.f_squeeze = max(self.f_squeeze_des + self.f_integral, 0.0)
         if self.impedance.n_torque_joints == 0:
             # Position-controlled arms: the palm target follows the measured palm (pressed in
             # by ``preload``), so the joint PD holds the posture without fighting the push.
             r = self.refs
             for s in SIDES:
-                gap = float((self.hand_measured[s] - r.box_center) @ (-r.normal(s)))
+                gap = float((self.hand_measured[s] - r.box_center).dot(-r.normal(s)))
                 gap -= r.half_width + cfg.preload
-                r.gap[s] = float(np.clip(gap, -cfg.max_offset, cfg.max_offset))
+                r.gap[s] = float(clamp(gap, -cfg.max_offset, cfg.max_offset))
 
     def _com_target(self) -> tuple[np.ndarray, np.ndarray]:
         """The balance task's inputs: the phase's balance point and height [m], shape (3,),
@@ -798,7 +812,7 @@ class CarryController:
         self.dcm.set_height(self.walk_height())
         target = 1.0 if self.refs.walking else 0.0
         rate = self.dt / st.dcm_fade_s if st.dcm_fade_s > 0.0 else 1.0
-        self._dcm_weight += float(np.clip(target - self._dcm_weight, -rate, rate))
+        self._dcm_weight += float(clamp(target - self._dcm_weight, -rate, rate))
         offset = self.dcm.update(
             com_xy, self.data.com[0][:2], self._support_shift(), self._dcm_weight > 0.0
         )
@@ -806,7 +820,7 @@ class CarryController:
 
     def _measured_sole(self, side: str) -> pin.SE3:
         """Pose of one sole from the encoders and the base pose (this tick's kinematics)."""
-        return self.data.oMf[self.robot.frame_id(self.robot.frame(f"{side}_sole"))]
+        return self.data.oMf[self._frame_ids[f"{side}_sole"]]
 
     def _support_shift(self) -> np.ndarray:
         """Planned minus measured support point [m], shape (2,): the feet (references and
@@ -816,7 +830,7 @@ class CarryController:
         share = support_share(r.zmp_ref, planned[0], planned[1])
         measured = [self._measured_sole(s).translation[:2] for s in SIDES]
         w = np.array([share, 1.0 - share])
-        return w @ np.array(planned) - w @ np.array(measured)
+        return w.dot(np.array(planned)) - w.dot(np.array(measured))
 
     def _ik_hand_target(self, side: str) -> np.ndarray:
         """The IK's grasp-point target [m], shape (3,): the reference's, followed at most at
@@ -841,9 +855,9 @@ class CarryController:
         if self.ik_hand is None:
             self.ik_hand = {s: self.ik.frame_pose(f"{s}_hand")[:3, 3] for s in SIDES}
         step = target - self.ik_hand[side]
-        norm = float(np.linalg.norm(step))
-        if norm > v_max * self.dt:
-            step *= v_max * self.dt / norm
+        length = norm(step)
+        if length > v_max * self.dt:
+            step *= v_max * self.dt / length
         self.ik_hand[side] = self.ik_hand[side] + step
         return self.ik_hand[side].copy()
 
@@ -988,6 +1002,6 @@ class CarryController:
             for s in SIDES:
                 fid = self.robot.frame_id(self.robot.frame(f"{s}_hand"))
                 J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-                tau -= J[:3, 6:].T @ forces[s]
+                tau -= J[:3, 6:].T @ forces[s]  # @: .dot sums these strided rows in another order
         tau[~self._ff_mask] = 0.0
         return tau

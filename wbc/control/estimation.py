@@ -143,6 +143,8 @@ class Estimator:
         #: grasp frame (origin [m], shape (3,); rotation, shape (3, 3)) this tick, encoders
         self.grasp_pose: tuple[np.ndarray, np.ndarray] | None = None
         self._R_sensors = np.tile(np.eye(3), (2, 1, 1))
+        #: (data, q): this tick's placements at the encoders' q, from the caller (update)
+        self._shared: tuple[pin.Data, np.ndarray] | None = None
         #: from :meth:`restart_identification` on, the mass [kg] and grasp-frame CoG [m],
         #: shape (3,), the controller is served: low-passed towards the estimate
         self._served: tuple[float, np.ndarray] | None = None
@@ -189,19 +191,27 @@ class Estimator:
     def _kinematics(self, r: SensorReadings) -> None:
         """Wrist sensor orientations and the grasp frame from the encoders and base pose."""
         model, data = self.robot.model, self._data
-        pin.forwardKinematics(model, data, r.q)
+        shared = self._shared
         hands = {}
-        for k, s in enumerate(SIDES):
-            hand, sensor = self._frames[s]
-            hands[s] = pin.updateFramePlacement(model, data, hand)
-            self._R_sensors[k] = pin.updateFramePlacement(model, data, sensor).rotation
+        if shared is not None and r.q is shared[1]:  # this tick's placements, read back
+            oMf = shared[0].oMf
+            for k, s in enumerate(SIDES):
+                hand, sensor = self._frames[s]
+                hands[s] = oMf[hand]
+                self._R_sensors[k] = oMf[sensor].rotation
+        else:
+            pin.forwardKinematics(model, data, r.q)
+            for k, s in enumerate(SIDES):
+                hand, sensor = self._frames[s]
+                hands[s] = pin.updateFramePlacement(model, data, hand)
+                self._R_sensors[k] = pin.updateFramePlacement(model, data, sensor).rotation
         o = 0.5 * (hands["left"].translation + hands["right"].translation)
         if self._hand_grasp is None:
             axes = _grasp_axes(hands["left"].translation, hands["right"].translation)
             self._hand_grasp = {s: hands[s].rotation.T @ axes for s in SIDES}
         # the mean of both hands' view of the grasp frame, back onto a rotation
-        u, _, vt = np.linalg.svd(sum(hands[s].rotation @ self._hand_grasp[s] for s in SIDES))
-        self.grasp_pose = (o, u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt)
+        u, _, vt = np.linalg.svd(sum(hands[s].rotation.dot(self._hand_grasp[s]) for s in SIDES))
+        self.grasp_pose = (o, u.dot(np.diag([1.0, 1.0, np.linalg.det(u.dot(vt))])).dot(vt))
 
     def _sample(self, r: SensorReadings) -> WristSample:
         ws = [r.wrenches[f"{s}_wrist_ft"] for s in SIDES]
@@ -217,13 +227,20 @@ class Estimator:
             R_world_hands=self._R_sensors.copy(),
         )
 
-    def update(self, readings: SensorReadings, com: np.ndarray) -> None:
-        """Process one tick of sensor readings; ``com`` is the robot CoM of the encoders [m]."""
+    def update(
+        self, readings: SensorReadings, com: np.ndarray, kinematics: pin.Data | None = None
+    ) -> None:
+        """Process one tick of sensor readings; ``com`` is the robot CoM of the encoders [m];
+        ``kinematics``, if given, holds the joint and frame placements at ``readings.q``
+        (``framesForwardKinematics``, unchanged until the next update): read, not redone."""
         self.readings = readings
         self._com = com
+        self._shared = None if kinematics is None else (kinematics, readings.q)
+        if kinematics is not None:
+            self.support.share_kinematics(kinematics, readings.q)
         for s in SIDES:
             w = readings.wrenches[f"{s}_wrist_ft"]
-            raw = np.r_[w.force, w.torque] - (self._tare[s] if self.tared else 0.0)
+            raw = np.concatenate((w.force, w.torque)) - (self._tare[s] if self.tared else 0.0)
             h = self.hands[s]
             h.force = h.force + self.alpha * (raw[:3] - h.force)
             h.torque = h.torque + self.alpha * (raw[3:] - h.torque)
@@ -243,7 +260,7 @@ class Estimator:
 
     def squeeze_force(self, side: str, palm_normal: np.ndarray) -> float:
         """Inward force of one hand [N]: the box pushes the palm back along ``-palm_normal``."""
-        return float(-self.hands[side].force @ palm_normal)
+        return float((-self.hands[side].force).dot(palm_normal))
 
     @property
     def load(self) -> float:
@@ -273,7 +290,7 @@ class Estimator:
                 and self.grasp_pose is not None):  # fmt: skip
             o, R = self.grasp_pose
             mass, c = (float(est.mass), est.com_grasp) if self._served is None else self._served
-            com = o + R @ c
+            com = o + R.dot(c)
             if not est.vertical_observable:
                 com[2] = o[2]
             now = self.readings.time if self.readings is not None else 0.0

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbc.control.zmp_split import Sole, center_targets, split_zmp
+from wbc.models._common import clamp
 from wbc.models.zmp import cop_from_foot_wrenches
 from wbc.robot.config import BalanceConfig
 from wbc.robot.model import Robot
@@ -112,7 +113,7 @@ class FootDamping:
             c, sn = T[0, 0], T[1, 0]
             norm = float(np.hypot(c, sn)) or 1.0
             R = np.array([[c, -sn], [sn, c]]) / norm
-            out[s] = Sole(T[:2, 3] + R @ self.center, R, self.half)
+            out[s] = Sole(T[:2, 3] + R.dot(self.center), R, self.half)
         return out
 
     def update(
@@ -128,7 +129,7 @@ class FootDamping:
         ``walking`` whether a walk runs (the admittance fades out)."""
         g = self.gains
         step = self.dt / g.fade_s if g.fade_s > 0.0 else 1.0
-        self.weight += float(np.clip((0.0 if walking else 1.0) - self.weight, -step, step))
+        self.weight += float(clamp((0.0 if walking else 1.0) - self.weight, -step, step))
         soles = self.soles(feet)
         targets = (split_zmp if g.split else center_targets)(zmp_ref, soles, down, g.margin)
         for side in SIDES:
@@ -143,7 +144,7 @@ class FootDamping:
                 continue
             cop = cop_from_foot_wrenches([w.point], [w.force], [w.torque])[:2]
             self.cop_measured[side] = cop
-            err = soles[side].rotation.T @ (targets[side].cop - cop)  # in the sole frame [m]
+            err = soles[side].rotation.T.dot(targets[side].cop - cop)  # in the sole frame [m]
             # pitch (about y): +angle presses the toe (+x); roll (about x): +angle presses -y
             torque_error = fz * np.array([err[0], -err[1]])  # [N m]
             rate = self.weight * g.admittance * torque_error - d / g.leak

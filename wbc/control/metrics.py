@@ -6,6 +6,7 @@ controller never sees it.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -13,6 +14,7 @@ import numpy as np
 from wbc.control.carry_ik import LOGGED_ROLES
 from wbc.control.modes import MODES
 from wbc.control.tick_output import Outcome, TickOutput
+from wbc.models._common import norm
 from wbc.robot.model import Robot
 from wbc.scenario.model import Action, Scenario
 from wbc.sim.sensors import SensorReadings
@@ -89,7 +91,7 @@ class MetricsTracker:
         action = o.action
         solve_time = o.solve_time_s
         self.margin_now = o.zmp_margin
-        if np.isfinite(o.zmp_margin) or o.zmp_margin == -np.inf:
+        if math.isfinite(o.zmp_margin) or o.zmp_margin == -np.inf:
             self.margins.append(o.zmp_margin)
         self.solve_times.append(solve_time)
         if self.start_feet is None:
@@ -105,7 +107,7 @@ class MetricsTracker:
             rel = self._in_grasp(obj_pos)
             if self.slip_ref is None:
                 self.slip_ref = rel
-            self.slip_max = max(self.slip_max, float(np.linalg.norm(rel - self.slip_ref)))
+            self.slip_max = max(self.slip_max, norm(rel - self.slip_ref))
             self.squeeze.append(min(o.squeeze[s] for s in SIDES))
             if self.slip_max > 0.15:
                 self.object_dropped = True
@@ -114,7 +116,7 @@ class MetricsTracker:
         if (o.lifted and o.holding and o.estimate is not None and action is not None
                 and action not in (Action.LIFT, Action.RELEASE, Action.STEP_BACK)):  # fmt: skip
             p = o.object_com  # the last estimate while the box is held
-            self.com_error = float(np.linalg.norm(p[:2] - obj_com[:2]))
+            self.com_error = norm(p[:2] - obj_com[:2])
         if (obj is not None and self.obj_z0 is not None and o.lifted
                 and action is not None and obj_pos[2] < 0.3 * self.obj_z0):  # fmt: skip
             self.object_dropped = True
@@ -126,7 +128,7 @@ class MetricsTracker:
         true_grasp, pitch = nan3, np.nan
         if o.grasp_pose is not None and o.identifying:
             origin, R = o.grasp_pose
-            true_grasp = R.T @ (obj_com - origin)
+            true_grasp = R.T.dot(obj_com - origin)
             pitch = float(np.arctan2(-R[2, 0], R[0, 0]))
             if (e is not None and e.lifted and np.isfinite(e.mass)
                     and not o.identification_frozen and action is not Action.LIFT):  # fmt: skip
@@ -144,7 +146,7 @@ class MetricsTracker:
             mode=float(MODES.index(o.mode)),
             zmp=o.zmp[:2] if o.zmp is not None else np.full(2, np.nan),
             zmp_ref=refs.zmp_ref,
-            zmp_margin=o.zmp_margin if np.isfinite(o.zmp_margin) else np.nan,
+            zmp_margin=o.zmp_margin if math.isfinite(o.zmp_margin) else np.nan,
             com=o.com,
             com_target=o.com_target,
             com_ik=o.com_ik,
