@@ -47,7 +47,7 @@ def _run(v: PhaseView, ticks: int | None = None) -> tuple[list[Command], PhaseVi
 
 
 def _same(a: References, b: References) -> bool:
-    fields = [f.name for f in dataclasses.fields(References)]
+    fields = [f.name for f in dataclasses.fields(References) if f.compare]  # not caches
     return all(_eq(getattr(a, f), getattr(b, f)) for f in fields)
 
 
