@@ -271,6 +271,20 @@ def test_the_step_back_brings_the_hands_home_then_walks_back() -> None:
         assert end.refs.hand_free[s] == pytest.approx(HANDS[s] + [-0.2, 0.0, 0.0], abs=0.01)
 
 
+def test_the_step_back_starts_its_free_hands_where_the_held_ones_were() -> None:
+    """No jump of the hands' targets when the released hands go free (the free targets were
+    left at the squat's pregrasp: the IK's hands jumped 7 cm for a tick)."""
+    r = holding(BOX)
+    r.hand_free = {s: np.asarray(BOX) + np.array([-0.3, 0.0, -0.2]) for s in ("left", "right")}
+    v = view(Action.STEP_BACK, duration=1.0, targets={"goal": (-0.2, 0.0, 0.0)}, refs=r)
+    b = make_behaviour(v.phase)
+    b.enter(v)
+    start = b.start(v)
+    assert start.refs is not None and not start.refs.hands_active
+    for s in ("left", "right"):
+        assert start.refs.hand_target(s) == pytest.approx(r.hand_target(s))
+
+
 def test_the_walk_height_counts_the_held_object_only_while_holding() -> None:
     e = estimates(object_mass=10.0, object_com=np.array([0.4, 0.0, 1.0]))
     v = view(Action.WALK, estimates=e)

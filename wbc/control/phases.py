@@ -475,6 +475,10 @@ class StepBack(Walk):
         # The arms stay under grasp impedance, now towards the hands' home: handed back to
         # the IK at once, its solution jumped by 3 mm for a tick and the measured ZMP left
         # the soles (step-back margin -0.1 -> 4.9 cm).
+        # The free hands start where the held ones were: left at the squat's pregrasp, the
+        # IK's hand targets jumped 7 cm for this tick (15 kg, CoG 4 cm forward: the
+        # measured ZMP 1.6 cm towards the heels for 10 ms).
+        r.hand_free = {s: p.copy() for s, p in self.hand0.items()}
         r.hands_active = False
         r.palm_axis = dict.fromkeys(SIDES)
         r.wrist_axis = dict.fromkeys(SIDES)
