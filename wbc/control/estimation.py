@@ -133,7 +133,6 @@ class Estimator:
         self.zmp: np.ndarray | None = None
         self.zmp_margin = float("nan")
         self.readings: SensorReadings | None = None
-        self._data = robot.new_data()
         self._frames = {
             s: (robot.frame_id(robot.frame(f"{s}_hand")),
                 robot.frame_id(robot.frame(f"{s}_wrist_ft"))) for s in SIDES
@@ -143,8 +142,6 @@ class Estimator:
         #: grasp frame (origin [m], shape (3,); rotation, shape (3, 3)) this tick, encoders
         self.grasp_pose: tuple[np.ndarray, np.ndarray] | None = None
         self._R_sensors = np.tile(np.eye(3), (2, 1, 1))
-        #: (data, q): this tick's placements at the encoders' q, from the caller (update)
-        self._shared: tuple[pin.Data, np.ndarray] | None = None
         #: from :meth:`restart_identification` on, the mass [kg] and grasp-frame CoG [m],
         #: shape (3,), the controller is served: low-passed towards the estimate
         self._served: tuple[float, np.ndarray] | None = None
@@ -189,22 +186,14 @@ class Estimator:
         self.identifier.restart(forgetting=1.0)
 
     def _kinematics(self, r: SensorReadings) -> None:
-        """Wrist sensor orientations and the grasp frame from the encoders and base pose."""
-        model, data = self.robot.model, self._data
-        shared = self._shared
+        """Wrist sensor orientations and the grasp frame from the encoders and base pose (the
+        support monitor's placements at ``r.q``: the controller's, shared, on its ticks)."""
+        oMf = self.support.placements(r.q).oMf
         hands = {}
-        if shared is not None and r.q is shared[1]:  # this tick's placements, read back
-            oMf = shared[0].oMf
-            for k, s in enumerate(SIDES):
-                hand, sensor = self._frames[s]
-                hands[s] = oMf[hand]
-                self._R_sensors[k] = oMf[sensor].rotation
-        else:
-            pin.forwardKinematics(model, data, r.q)
-            for k, s in enumerate(SIDES):
-                hand, sensor = self._frames[s]
-                hands[s] = pin.updateFramePlacement(model, data, hand)
-                self._R_sensors[k] = pin.updateFramePlacement(model, data, sensor).rotation
+        for k, s in enumerate(SIDES):
+            hand, sensor = self._frames[s]
+            hands[s] = oMf[hand]
+            self._R_sensors[k] = oMf[sensor].rotation
         o = 0.5 * (hands["left"].translation + hands["right"].translation)
         if self._hand_grasp is None:
             axes = _grasp_axes(hands["left"].translation, hands["right"].translation)
@@ -235,7 +224,6 @@ class Estimator:
         (``framesForwardKinematics``, unchanged until the next update): read, not redone."""
         self.readings = readings
         self._com = com
-        self._shared = None if kinematics is None else (kinematics, readings.q)
         if kinematics is not None:
             self.support.share_kinematics(kinematics, readings.q)
         for s in SIDES:

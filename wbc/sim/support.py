@@ -96,9 +96,10 @@ class SupportMonitor:
         than computing them again."""
         self._shared = (data, q)
 
-    def _kinematics(self, q: np.ndarray) -> pin.Data:
-        """The joint and frame placements at ``q``: the shared ones
-        (:meth:`share_kinematics`), else :attr:`data`'s (computed once per configuration)."""
+    def placements(self, q: np.ndarray) -> pin.Data:
+        """The joint and frame placements (``oMi``, ``oMf``) at ``q``, shape (nq,): the
+        shared ones (:meth:`share_kinematics`), else :attr:`data`'s (computed once per
+        configuration)."""
         if self._shared is not None and (
             q is self._shared[1] or np.array_equal(q, self._shared[1])
         ):
@@ -130,7 +131,7 @@ class SupportMonitor:
         torques = [w.torque for w in wrenches]
         if self.foot_gravity:
             # Ground on foot = reading - gravity on foot: the foot weight acts at its CoG.
-            oMi = self._kinematics(readings.q).oMi
+            oMi = self.placements(readings.q).oMi
             for j, lever, weight in self._foot_weights:
                 points.append(oMi[j].act(lever))
                 forces.append(np.array([0.0, 0.0, weight]))
@@ -142,7 +143,7 @@ class SupportMonitor:
         sides = self.feet_in_contact(readings)
         if not sides:
             return None
-        oMf, local = self._kinematics(readings.q).oMf, self._sole_local
+        oMf, local = self.placements(readings.q).oMf, self._sole_local
         ids = self._sole_ids
         points = np.vstack(
             [(local.dot(oMf[ids[s]].rotation.T) + oMf[ids[s]].translation)[:, :2] for s in sides]
