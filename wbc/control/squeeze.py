@@ -29,22 +29,10 @@ class SqueezeGains:
 
     @classmethod
     def of(cls, cfg: SqueezeConfig, robot: SqueezeDefaults) -> SqueezeGains:
-        """A scenario's ``controller.squeeze``, each value ``None`` there the robot file's."""
-        return cls(
-            force=robot.force if cfg.force is None else cfg.force,
-            gain=cfg.gain,
-            integral_limit=cfg.integral_limit,
-            preload=cfg.preload,
-            approach_speed=robot.approach_speed
-            if cfg.approach_speed is None
-            else cfg.approach_speed,
-            max_offset=robot.max_offset if cfg.max_offset is None else cfg.max_offset,
-            safety=robot.safety if cfg.safety is None else cfg.safety,
-            friction=cfg.friction,
-            pad_radius=robot.pad_radius if cfg.pad_radius is None else cfg.pad_radius,
-            rate=cfg.rate,
-            ramp_from_contact=robot.ramp_from_contact
-            if cfg.ramp_from_contact is None
-            else cfg.ramp_from_contact,
-            max_force=robot.max_force if cfg.max_force is None else cfg.max_force,
-        )
+        """A scenario's ``controller.squeeze``, each value ``None`` there the robot file's
+        (the fields of :class:`~wbc.robot.config.SqueezeDefaults`)."""
+        values = cfg.model_dump()
+        for name, value in robot.model_dump().items():
+            if values[name] is None:
+                values[name] = value
+        return cls(**values)
