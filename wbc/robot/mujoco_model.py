@@ -28,7 +28,6 @@ Sensor values are read and converted (sign, frame) in one place only:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import mujoco
@@ -36,6 +35,7 @@ import numpy as np
 import pinocchio as pin
 
 from wbc.errors import SimulationError
+from wbc.models._common import norm
 from wbc.robot.model import Robot
 from wbc.robot.mujoco_slices import slice_collisions
 from wbc.robot.mujoco_urdf import (
@@ -205,7 +205,7 @@ class MujocoModel:
         r = self.root_qpos
         w, x, y, z = qpos[r + 3 : r + 7]
         quat = np.array([x, y, z, w])
-        quat /= math.sqrt(quat.dot(quat))  # np.linalg.norm, the same bits, 2 us less
+        quat /= norm(quat)
         return np.concatenate([qpos[r : r + 3], quat, qpos[self.qpos_index]])
 
     def v_from_qvel(
