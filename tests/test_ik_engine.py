@@ -186,3 +186,35 @@ def test_targets_and_payload_accept_plain_lists() -> None:
     stack.payload.mass, stack.payload.point = 8.0, [0.2, -0.15, 0.0]
     v = solver.solve(r.q_nominal, DT)
     assert np.all(np.isfinite(v))
+
+
+@pytest.mark.parametrize("method", ["hierarchical", "cascade"])
+def test_rows_kept_between_ticks_follow_weight_and_mask_changes(method: str) -> None:
+    """The engine keeps the posture and damping rows (and the cost built from them) from
+    tick to tick: with weights and a mask changed between ticks, a solver gives the motion
+    of a solver built afresh every tick, bit for bit."""
+    r = robot("talos")
+
+    def motion(fresh: bool) -> np.ndarray:
+        stack = load_stack("reach", r)
+        kept = TaskPrioritySolver(r, stack, method=method)
+        q, com, qs = r.q_nominal.copy(), stack.task("com"), []
+        for i in range(8):
+            if i == 3:
+                stack.task("posture").weight = 0.05
+                stack.task("damping").weight = 0.0
+                stack.task("waist").mask = [False, True, True]
+            if i == 5:
+                stack.task("damping").weight = 1e-4
+            # a fresh solver finds the targets set by the first tick (kept by the tasks)
+            solver = TaskPrioritySolver(r, stack, method=method) if fresh else kept
+            q = solver.step(q, DT)
+            qs.append(q)
+            if i == 0:
+                com.target = com.target + np.array([0.01, 0.0, 0.0])
+        return np.array(qs)
+
+    kept, fresh = motion(False), motion(True)
+    assert np.all(np.isfinite(kept))
+    assert not np.array_equal(kept[3], kept[2])
+    np.testing.assert_array_equal(kept, fresh)

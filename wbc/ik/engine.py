@@ -8,6 +8,7 @@ print(solver.report())
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass
@@ -23,6 +24,7 @@ from wbc.ik.hierarchy import Cascade, Level, LevelResult, Recorder
 from wbc.ik.hqp import HierarchicalQP
 from wbc.ik.solvers import QPSolver
 from wbc.ik.stack import Stack
+from wbc.ik.task import Task
 from wbc.robot import Robot
 
 #: how a :class:`TaskPrioritySolver` solves its levels
@@ -72,6 +74,34 @@ class Report:
         return "\n".join(lines)
 
 
+#: keys of levels' ``A`` (:attr:`Level.a_key`), unique in the process
+_A_KEYS = itertools.count()
+
+
+class _LevelRows:
+    """One level's preallocated rows ``A`` (shape (m, nv)) and ``b`` (shape (m,)), the views
+    each task writes into, and, for the tasks with a constant Jacobian, the weight their rows
+    were last written with (NaN: not yet)."""
+
+    def __init__(self, tasks: list[Task], nv: int) -> None:
+        self.epoch = Task.layout_epoch
+        self.tasks = list(tasks)
+        sizes = [t.n_rows for t in tasks]
+        stops = np.cumsum((0, *sizes)).tolist()
+        m = stops[-1]
+        self.A = np.zeros((m, nv))
+        self.b = np.zeros(m)
+        self.spans = [(t.name, stops[i], stops[i + 1]) for i, t in enumerate(tasks)]
+        self.views = [
+            (t, self.A[start:stop], self.b[start:stop])
+            for t, (_, start, stop) in zip(tasks, self.spans, strict=True)
+        ]
+        self.written = [math.nan] * len(tasks)
+        #: every task's A is constant: the level's A changes only when a weight does
+        self.constant = bool(tasks) and all(t.constant_jacobian for t in tasks)
+        self.key: int | None = None
+
+
 class TaskPrioritySolver:
     """Strict task-priority differential IK over a :class:`Stack`.
 
@@ -119,8 +149,8 @@ class TaskPrioritySolver:
         self._last_levels: list[LevelResult] = []
         self._last_rows: tuple[list[Level], float] | None = None
         self._last_time = 0.0
-        # per level: (rows per task, A, b, task spans), reused while the masks stay
-        self._rows: dict[int, tuple[tuple[int, ...], np.ndarray, np.ndarray, list[Any]]] = {}
+        # per level: its preallocated rows, reused while the tasks and their masks stay
+        self._rows: dict[int, _LevelRows] = {}
 
     @property
     def tags(self) -> dict[str, Any]:
@@ -168,23 +198,37 @@ class TaskPrioritySolver:
     def _stack_level(self, k: int, tasks: list[Any], cfg: Configuration, dt: float) -> Level:
         """Level ``k``'s rows, written by each task into this solver's preallocated arrays.
 
-        The arrays are overwritten next tick: a :class:`Level` is valid for one tick.
+        The arrays are overwritten next tick: a :class:`Level` is valid for one tick. The
+        rows of a task with a constant Jacobian (posture, damping) are written only when its
+        weight changes; then the level's ``a_key`` says whether its ``A`` changed.
         """
-        sizes = tuple(t.n_rows for t in tasks)
-        cached = self._rows.get(k)
-        if cached is None or cached[0] != sizes:
-            stops = np.cumsum((0, *sizes))
-            spans = [(t.name, int(stops[i]), int(stops[i + 1])) for i, t in enumerate(tasks)]
-            m = int(stops[-1])
-            cached = self._rows[k] = (sizes, np.zeros((m, cfg.nv)), np.zeros(m), spans)
-        _, A, b, spans = cached
-        for t, (_, start, stop) in zip(tasks, spans, strict=True):
-            if t.weight == 0.0:  # a task switched off: zero rows, no kinematics
-                A[start:stop] = 0.0
-                b[start:stop] = 0.0
+        rows = self._rows.get(k)
+        if (
+            rows is None
+            or rows.epoch != Task.layout_epoch
+            or len(rows.tasks) != len(tasks)
+            or any(a is not b for a, b in zip(rows.tasks, tasks, strict=True))
+        ):
+            rows = self._rows[k] = _LevelRows(tasks, cfg.nv)
+        written = rows.written
+        changed = False
+        for i, (t, A, b) in enumerate(rows.views):
+            w = t.weight
+            if t.constant_jacobian and written[i] == w:  # A as the last tick left it
+                if w != 0.0:
+                    t.write_qp_vector(cfg, dt, b)
+                continue
+            if w == 0.0:  # a task switched off: zero rows, no kinematics
+                A[:] = 0.0
+                b[:] = 0.0
             else:
-                t.write_qp_objective(cfg, dt, A[start:stop], b[start:stop])
-        return Level(A, b, spans)
+                t.write_qp_objective(cfg, dt, A, b)
+            if t.constant_jacobian:
+                written[i] = w
+                changed = True
+        if changed or rows.key is None:
+            rows.key = next(_A_KEYS) if rows.constant else None
+        return Level(rows.A, rows.b, rows.spans, rows.key)
 
     def step(self, q: np.ndarray, dt: float) -> np.ndarray:
         """Configuration after one tick: ``integrate(q, solve(q, dt) dt)``, shape (nq,)."""

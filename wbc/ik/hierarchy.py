@@ -48,11 +48,15 @@ class Level:
     Attributes:
         A: shape (m, nv). b: shape (m,).
         tasks: ``(name, start_row, stop_row)`` of each task, for reports.
+        a_key: equal for two levels only if their ``A`` are equal (None: unknown), so that a
+            solver may reuse what it derived from ``A`` (the engine gives one to a level of
+            constant rows, posture and damping, while their weights stay).
     """
 
     A: np.ndarray
     b: np.ndarray
     tasks: list[tuple[str, int, int]] = field(default_factory=list)
+    a_key: int | None = None
 
 
 class LevelResult:

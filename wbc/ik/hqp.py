@@ -103,9 +103,10 @@ class HierarchicalQP:
         #: whether the last tick needed the normalised rows (a soft level was left unmet)
         self.normalised = False
         self._cache: dict[tuple[int, int, int, tuple[int, ...]], _Buffers] = {}
-        #: the cost's rows (as bytes), its ``H`` and metric: the posture and damping rows change
-        #: only when their weights do, so ``H`` and its metric are reused while they stay
-        self._cost: tuple[bytes, np.ndarray, _LazyMetric] | None = None
+        #: the cost's rows (their level's ``a_key``, or as bytes), its ``H`` and metric: the
+        #: posture and damping rows change only when their weights do, so ``H`` and its metric
+        #: are reused while they stay
+        self._cost: tuple[int | bytes, np.ndarray, _LazyMetric] | None = None
 
     def _buffers(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> _Buffers:
         key = (nv, m_eq, m_in, sizes)
@@ -116,11 +117,13 @@ class HierarchicalQP:
             buf = self._cache[key] = _Buffers(nv, m_eq, m_in, sizes)
         return buf
 
-    def _cost_matrix(self, A: np.ndarray) -> tuple[np.ndarray, _LazyMetric]:
+    def _cost_matrix(self, level: Level) -> tuple[np.ndarray, _LazyMetric]:
         """``H = COST_SCALE A^T A + EPS I`` (shape (nv, nv)) of the cost level's rows ``A``
-        and its metric, recomputed only when ``A`` changed since the last tick."""
+        and its metric, recomputed only when ``A`` changed since the last tick (known from the
+        level's ``a_key``, else compared as bytes)."""
         cost = self._cost
-        key = A.tobytes()  # compared as bytes: half the time of np.array_equal
+        A = level.A
+        key: int | bytes = A.tobytes() if level.a_key is None else level.a_key
         if cost is not None and cost[0] == key and cost[1].shape[0] == A.shape[1]:
             return cost[1], cost[2]
         H = (COST_SCALE * A.T).dot(A)
@@ -147,7 +150,7 @@ class HierarchicalQP:
         if self.cost_level and levels and levels[-1].A.shape[0] >= nv:
             n_soft -= 1
             last = levels[-1]
-            H, metric = self._cost_matrix(last.A)
+            H, metric = self._cost_matrix(last)
             f = -COST_SCALE * last.A.T.dot(last.b)
         else:
             H = EPS * np.eye(nv)
@@ -181,19 +184,21 @@ class HierarchicalQP:
         """DAQP's solution ``x`` (shape (nv,)) of the hard rows and the soft groups ``soft``."""
         nv = hard.nv
         m_eq, m_in = hard.A.shape[0], hard.G.shape[0]
-        buf = self._buffers(nv, m_eq, m_in, tuple(A_k.shape[0] for A_k, _ in soft))
+        buf = self._buffers(nv, m_eq, m_in, tuple([A_k.shape[0] for A_k, _ in soft]))
         A, upper, lower = buf.A, buf.upper, buf.lower
-        np.minimum(hard.ub, _BIG, out=upper[:nv])
-        np.maximum(hard.lb, -_BIG, out=lower[:nv])
-        A[:m_eq] = hard.A
-        upper[nv : nv + m_eq] = hard.b
-        lower[nv : nv + m_eq] = hard.b
-        A[m_eq : m_eq + m_in] = hard.G
-        upper[nv + m_eq : nv + m_eq + m_in] = hard.h
-        for (A_k, b_k), start, stop in zip(soft, buf.stops[:-1], buf.stops[1:], strict=True):
-            A[start:stop] = A_k
-            upper[nv + start : nv + stop] = b_k
-            lower[nv + start : nv + stop] = b_k
+        np.minimum(hard.ub, _BIG, out=buf.upper_bounds)
+        np.maximum(hard.lb, -_BIG, out=buf.lower_bounds)
+        if m_eq:
+            buf.A_eq[...] = hard.A
+            buf.upper_eq[...] = hard.b
+            buf.lower_eq[...] = hard.b
+        if m_in:
+            buf.A_in[...] = hard.G
+            buf.upper_in[...] = hard.h
+        for (A_k, b_k), (A_v, upper_v, lower_v) in zip(soft, buf.levels, strict=True):
+            A_v[...] = A_k
+            upper_v[...] = b_k
+            lower_v[...] = b_k
         x, _, flag, info = self._daqp.solve(
             H,
             f,
@@ -220,8 +225,9 @@ class HierarchicalQP:
 
 def _residual(level: Level, v: np.ndarray) -> float:
     """``||A v - b||`` of ``level`` at ``v`` [its rows' units]."""
-    e = level.A.dot(v) - level.b
-    return math.sqrt(float(e.dot(e)))
+    e = level.A.dot(v)
+    e -= level.b
+    return math.sqrt(e.dot(e))
 
 
 class _Buffers:
@@ -239,6 +245,19 @@ class _Buffers:
         #: first row of each soft level in A, and the end of the last
         self.stops = np.cumsum((m_eq + m_in, *sizes)).tolist()
         self.breaks = np.asarray([nv + s for s in self.stops], dtype=np.int32)
+        # views of each block, made once: a tick only copies into them
+        self.upper_bounds, self.lower_bounds = self.upper[:nv], self.lower[:nv]
+        self.A_eq, self.A_in = self.A[:m_eq], self.A[m_eq : m_eq + m_in]
+        self.upper_eq, self.lower_eq = self.upper[nv : nv + m_eq], self.lower[nv : nv + m_eq]
+        self.upper_in = self.upper[nv + m_eq : nv + m_eq + m_in]
+        self.levels = [
+            (
+                self.A[start:stop],
+                self.upper[nv + start : nv + stop],
+                self.lower[nv + start : nv + stop],
+            )
+            for start, stop in zip(self.stops[:-1], self.stops[1:], strict=True)
+        ]
 
 
 class _LazyMetric:

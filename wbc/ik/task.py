@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
-from typing import Any, NamedTuple
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
@@ -88,6 +88,13 @@ class Task(ABC):
     error_units: tuple[str, ...] = ()
     #: label of each error row, e.g. ``("x", "y", "z")``
     row_labels: tuple[str, ...] = ()
+    #: the rows' ``A`` depends on the weight and the mask only, not on the configuration
+    #: (posture, damping): the engine writes it when one of them changes and otherwise asks
+    #: only for ``b`` (:meth:`write_qp_vector`)
+    constant_jacobian: ClassVar[bool] = False
+    #: bumped by every mask change of any task: the engine rebuilds its row layouts when it
+    #: changed, instead of asking every task for its row count every tick
+    layout_epoch: ClassVar[int] = 0
 
     def __init__(
         self,
@@ -120,6 +127,7 @@ class Task(ABC):
 
     @mask.setter
     def mask(self, mask: Sequence[bool] | np.ndarray | None) -> None:
+        Task.layout_epoch += 1
         if mask is None:
             self._mask = self._rows = None
             return
@@ -184,6 +192,14 @@ class Task(ABC):
             e, J = e.take(self._rows), J.take(self._rows, axis=0)
         np.multiply(J, scale, out=A)
         np.multiply(e, -scale * self.gain / dt, out=b)
+
+    def write_qp_vector(self, configuration: Configuration, dt: float, b: np.ndarray) -> None:
+        """Only the ``b`` (shape (n_rows,)) of :meth:`write_qp_objective`, the same bits, for a
+        task with a :attr:`constant_jacobian` whose ``A`` the engine already holds."""
+        e = self.compute_error(configuration)
+        if self._rows is not None:
+            e = e.take(self._rows)
+        np.multiply(e, -math.sqrt(self.weight) * self.gain / dt, out=b)
 
     def _write_unmasked(
         self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray

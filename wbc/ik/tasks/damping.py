@@ -23,6 +23,8 @@ class DampingTask(Task):
     ``sqrt(weight) * I v = 0``.
     """
 
+    constant_jacobian = True
+
     class Params(TaskParams):
         weight: float = 1e-6
 
@@ -50,6 +52,9 @@ class DampingTask(Task):
     ) -> None:
         rows = self._identity if self.mask is None else self._identity[self.mask]
         np.multiply(rows, np.sqrt(self.weight), out=A)
+        b[:] = 0.0
+
+    def write_qp_vector(self, configuration: Configuration, dt: float, b: np.ndarray) -> None:
         b[:] = 0.0
 
     @classmethod

@@ -33,6 +33,8 @@ class PostureTask(Task):
         target: target angles [rad], shape (k,); assignable at run time.
     """
 
+    constant_jacobian = True
+
     class Params(TaskParams):
         joints: list[str] | None = None  # default: every actuated joint
         # [rad] per joint; the others keep the nominal posture
