@@ -36,6 +36,7 @@ class Configuration:
         self.nq = int(self.model.nq)
         self.nv = int(self.model.nv)
         self._frame_jacobians: dict[int, np.ndarray] = {}
+        self._placements: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._com: np.ndarray | None = None
         self._com_jacobian: np.ndarray | None = None
         self.q = np.array(robot.q_nominal if q is None else q, dtype=float)
@@ -56,6 +57,18 @@ class Configuration:
     def T_world_frame(self, frame_id: int) -> pin.SE3:
         """Placement of a frame in the world (a reference into the cache)."""
         return self.data.oMf[frame_id]
+
+    def frame_placement(self, frame_id: int) -> tuple[np.ndarray, np.ndarray]:
+        """Rotation (shape (3, 3)) and translation [m] (shape (3,)) of a frame in the world.
+
+        Views into :attr:`data`, made once per frame: :meth:`update` refreshes them in
+        place, so the tasks that read a frame every tick skip Pinocchio's accessors.
+        """
+        views = self._placements.get(frame_id)
+        if views is None:
+            T = self.data.oMf[frame_id]
+            views = self._placements[frame_id] = (T.rotation, T.translation)
+        return views
 
     def frame_jacobian(self, frame_id: int) -> np.ndarray:
         """Frame Jacobian in the LOCAL_WORLD_ALIGNED frame, shape (6, nv): [linear; angular].

@@ -45,6 +45,8 @@ class Contact(Constraint):
         self.frames = list(frames)
         self.gain = gain
         self.placements: dict[int, pin.SE3] = {}
+        # per frame: the placement last read and views of its rotation and translation
+        self._views: dict[int, tuple[pin.SE3, np.ndarray, np.ndarray]] = {}
         self.labels = [f"{label} {axis}" for label, _ in self.frames for axis in _AXES]
 
     def initialize(self, configuration: Configuration) -> None:
@@ -62,15 +64,19 @@ class Contact(Constraint):
         A = np.empty((6 * len(self.frames), configuration.nv))
         b = np.empty(6 * len(self.frames))
         k = -self.gain / dt
+        views = self._views
         for i, (_, fid) in enumerate(self.frames):
-            T = configuration.T_world_frame(fid)
-            ref = self.placements[fid]
+            R, p = configuration.frame_placement(fid)
+            ref = self.placements[fid]  # (the dict is the public interface: read every tick)
+            ref_views = views.get(fid)
+            if ref_views is None or ref_views[0] is not ref:
+                ref_views = views[fid] = (ref, ref.rotation, ref.translation)
             J = configuration.frame_jacobian(fid)
-            e_rot, D = rotation_error(T.rotation, ref.rotation)
+            e_rot, D = rotation_error(R, ref_views[1])
             r = 6 * i
             A[r : r + 3] = J[:3]
             np.dot(D, J[3:], out=A[r + 3 : r + 6])
-            np.subtract(T.translation, ref.translation, out=b[r : r + 3])
+            np.subtract(p, ref_views[2], out=b[r : r + 3])
             b[r + 3 : r + 6] = e_rot
         np.multiply(b, k, out=b)
         return Equalities(A, b, self.labels)

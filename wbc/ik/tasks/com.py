@@ -6,6 +6,7 @@ support-polygon constraint so both see the same estimated object.
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -84,6 +85,23 @@ class CoMTask(Task):
 
     def compute_error(self, configuration: Configuration) -> np.ndarray:
         return self.compute_error_and_jacobian(configuration)[0]
+
+    def write_qp_objective(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        # Task.write_qp_objective's arithmetic (the same bits) without its layers of calls
+        target = self.target
+        if target is None:
+            super().write_qp_objective(configuration, dt, A, b)
+            return
+        c, J = augmented_com(configuration, self.payload if self.augmented else None)
+        e = c - (target + self.offset)
+        rows = self._rows
+        if rows is not None:
+            e, J = e.take(rows), J.take(rows, axis=0)
+        scale = math.sqrt(self.weight)
+        np.multiply(J, scale, out=A)
+        np.multiply(e, -scale * self.gain / dt, out=b)
 
     def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
         return self.point(configuration)[1]

@@ -95,6 +95,7 @@ class PoseTask(_FrameTask, PairedTask):
     def __init__(self, name: str, *, frame_id: int, target: Any = None, **kwargs: Any) -> None:
         super().__init__(name, frame_id=frame_id, **kwargs)
         self._target: pin.SE3 | None = None if target is None else as_se3(target)
+        self._views: tuple[pin.SE3, np.ndarray, np.ndarray] | None = None
         self._yaml_position = self._yaml_rotation = None
 
     @property
@@ -104,6 +105,15 @@ class PoseTask(_FrameTask, PairedTask):
     @target.setter
     def target(self, value: Any) -> None:
         self._target = as_se3(value)
+
+    def _target_views(self) -> tuple[np.ndarray, np.ndarray]:
+        """Views of the target's rotation and translation, made once per target object."""
+        target = self._target
+        assert target is not None
+        views = self._views
+        if views is None or views[0] is not target:
+            views = self._views = (target, target.rotation, target.translation)
+        return views[1], views[2]
 
     def initialize(self, configuration: Configuration) -> None:
         if self._target is None:
@@ -132,14 +142,15 @@ class PoseTask(_FrameTask, PairedTask):
         if self._target is None:
             return False
         # the rows straight into the level's buffer: no stacked error or Jacobian
-        T = configuration.T_world_frame(self.frame_id)
+        R, p = configuration.frame_placement(self.frame_id)
+        R_target, p_target = self._target_views()
         J = configuration.frame_jacobian(self.frame_id)
-        e_rot, D = rotation_error(T.rotation, self._target.rotation)
+        e_rot, D = rotation_error(R, R_target)
         scale = math.sqrt(self.weight)
         k = -scale * self.gain / dt
         np.multiply(J[:3], scale, out=A[:3])
         np.dot(scale * D, J[3:], out=A[3:])
-        np.multiply(T.translation - self._target.translation, k, out=b[:3])
+        np.multiply(p - p_target, k, out=b[:3])
         np.multiply(e_rot, k, out=b[3:])
         return True
 
@@ -182,7 +193,7 @@ class PositionTask(_FrameTask):
             return False
         scale = math.sqrt(self.weight)
         np.multiply(configuration.frame_jacobian(self.frame_id)[:3], scale, out=A)
-        np.subtract(configuration.T_world_frame(self.frame_id).translation, target, out=b)
+        np.subtract(configuration.frame_placement(self.frame_id)[1], target, out=b)
         np.multiply(b, -scale * self.gain / dt, out=b)
         return True
 
@@ -225,7 +236,7 @@ class OrientationTask(_FrameTask, PairedTask):
         target = self.target
         if target is None:
             return False
-        e, D = rotation_error(configuration.T_world_frame(self.frame_id).rotation, target)
+        e, D = rotation_error(configuration.frame_placement(self.frame_id)[0], target)
         scale = math.sqrt(self.weight)
         np.dot(D, configuration.frame_jacobian(self.frame_id)[3:], out=A)
         np.multiply(A, scale, out=A)

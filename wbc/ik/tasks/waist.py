@@ -7,6 +7,7 @@ held object: the task tracks ``target + offset``, and the controller changes
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -67,6 +68,23 @@ class WaistTask(Task):
 
     def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
         return configuration.frame_jacobian(self.frame_id)[:3]
+
+    def write_qp_objective(
+        self, configuration: Configuration, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        # Task.write_qp_objective's arithmetic (the same bits) without its layers of calls
+        target = self.target
+        if target is None:
+            super().write_qp_objective(configuration, dt, A, b)
+            return
+        e = configuration.frame_placement(self.frame_id)[1] - (target + self.offset)
+        J = configuration.frame_jacobian(self.frame_id)[:3]
+        rows = self._rows
+        if rows is not None:
+            e, J = e.take(rows), J.take(rows, axis=0)
+        scale = math.sqrt(self.weight)
+        np.multiply(J, scale, out=A)
+        np.multiply(e, -scale * self.gain / dt, out=b)
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> WaistTask:
