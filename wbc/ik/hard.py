@@ -62,7 +62,7 @@ class HardConstraints:
         eq_src: list[tuple[Constraint, Any]] = []
         in_src: list[tuple[Constraint, Any]] = []
         bound_src: list[tuple[Constraint, Bounds]] = []
-        lb, ub = np.full(nv, -np.inf), np.full(nv, np.inf)
+        lb, ub = _unbounded(nv)
         for c in constraints:
             rows = c.compute(configuration, dt)
             if rows is None:
@@ -77,9 +77,11 @@ class HardConstraints:
                 in_src.append((c, rows))
             elif isinstance(rows, Bounds):
                 # the tightest bound wins; which row set it is replayed in ensure_names
-                if rows.span is not None:  # in place on views
-                    np.maximum(lb[rows.span], rows.lower, out=lb[rows.span])
-                    np.minimum(ub[rows.span], rows.upper, out=ub[rows.span])
+                span = rows.span
+                if span is not None:  # in place on views
+                    lb_span, ub_span = lb[span], ub[span]
+                    np.maximum(lb_span, rows.lower, out=lb_span)
+                    np.minimum(ub_span, rows.upper, out=ub_span)
                 else:
                     idx = rows.indices
                     lb[idx] = np.maximum(lb[idx], rows.lower)
@@ -223,6 +225,18 @@ def _stack(parts: list[np.ndarray], empty: tuple[int, ...]) -> np.ndarray:
     if len(parts) == 1:
         return parts[0]
     return np.concatenate(parts)
+
+
+_UNBOUNDED: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _unbounded(nv: int) -> tuple[np.ndarray, np.ndarray]:
+    """Fresh bounds ``-inf`` and ``+inf``, shape (nv,) each (copies of cached arrays: a
+    third of the time of ``np.full``)."""
+    cached = _UNBOUNDED.get(nv)
+    if cached is None:
+        cached = _UNBOUNDED[nv] = (np.full(nv, -np.inf), np.full(nv, np.inf))
+    return cached[0].copy(), cached[1].copy()
 
 
 _EYES: dict[int, np.ndarray] = {}

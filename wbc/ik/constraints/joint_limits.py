@@ -62,15 +62,22 @@ class JointLimits(Constraint):
         self.labels = [names[j] for j in self.joints]
         self._indices = 6 + self.joints
         self._span = span_of(self._indices)
+        # the joints' entries of q: a slice (a view, no copy) when they are contiguous
+        q_span = span_of(7 + self.joints)
+        self._q_index: slice | np.ndarray = 7 + self.joints if q_span is None else q_span
 
     def compute(self, configuration: Configuration, dt: float) -> Bounds:
-        q = configuration.q[7 + self.joints]
+        q = configuration.q[self._q_index]
         k = self.gain / dt
         # a joint already past a limit (measured q from a simulator or a robot) may not
         # go further but is not forced back in one tick, which could conflict with the
-        # velocity limits: the bound is clipped at 0
-        lower = np.minimum(k * (self.lower - q), 0.0)
-        upper = np.maximum(k * (self.upper - q), 0.0)
+        # velocity limits: the bound is clipped at 0 (in place: the same arithmetic)
+        lower = np.subtract(self.lower, q)
+        np.multiply(k, lower, out=lower)
+        np.minimum(lower, 0.0, out=lower)
+        upper = np.subtract(self.upper, q)
+        np.multiply(k, upper, out=upper)
+        np.maximum(upper, 0.0, out=upper)
         return Bounds(self._indices, lower, upper, self.labels, self._span)
 
     @classmethod

@@ -111,6 +111,8 @@ class SupportPolygon(Constraint):
         self.payload = payload
         self.augmented = augmented
         self._cache: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._key = np.zeros((0, 4, 3))  # the soles' placements of this tick
+        self._diff = np.zeros((0, 4, 3))
         self._labels: list[str] = []
 
     def polygon(self, configuration: Configuration) -> np.ndarray:
@@ -128,13 +130,33 @@ class SupportPolygon(Constraint):
         Cached while the soles move less than 0.1 mm (they are held by contacts), since
         the hull costs more than the rest of the constraint.
         """
-        key = np.concatenate(
-            [configuration.T_world_frame(f).homogeneous[:3].ravel() for f in self.soles]
-        )
+        key = self._sole_key(configuration)
         cache = self._cache
-        if cache is None or cache[0].shape != key.shape or np.abs(cache[0] - key).max() > 1e-4:
-            self._cache = cache = (key, *hull_halfspaces(self.polygon(configuration)))
+        if cache is None or cache[0].shape != key.shape or self._moved(cache[0], key):
+            self._cache = cache = (key.copy(), *hull_halfspaces(self.polygon(configuration)))
         return cache[1], cache[2]
+
+    def _sole_key(self, configuration: Configuration) -> np.ndarray:
+        """The soles' placements, shape (n_soles, 4, 3): rotation rows, then translation
+        (written into one buffer: no array per sole)."""
+        soles = self.soles
+        key = self._key
+        if key.shape[0] != len(soles):
+            key = self._key = np.zeros((len(soles), 4, 3))
+        for i, f in enumerate(soles):
+            R, p = configuration.frame_placement(f)
+            key[i, :3] = R
+            key[i, 3] = p
+        return key
+
+    def _moved(self, old: np.ndarray, new: np.ndarray) -> bool:
+        """Whether an entry of the soles' placements moved by more than 1e-4 since ``old``."""
+        diff = self._diff
+        if diff.shape != new.shape:
+            diff = self._diff = np.empty_like(new)
+        np.subtract(old, new, out=diff)
+        np.abs(diff, out=diff)
+        return bool(diff.max() > 1e-4)
 
     @property
     def soles(self) -> list[int]:
