@@ -97,10 +97,10 @@ class Configuration:
         return self._com_jacobian
 
     def _compute_com(self) -> None:
-        # jacobianCenterOfMass also fills data.com[0]; cheaper than two passes.
-        self._com_jacobian = np.array(
-            pin.jacobianCenterOfMass(self.model, self.data, self.q, False)
-        )
+        # jacobianCenterOfMass also fills data.com[0]; cheaper than two passes. Its overload
+        # without q reuses update()'s joint placements and Jacobians (the same bits as
+        # recomputing them from q, half the time); it returns a fresh array (not data.Jcom)
+        self._com_jacobian = pin.jacobianCenterOfMass(self.model, self.data, False)
         self._com = np.array(self.data.com[0])
 
     def integrate(self, v: np.ndarray, dt: float) -> np.ndarray:

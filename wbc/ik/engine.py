@@ -206,8 +206,7 @@ class TaskPrioritySolver:
         if (
             rows is None
             or rows.epoch != Task.layout_epoch
-            or len(rows.tasks) != len(tasks)
-            or any(a is not b for a, b in zip(rows.tasks, tasks, strict=True))
+            or rows.tasks != tasks  # (tasks compare by identity)
         ):
             rows = self._rows[k] = _LevelRows(tasks, cfg.nv)
         written = rows.written

@@ -103,6 +103,7 @@ class HierarchicalQP:
         #: whether the last tick needed the normalised rows (a soft level was left unmet)
         self.normalised = False
         self._cache: dict[tuple[int, int, int, tuple[int, ...]], _Buffers] = {}
+        self._last: tuple[tuple[int, int, int, tuple[int, ...]], _Buffers] | None = None
         #: the cost's rows (their level's ``a_key``, or as bytes), its ``H`` and metric: the
         #: posture and damping rows change only when their weights do, so ``H`` and its metric
         #: are reused while they stay
@@ -110,11 +111,15 @@ class HierarchicalQP:
 
     def _buffers(self, nv: int, m_eq: int, m_in: int, sizes: tuple[int, ...]) -> _Buffers:
         key = (nv, m_eq, m_in, sizes)
+        last = self._last
+        if last is not None and last[0] == key:  # the shape of the last tick, usually
+            return last[1]
         buf = self._cache.get(key)
         if buf is None:
             if len(self._cache) > 32:  # shapes change only with masks and held joints
                 self._cache.clear()
             buf = self._cache[key] = _Buffers(nv, m_eq, m_in, sizes)
+        self._last = (key, buf)
         return buf
 
     def _cost_matrix(self, level: Level) -> tuple[np.ndarray, _LazyMetric]:
@@ -211,7 +216,8 @@ class HierarchicalQP:
         )
         self.iterations = int(info["iterations"])
         x = np.array(x, dtype=float)  # summed as an array: np.sum of DAQP's buffer costs 10 us
-        if flag not in _SOLVED or not math.isfinite(float(x.sum())):
+        # (np.add.reduce is x.sum() without its Python wrapper)
+        if flag not in _SOLVED or not math.isfinite(np.add.reduce(x)):
             conflicts = find_conflicts(hard, self.solver)
             if conflicts or flag == -1:
                 raise InfeasibleQP(

@@ -156,7 +156,7 @@ class SupportPolygon(Constraint):
             diff = self._diff = np.empty_like(new)
         np.subtract(old, new, out=diff)
         np.abs(diff, out=diff)
-        return bool(diff.max() > 1e-4)
+        return bool(np.maximum.reduce(diff, axis=None) > 1e-4)  # diff.max(), without its wrapper
 
     @property
     def soles(self) -> list[int]:

@@ -9,6 +9,7 @@ from pydantic import Field
 
 from wbc.errors import ConfigError
 from wbc.ik.configuration import Configuration
+from wbc.ik.constraint import span_of
 from wbc.ik.naming import resolve_joints
 from wbc.ik.params import BuildContext, TaskParams
 from wbc.ik.registry import TASKS
@@ -58,6 +59,9 @@ class PostureTask(Task):
         self._target = np.array(target, dtype=float).reshape(len(joints))
         self._jacobian = np.zeros((len(joints), nv))
         self._jacobian[np.arange(len(joints)), 6 + self.joints] = 1.0
+        # the joints' entries of q: a slice (a view) when contiguous, as usual (all joints)
+        q_span = span_of(7 + self.joints)
+        self._q_index: slice | np.ndarray = 7 + self.joints if q_span is None else q_span
 
     @property
     def target(self) -> np.ndarray:
@@ -72,7 +76,7 @@ class PostureTask(Task):
 
     def compute_error(self, configuration: Configuration) -> np.ndarray:
         # revolute joints only (nq = nv after the free-flyer), so a plain difference
-        return configuration.q[7 + self.joints] - self._target
+        return configuration.q[self._q_index] - self._target
 
     def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
         return self._jacobian
