@@ -48,6 +48,25 @@ def test_targets_move_the_joints(g1):
     assert abs(sim.read_sensors().q[7 + elbow] - q_target[elbow]) < 0.02
 
 
+def test_a_zero_pd_scale_makes_a_joint_a_torque_source(g1):
+    """``pd_scale`` scales the servo's gains joint by joint: at 0 the actuator's force is
+    the feed-forward alone, whatever the position error; back to None, the PD acts again."""
+    sim = Simulation(g1)
+    sim.reset()
+    elbow = g1.joint_index("left_elbow_joint")
+    act = sim.mm.actuator_index[elbow]
+    q_target = g1.q_nominal[7:].copy()
+    q_target[elbow] += 0.3  # a large position error
+    tau = np.zeros(len(q_target))
+    tau[elbow] = 1.5
+    scale = np.ones(len(q_target))
+    scale[elbow] = 0.0
+    sim.step(q_target, tau_ff=tau, pd_scale=scale)
+    assert sim.data.actuator_force[act] == pytest.approx(1.5)
+    sim.step(q_target, tau_ff=tau)
+    assert abs(sim.data.actuator_force[act] - 1.5) > 1.0  # the PD pulls towards the target
+
+
 def test_bad_inputs(g1):
     sim = Simulation(g1)
     with pytest.raises(SimulationError, match="shape"):

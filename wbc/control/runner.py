@@ -225,7 +225,7 @@ def run_scenario(
             cmd = ctrl.tick(guard.filter(sensed))
             q_target = hooks.on_targets(sim.q_target, cmd.q_target, dt)
             hooks.before_step(sim.model, sim.data, now, ctrl.phase_name)
-            sim.step(q_target, v_target=cmd.v_target, tau_ff=cmd.tau_ff)
+            sim.step(q_target, v_target=cmd.v_target, tau_ff=cmd.tau_ff, pd_scale=cmd.pd_scale)
         except WbcError as exc:  # a failed run still writes its metrics and log
             error = f"{type(exc).__name__}: {exc}"
             break

@@ -174,6 +174,8 @@ class MujocoModel:
     object_qpos: int | None = None
     object_qvel: int | None = None
     stand_geoms: dict[str, int] = field(default_factory=dict)
+    #: the servo gains' per-joint scale now in effect (None: as built; :meth:`set_pd_scale`)
+    _scale: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def timestep(self) -> float:
@@ -219,6 +221,17 @@ class MujocoModel:
         r = self.root_qvel
         return np.concatenate([R.T @ qvel[r : r + 3], qvel[r + 3 : r + 6], qvel[self.qvel_index]])
 
+    def set_pd_scale(self, model: mujoco.MjModel, scale: np.ndarray | None) -> None:
+        """Scale each joint's servo gains (Pinocchio order; None: as built)."""
+        if scale is None and self._scale is None:
+            return
+        if scale is not None and self._scale is not None and np.array_equal(scale, self._scale):
+            return
+        self._scale = None if scale is None else np.array(scale, dtype=float)
+        s = np.ones(len(self.kp)) if scale is None else self._scale
+        model.actuator_biasprm[self.actuator_index, 1] = -self.kp * s
+        model.actuator_biasprm[self.actuator_index, 2] = -self.kd * s
+
     def ctrl(
         self,
         q_target: np.ndarray,
@@ -232,9 +245,12 @@ class MujocoModel:
             v_target: joint velocity targets [rad/s], shape (n,), default zero.
             tau_ff: feed-forward torques [N m], shape (n,), default zero.
         """
-        u = self.kp * q_target
+        kp, kd = self.kp, self.kd
+        if self._scale is not None:
+            kp, kd = kp * self._scale, kd * self._scale
+        u = kp * q_target
         if v_target is not None:
-            u = u + self.kd * v_target
+            u = u + kd * v_target
         if tau_ff is not None:
             u = u + tau_ff
         out = np.zeros(self.model.nu)

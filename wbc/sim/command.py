@@ -22,3 +22,6 @@ class JointCommand:
     tau_ff: np.ndarray | None = None
     v_target: np.ndarray | None = None
     solve_time_s: float = 0.0
+    #: per joint, the servo's PD gains scaled by this (0: a torque-controlled joint, the
+    #: feed-forward alone); None: the robot file's gains
+    pd_scale: np.ndarray | None = None

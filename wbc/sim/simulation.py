@@ -185,6 +185,7 @@ class Simulation:
         q_target: np.ndarray,
         v_target: np.ndarray | None = None,
         tau_ff: np.ndarray | None = None,
+        pd_scale: np.ndarray | None = None,
     ) -> None:
         """Advance one control period ``dt`` with joint targets held constant.
 
@@ -192,12 +193,15 @@ class Simulation:
             q_target: joint position targets [rad], shape (n,), Pinocchio order (``q[7:]``).
             v_target: joint velocity targets [rad/s], shape (n,), default zero.
             tau_ff: feed-forward joint torques [N m], shape (n,), default zero.
+            pd_scale: per joint, the servo's gains scaled by this (0: the joint is a torque
+                source, its feed-forward alone), shape (n,); None: the robot file's gains.
 
         Raises:
             SimulationError: wrong shapes, non-finite targets, or the simulation diverged.
         """
         q_t = self._joint_vector("q_target", q_target)
         self.q_target = q_t
+        self.mm.set_pd_scale(self.model, pd_scale)
         self.data.ctrl[:] = self.mm.ctrl(
             q_t, self._check("v_target", v_target), self._check("tau_ff", tau_ff)
         )
