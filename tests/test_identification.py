@@ -173,3 +173,13 @@ def test_lift_off_detector_plateau() -> None:
     first = fired.index(True)
     assert 80 <= first <= 100
     assert all(fired[first:])
+
+
+def test_a_closed_gate_holds_the_lift_off_back() -> None:
+    """A plateau of a load commanded up while the box still rests (the hand-over) is no
+    lift-off: with ``gate`` False nothing latches; opened, the plateau latches at once."""
+    det = LiftOffDetector(window=20, rise_threshold=1.0, min_load=5.0)
+    det.gate = False
+    assert not any(det.update(x) for x in [0.0] * 10 + [40.0] * 40)
+    det.gate = True
+    assert det.update(40.0)

@@ -38,6 +38,8 @@ class LiftOffDetector:
         self._loads: deque[float] = deque(maxlen=window)
         self.lifted = False
         self.rise = float("nan")
+        #: False: no lift-off latched (e.g. the hands have not risen yet)
+        self.gate = True
 
     def reset(self) -> None:
         """Forget the history and the latched state."""
@@ -56,6 +58,6 @@ class LiftOffDetector:
             return self.lifted
         values = np.fromiter(self._loads, dtype=float, count=self.window)
         self.rise = float(self._slope_weights @ values) * (self.window - 1)
-        if values.mean() > self.min_load and self.rise < self.rise_threshold:
+        if self.gate and values.mean() > self.min_load and self.rise < self.rise_threshold:
             self.lifted = True
         return self.lifted
