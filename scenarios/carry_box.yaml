@@ -32,9 +32,12 @@ controller:
   reanchor: true
 phases:
   - {name: stand, action: stand, duration: 0.5}
+  # Leaning 0.3 rad forward, elbows bent (tasks/grasp.yaml): upright, the arms met the box
+  # stretched to their full reach, struts that pulled it 20-30 N back as the body moved
   - name: squat
     action: squat
-    targets: {com_drop: 0.18, com_shift: -0.02}
+    stack: grasp
+    targets: {com_drop: 0.18, com_shift: -0.02, lean: 0.3}
   - name: approach
     action: approach
     exit: {done: true}

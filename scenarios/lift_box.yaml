@@ -20,6 +20,11 @@ controller:
   # scenario's lift and its load check (eq. 11) were measured with it free.
   stack_override: {pelvis: {weight: 0.0}}
   squeeze: {force: 110.0}
+  # Not yet the lift as a hand-over (docs/results.md, "Known problems"): with it lift_box's
+  # 15 kg box slid out of the palms at 107 N of the hand-over and lift_box_far fell at 22.5 kg;
+  # the servos of the impedance arms stay stiff too
+  handover: false
+  arm_torque_pd_scale: 1.0
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat

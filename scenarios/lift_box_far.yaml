@@ -36,6 +36,11 @@ controller:
   # faster than the default 0.1 m/s, and with the IK's hands lagging the box slipped 3.3 cm
   # in the grasp (at once 0.04 cm).
   ik_hand_speed: 0.0
+  # Not yet the lift as a hand-over (docs/results.md, "Known problems"): with it lift_box's
+  # 15 kg box slid out of the palms at 107 N of the hand-over and lift_box_far fell at 22.5 kg;
+  # the servos of the impedance arms stay stiff too
+  handover: false
+  arm_torque_pd_scale: 1.0
 phases:
   - {name: stand, action: stand, duration: 0.5}
   - name: squat

@@ -151,15 +151,44 @@ def test_the_squeeze_holds_where_the_palms_met_the_box(ramp: bool) -> None:
 
 def test_the_lift_raises_the_box_and_identifies() -> None:
     v = view(Action.LIFT, duration=1.0, targets={"lift_height": 0.05}, refs=holding(BOX),
-             palm_midpoint=BOX.copy())  # fmt: skip
+             palm_midpoint=BOX.copy(), controller={"handover": False})  # fmt: skip
     cmds, v = _run(v)
     assert cmds[1].identify is True
     assert cmds[-1].done and v.refs.box_center == pytest.approx(BOX + np.array([0.0, 0.0, 0.05]))
 
 
+def test_the_hand_over_raises_the_box_only_once_it_has_left_its_stand() -> None:
+    """With ``controller.handover`` the held point waits where the palms hold the box (no
+    comply to the palms) while the hands take its load, and rises over the phase's duration
+    from the lift-off (the palms risen, or the detector's plateau)."""
+    palms = BOX + np.array([0.004, 0.0, 0.003])  # the palms a few mm off the reference
+    v = view(Action.LIFT, duration=1.0, targets={"lift_height": 0.05}, refs=holding(BOX),
+             palm_midpoint=palms)  # fmt: skip
+    b = make_behaviour(v.phase)
+    assert b.start(v).refs.box_center == pytest.approx(BOX)  # type: ignore[union-attr]
+    waiting = b.update(at(v, 2.0))
+    assert waiting.refs.box_center == pytest.approx(BOX) and not waiting.done  # type: ignore[union-attr]
+    off = estimates(off_support=True)
+    assert b.update(at(v, 2.5, estimates=off)).refs.box_center == pytest.approx(BOX)  # type: ignore[union-attr]
+    half = b.update(at(v, 3.0, estimates=off)).refs.box_center[2]  # type: ignore[union-attr]
+    assert BOX[2] < half < BOX[2] + 0.05
+    end = b.update(at(v, 3.5, estimates=off))
+    assert end.done and end.refs.box_center == pytest.approx(BOX + np.array([0.0, 0.0, 0.05]))  # type: ignore[union-attr]
+
+
+def test_an_empty_box_is_raised_after_the_hand_overs_longest_wait() -> None:
+    v = view(Action.LIFT, duration=1.0, targets={"lift_height": 0.05}, refs=holding(BOX),
+             palm_midpoint=BOX.copy())  # fmt: skip
+    b = make_behaviour(v.phase)
+    b.start(v)
+    assert b.update(at(v, Lift.HANDOVER_S - 0.1)).refs.box_center == pytest.approx(BOX)  # type: ignore[union-attr]
+    b.update(at(v, Lift.HANDOVER_S))
+    assert b.update(at(v, Lift.HANDOVER_S + 1.0)).done
+
+
 def test_a_refused_lift_lowers_the_box_back_then_fails() -> None:
     v = view(Action.LIFT, duration=1.0, refs=holding(BOX), palm_midpoint=BOX.copy(),
-             overload=lambda: 150.0)  # fmt: skip
+             overload=lambda: 150.0, controller={"handover": False})  # fmt: skip
     b = make_behaviour(v.phase)
     b.start(v)
     raised = b.update(at(v, 0.5, overload=lambda: None)).refs

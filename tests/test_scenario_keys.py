@@ -204,10 +204,11 @@ PROBES: dict[str, Probe] = {
     ),
     "perception.object_position": _p("perception.object_position=[0.46, 0.0, 0.5]", phase="squat"),
     "perception.object_size": _p("perception.object_size=[0.15, 0.36, 0.25]", phase="squat"),
-    "phases[].action": _p("phases.squat.action=stand_up", phase="squat"),
+    "phases[].action": _p("phases.squeeze.action=approach", phase="squeeze"),
     "phases[].stack_override": _p("phases.stand.stack_override.torso.weight=0.5", scenario=S),
     "phases[squat].targets.com_drop": _p("phases.squat.targets.com_drop=0.1", phase="squat"),
     "phases[squat].targets.com_shift": _p("phases.squat.targets.com_shift=0.0", phase="squat"),
+    "phases[squat].targets.lean": _p("phases.squat.targets.lean=0.1", phase="squat"),
     "phases[squat].targets.hand_clearance": _p(
         "phases.squat.targets.hand_clearance=0.05", phase="squat"
     ),
@@ -276,7 +277,7 @@ PROBES: dict[str, Probe] = {
 }
 
 LATER_WALK = "a walk target: shapes the plan made at the walk's start (its first ticks hold still)"
-LIFT_WORK = "the lift's compensation is being changed in another branch: not probed here"
+LIFT_WORK = "needs the box in the hands and its lift (the hand-over: tests/test_lift_handover.py)"
 CONTROL = ("wbc/control/controller.py",)
 HANGING = "needs a lifted box in the hands (a phase started alone holds none)"
 
@@ -327,6 +328,9 @@ READ_LATER: dict[str, tuple[str, tuple[str, ...]]] = {
     "controller.compensation_ramp_s": (LIFT_WORK, CONTROL),
     "controller.identified_blend_s": (LIFT_WORK, CONTROL),
     "controller.load_rise_rate": (LIFT_WORK, CONTROL),
+    "controller.handover": (LIFT_WORK, CONTROL),
+    "controller.handover_force_gain": (LIFT_WORK, CONTROL),
+    "controller.arm_torque_pd_scale": ("while the arms squeeze a box", CONTROL),
     "controller.refuse_overload": (
         "at a lift whose load exceeds eq. 11's limit",
         ("wbc/control/phases.py",),

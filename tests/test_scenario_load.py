@@ -69,7 +69,7 @@ def test_bad_values_name_file_key_and_choices(override, key, choice):
     ("override", "key", "choices"),
     [
         ("phases.squat.targets.release_distance=0.1", "phases[1].targets.release_distance",
-         ["com_drop", "com_shift", "hand_clearance", "grasp_offset"]),
+         ["com_drop", "com_shift", "hand_clearance", "grasp_offset", "lean"]),
         ("phases.squeeze.targets.com_drop=0.1", "phases[3].targets.com_drop", None),
         ("phases.release.targets.steps=2", "phases[11].targets.steps", ["release_distance"]),
     ],

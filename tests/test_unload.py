@@ -45,11 +45,11 @@ def test_the_compensation_keeps_the_mass_until_the_fade_out():
 
 def _controller(time, unload=None, blend_s=0.0, box_blend=None):
     hands = {s: SimpleNamespace(force=np.array([0.0, 0.0, -40.0])) for s in ("left", "right")}
-    cfg = SimpleNamespace(box_reference_blend_s=blend_s, load_rise_rate=0.0)
+    cfg = SimpleNamespace(box_reference_blend_s=blend_s, load_rise_rate=0.0, handover=False)
     return SimpleNamespace(
         modes=Modes(load=Carried() if unload is None else Unloading(unload)),
         readings=SimpleNamespace(time=time),
-        estimator=SimpleNamespace(hands=hands, identifying=True),
+        estimator=SimpleNamespace(hands=hands, identifying=True, lifted=False),
         config=SimpleNamespace(controller=cfg),
         _box_blend=box_blend,
         dt=0.005,
@@ -103,8 +103,8 @@ def _lifting(rate, identifying, load_n, time=0.0):
     return SimpleNamespace(
         modes=Modes(),
         readings=SimpleNamespace(time=time),
-        estimator=SimpleNamespace(hands=hands, identifying=identifying),
-        config=SimpleNamespace(controller=SimpleNamespace(load_rise_rate=rate)),
+        estimator=SimpleNamespace(hands=hands, identifying=identifying, lifted=False),
+        config=SimpleNamespace(controller=SimpleNamespace(load_rise_rate=rate, handover=False)),
         dt=0.005,
         _f_load=0.0,
         _f_load_time=float("nan"),

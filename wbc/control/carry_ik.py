@@ -42,6 +42,7 @@ is continuous across it (it is integrated, never reset).
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
@@ -240,6 +241,8 @@ class CarryIK:
         self._payload: tuple[float, np.ndarray] = (0.0, np.zeros(3))
         self._shift = np.zeros(3)
         self._blend: tuple[float, dict[str, float]] | None = None
+        #: the torso's upright target while :meth:`set_lean` pitches it (None: not leaning yet)
+        self._upright: np.ndarray | None = None
         self._time = 0.0
         self.recorder: Any = None
         #: the first failed solve: time, stack, message, conflicting rows, the levels and
@@ -338,11 +341,26 @@ class CarryIK:
         self._q[:7] = move_base(self._q[:7], d, dyaw, pivot)
         self._dirty = True
 
+    def set_lean(self, pitch: float) -> None:
+        """Pitch the ``torso`` orientation target ``pitch`` [rad] forward of upright (about
+        its own lateral axis); 0 is the stack file's upright target, turned with the heading."""
+        task: Any = self.tasks.get("torso")
+        if task is None or getattr(task, "target", None) is None:
+            return
+        if self._upright is None:
+            if pitch == 0.0:
+                return
+            self._upright = np.array(task.target)
+        c, s = math.cos(pitch), math.sin(pitch)
+        task.target = self._upright @ np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
     def turn_upright(self, dyaw: float) -> None:
         """Turn the ``torso`` and ``pelvis`` orientation targets by ``dyaw`` [rad] about the
         world vertical (the body's heading when the robot turns; a stack's other tasks
         carry the targets over)."""
         R = rot_z(dyaw)
+        if self._upright is not None:
+            self._upright = R @ self._upright
         for role in ("torso", "pelvis"):
             task: Any = self.tasks.get(role)
             if task is not None and getattr(task, "target", None) is not None:

@@ -56,6 +56,15 @@ from wbc.sim.sensors import SensorReadings
 
 #: phases that start by moving the references onto the measured feet (controller.reanchor)
 _REANCHOR_ACTIONS = (Action.WALK, Action.PLACE, Action.STEP_BACK)
+#: The hand-over (``controller.handover``). [m] the palms' rise over their height at the
+#: lift's start that latches the box off its stand (the load is commanded up, so a pause of
+#: its rise proves nothing); [N] how far the commanded load (both hands) may lead the
+#: measured one; [N] the bound of each hand's force correction; [s] over which the
+#: correction and the tangent springs' anchor fade out once the box is off.
+HANDOVER_RISE = 0.003
+HANDOVER_LEAD = 15.0
+HANDOVER_FORCE_MAX = 60.0
+HANDOVER_FADE_S = 1.0
 
 
 def squeeze_needed(mass: float, offset: np.ndarray, normal: np.ndarray, cfg: SqueezeGains) -> float:
@@ -153,6 +162,19 @@ class CarryController:
         self.waist_offset = np.zeros(3)
         self.com_integral = np.zeros(2)
         self._compensating_since: float | None = None  # [s] when the compensation began
+        # the hand-over (controller.handover): the tangent springs' anchor [m] by side and
+        # when it began to fade [s]; the palms' height at the lift's start [m] and whether
+        # they have risen since (the box off its stand); the last commanded mass [kg] and its
+        # time [s]; the wrist-force correction [N] by side and when it began to fade [s]; the
+        # compensated load [N], rising at most at load_rise_rate
+        self._hold_offset: dict[str, np.ndarray] | None = None
+        self._hold_since: float | None = None
+        self._handover_z0: float | None = None
+        self._handover_risen = False
+        self._handover_mass: tuple[float, float] | None = None
+        self._force_integral: dict[str, np.ndarray] | None = None
+        self._force_since: float | None = None
+        self._comp_load = 0.0
         self.dcm: DcmFeedback | None = None  # with stabilizer.dcm_gain > 0
         ratio = robot.config.balance.effort_ratio if cfg.effort.ratio is None else cfg.effort.ratio
         self.effort = EffortFit(robot, cfg.effort, ratio, self.dt)  # the held box brought in
@@ -322,6 +344,7 @@ class CarryController:
                 set_down_mass=sd.mass.value
                 if isinstance(sd, SettingDown) and sd.mass is not None
                 else None,
+                off_support=self._handover_risen,
             ),
             body=self.body,
             palm_midpoint=self.palm_midpoint,
@@ -503,6 +526,13 @@ class CarryController:
         self.hand_measured = {
             s: self.data.oMf[self._frame_ids[f"{s}_hand"]].translation.copy() for s in SIDES
         }
+        if self.config.controller.handover:  # lift-off only once the palms have risen
+            z = 0.5 * (self.hand_measured["left"][2] + self.hand_measured["right"][2])
+            if self.estimator.identifying and self._handover_z0 is None:
+                self._handover_z0 = z
+            risen = self._handover_z0 is not None and z - self._handover_z0 > HANDOVER_RISE
+            self._handover_risen = self._handover_risen or risen  # latched: the box is off
+            self.estimator.identifier.detector.gate = self._handover_risen
         # the estimator and its support monitor read these placements (no kinematics of their own)
         self.estimator.update(readings, self.data.com[0].copy(), kinematics=self.data)
         self._phase_step(readings.time)
@@ -516,6 +546,7 @@ class CarryController:
         self.ik.set_com(com, offset=feedback)
         self.com_target = self.ik.robot_com_target()
         self.ik.set_support(r.soles_down())
+        self.ik.set_lean(r.lean)
         for s in SIDES:
             self.ik.set_foot(s, r.feet[s])
             self.ik.set_hand(s, self._ik_hand_target(s), r.palm_axis[s], r.wrist_axis[s])
@@ -552,8 +583,18 @@ class CarryController:
                 for s in SIDES:
                     v_target[self.impedance.joints[s][: self.impedance.n_torque_joints]] = 0.0
         self.output = self._output(solve_time)
+        pd_scale = None  # the torque-controlled arm joints' servo gains while squeezing
+        n = self.impedance.n_torque_joints
+        if cfg.arm_torque_pd_scale < 1.0 and self.modes.squeezing and n:
+            pd_scale = np.ones(len(q_target))
+            for s in SIDES:
+                pd_scale[self.impedance.joints[s][:n]] = cfg.arm_torque_pd_scale
         return JointCommand(
-            q_target=q_target, tau_ff=tau_ff, solve_time_s=solve_time, v_target=v_target
+            q_target=q_target,
+            tau_ff=tau_ff,
+            solve_time_s=solve_time,
+            v_target=v_target,
+            pd_scale=pd_scale,
         )
 
     def _output(self, solve_time: float) -> TickOutput:
@@ -656,9 +697,48 @@ class CarryController:
             for s in SIDES:
                 tau_ff[self.impedance.joints[s]] += push[s]
             return
+        targets = {s: r.hand_target(s) for s in SIDES}
+        loads = {s: f_load.copy() for s in SIDES}
+        cfg = self.config.controller
+        gain = cfg.handover_force_gain if cfg.handover else 0.0
+        if gain > 0.0 and (self.estimator.identifying or self.modes.squeezing):
+            # the hand-over regulated on the wrist sensors, from the squeeze to the lift-off:
+            # each hand applies to the box the commanded vertical load and no force along x
+            # (world; the squeeze owns y), then the correction fades out over 1 s
+            if self._force_integral is None:
+                self._force_integral = {s: np.zeros(3) for s in SIDES}
+                self._force_since = None
+            off = self.estimator.lifted or self._handover_risen  # the box left its stand
+            if off and self._force_since is None:
+                self._force_since = readings.time
+            for s in SIDES:
+                applied = -self.estimator.hands[s].force
+                err = f_load - applied
+                err[1] = 0.0
+                if self._force_since is None:
+                    self._force_integral[s] = np.clip(
+                        self._force_integral[s] + gain * self.dt * err,
+                        -HANDOVER_FORCE_MAX, HANDOVER_FORCE_MAX,
+                    )  # fmt: skip
+                fade = 1.0
+                if self._force_since is not None:
+                    fade -= ramp(readings.time, self._force_since, HANDOVER_FADE_S)
+                loads[s] = f_load + fade * self._force_integral[s]
+        if cfg.handover and self.estimator.identifying:
+            # the tangent springs engage at the lift's start: anchored where the hands are
+            if self._hold_offset is None:
+                self._hold_offset = {s: targets[s] - self.hand_measured[s] for s in SIDES}
+                self._hold_since = None
+            off = self.estimator.lifted or self._handover_risen
+            if off and self._hold_since is None:
+                self._hold_since = readings.time
+            w = 1.0
+            if self._hold_since is not None:
+                w -= ramp(readings.time, self._hold_since, HANDOVER_FADE_S)
+            targets = {s: targets[s] - w * self._hold_offset[s] for s in SIDES}
         tau = self.impedance.torques(
-            readings.q, readings.v, {s: r.hand_target(s) for s in SIDES}, axes, r.normals,
-            self.f_squeeze, {s: f_load for s in SIDES}, free_normal=self.modes.squeezing,
+            readings.q, readings.v, targets, axes, r.normals,
+            self.f_squeeze, loads, free_normal=self.modes.squeezing,
             hold_x=self.estimator.identifying,
             push_offset=push_offset,
         )  # fmt: skip
@@ -680,9 +760,15 @@ class CarryController:
             return
         cfg = self.squeeze
         target = cfg.force
+        handing_over = self.config.controller.handover and self.estimator.identifying
         if cfg.safety > 0.0 and self.estimator.lifted:  # friction carries the identified box
             m_o, p_o = self.estimator.object_model()
             need = squeeze_needed(m_o, self._grasp_offset(p_o), self.refs.normal("right"), cfg)
+            target = max(target, min(need, cfg.max_force, self._squeeze_bound()))
+        elif cfg.safety > 0.0 and handing_over:  # the load the hands are commanded to take
+            need = squeeze_needed(
+                2.0 * self._f_load / G, np.zeros(3), self.refs.normal("right"), cfg
+            )
             target = max(target, min(need, cfg.max_force, self._squeeze_bound()))
         step = cfg.rate * self.dt
         self.f_squeeze_des += float(clamp(target - self.f_squeeze_des, -step, step))
@@ -715,6 +801,17 @@ class CarryController:
         filtered_set_down = self.modes.setting_down and cfg.set_down_filter
         carrying = self.modes.holding or filtered_set_down
         m_o, p_o = self.estimator.object_model() if carrying else (0.0, np.zeros(3))
+        handing_over = self.estimator.identifying and not self.estimator.lifted
+        handing_over = handing_over and not self._handover_risen
+        if cfg.handover and handing_over and carrying:
+            # the hand-over: the load the hands are commanded to take (they take it: the box
+            # rests on its support until it lifts off), ahead of the filtered measurement
+            m_o = 2.0 * self._hand_load_now() / G
+            self._handover_mass = (m_o, self.readings.time if self.readings is not None else 0.0)
+        elif cfg.handover and self._handover_mass is not None and carrying:
+            m_last, t_last = self._handover_mass  # from the hand-over's last value, blended
+            now = self.readings.time if self.readings is not None else 0.0
+            m_o = m_last + ramp(now, t_last, cfg.identified_blend_s) * (m_o - m_last)
         if self.modes.setting_down:  # the support takes the box: compensate what the hands carry
             m_o = self._set_down_mass(m_o)
         com = np.array([r.balance_xy[0], r.balance_xy[1], r.com_z])
@@ -731,6 +828,9 @@ class CarryController:
             if self._compensating_since is None:
                 self._compensating_since = now
             w = ramp(now, self._compensating_since, cfg.compensation_ramp_s)
+            if cfg.handover:  # at most as fast as the hands are loaded (no fade-in)
+                self._comp_load = min(self._comp_load + cfg.load_rise_rate * self.dt, G * m_o)
+                w = self._comp_load / (G * m_o)
             p_h = np.array([self.estimator.hands[s].point for s in SIDES])
             f_h = np.array([self.estimator.hands[s].force for s in SIDES])
             self.waist_offset = self.waist.update(r.zmp_ref, p_h, f_h)
@@ -888,13 +988,23 @@ class CarryController:
         if now == self._f_load_time:  # once per tick: the rate limit below has a state
             return np.array([0.0, 0.0, -self._f_load])
         load = 0.5 * (self.estimator.hands["left"].force + self.estimator.hands["right"].force)
-        down = max(-float(load[2]), 0.0)
+        down = measured = max(-float(load[2]), 0.0)
         rate = self.config.controller.load_rise_rate
         if rate > 0.0:  # none before the lift, then rising at most this fast (both hands)
             limit = self._f_load + 0.5 * rate * self.dt if self.estimator.identifying else 0.0
             down = min(down, limit)
+            handing_over = self.estimator.identifying and not self.estimator.lifted
+            if self.config.controller.handover and handing_over and not self._handover_risen:
+                # the hand-over: the load commanded up until the palms rise, at most
+                # HANDOVER_LEAD ahead of the measured one (a box the palms slip on is not
+                # taken, and neither the hands nor the compensation pretend it is)
+                down = min(limit, measured + 0.5 * HANDOVER_LEAD)
         self._f_load, self._f_load_time = down, now
         return np.array([0.0, 0.0, -down])
+
+    def _hand_load_now(self) -> float:
+        """The hand-over's commanded load on each hand [N] this tick."""
+        return float(-self._hand_load()[2])
 
     def _set_down_mass(self, m_o: float) -> float:
         """The object mass [kg] to compensate while the box is set down: the load the wrist

@@ -35,6 +35,7 @@ class Estimates:
         object_com: its CoG [m], shape (3,), world.
         squeeze: measured inward force of each hand [N], by side.
         set_down_mass: [kg] the set-down's low-passed mass, None before it began.
+        off_support: in the lift's hand-over, the palms have risen (the box left its stand).
     """
 
     lifted: bool
@@ -44,6 +45,7 @@ class Estimates:
     object_com: np.ndarray
     squeeze: dict[str, float]
     set_down_mass: float | None = None
+    off_support: bool = False
 
     @property
     def squeeze_min(self) -> float:

@@ -46,6 +46,7 @@ class Behaviour:
         self.balance0 = r.balance_xy.copy()
         self.box0 = r.box_center.copy()
         self.gap0 = dict(r.gap)
+        self.lean0 = r.lean
         self.free0 = {s: p.copy() for s, p in r.hand_free.items()}
 
     def progress(self, t: float) -> float:
@@ -152,6 +153,7 @@ class Squat(Behaviour):
         r = v.refs.copy()
         r.com_z = self.com_z0 + a * (v.body.com_nominal[2] - self.targets.com_drop - self.com_z0)
         r.balance_xy = self.balance0 + a * np.array([self.targets.com_shift, 0.0])
+        r.lean = self.lean0 + a * (self.targets.lean - self.lean0)
         if not self.grasp:
             return Command(done=t >= self.duration, refs=r)
         for s in SIDES:
@@ -218,6 +220,9 @@ class Lift(Behaviour):
     """Raise the box by ``lift_height``; identification runs from here on."""
 
     LOWER_S = 1.0  # [s] to lower a refused box back to where the lift began
+    #: [s] the hand-over's longest wait for the lift-off (an empty box never lifts off;
+    #: 30 kg at 60 N/s take 4.6 s)
+    HANDOVER_S = 6.0
 
     def start(self, v: PhaseView) -> Command:
         # Lift from where the palms hold the box; with ``lift_from_reference`` from the
@@ -225,8 +230,10 @@ class Lift(Behaviour):
         # IK's hand target rose with it in 40 ms, the IK raised the body and, through the
         # stretched arms, the hands took 26 N of the box at once (15 kg: 1.9 -> 3.0 cm).
         r = v.refs.copy()
-        comply(r, v.palm_midpoint, height=not self.targets.lift_from_reference)
+        if not v.controller.handover:  # else the tangent springs engage where the hands are
+            comply(r, v.palm_midpoint, height=not self.targets.lift_from_reference)
         self.keep(r)
+        self.t_lifted: float | None = None  # [s] since the phase began, the lift-off
         self.t_refused = 0.0  # [s] since the phase began, when the load was refused
         self.box_refused = self.box0.copy()  # [m] box centre reference then, shape (3,)
         return Command(refs=r, identify=True)
@@ -243,6 +250,11 @@ class Lift(Behaviour):
             if limit is not None:
                 self.t_refused, self.box_refused = t, v.refs.box_center.copy()
                 return Command(refuse_lift=limit)
+        if v.controller.handover:  # the box goes up once it has lifted off
+            off = v.estimates.lifted or v.estimates.off_support
+            if self.t_lifted is None and (off or t >= self.HANDOVER_S):
+                self.t_lifted = t
+            t = 0.0 if self.t_lifted is None else t - self.t_lifted
         r.box_center = self.box0 + np.array([0.0, 0.0, self.targets.lift_height]) * (
             self.progress(t)
         )
@@ -269,6 +281,7 @@ class StandUp(Behaviour):
         r.com_z = self.com_z0 + a * (self.com_z1 - self.com_z0)
         r.box_center = self.box0 + a * (self.box1 - self.box0)
         r.balance_xy = self.balance0 + a * (self.balance1 - self.balance0)
+        r.lean = (1.0 - a) * self.lean0
         return Command(done=v.t >= self.duration, refs=r)
 
 

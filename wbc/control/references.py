@@ -95,6 +95,8 @@ class References:
     wrist_axis: dict[str, np.ndarray | None] = field(default_factory=lambda: dict.fromkeys(SIDES))
     #: [rad] heading of the grasp: the palm normals turn with it (see :meth:`move`)
     yaw: float = 0.0
+    #: [rad] the torso pitched forward from upright (a grasp low in front of the body)
+    lean: float = 0.0
     #: the palm normals at the heading they were turned to (yaw, by side), see :meth:`normal`
     _normals: tuple[float, dict[str, np.ndarray]] | None = field(
         default=None, init=False, repr=False, compare=False
@@ -121,6 +123,7 @@ class References:
             palm_axis=axes(self.palm_axis),
             wrist_axis=axes(self.wrist_axis),
             yaw=self.yaw,
+            lean=self.lean,
         )
 
     def normal(self, side: str) -> np.ndarray:

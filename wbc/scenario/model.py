@@ -195,6 +195,27 @@ class ControllerConfig(StrictModel):
     #: on at once in carry_box the CoM target jumped 3 cm back and the ZMP hit the toes (the
     #: lift spent 28 % of its time within 2 cm of a sole edge, faded in 7 %)
     compensation_ramp_s: NonNegative = 1.0
+    #: the lift as a hand-over the compensation leads (docs/results.md, "The lift"): the
+    #: hands' vertical load is commanded up at ``load_rise_rate`` while the box rests on its
+    #: stand, and the compensation follows that command (not the filtered measurement),
+    #: rising at most as fast (no fade-in: ``compensation_ramp_s`` is not used); lift-off
+    #: is latched once the palms have risen 3 mm and the load no longer rises, and only then
+    #: does the box go up; the tangent springs engage where the hands are (no pull at the
+    #: lift's start). False: the load followed as measured, the box raised from the lift's
+    #: start. carry_box 10 kg: the lift's ZMP shift 8.2 -> 2.1 cm (none: 7.6 cm)
+    handover: bool = True
+    #: [1/s] integral gain of the hands' force regulation on the wrist sensors from the
+    #: squeeze to the lift-off: each hand applies the commanded vertical load and no force
+    #: along x (world; the squeeze owns y), then the correction fades out over 1 s (0: off).
+    #: With stretched arms the commanded wrench was realised 20-30 N off along the arm's
+    #: weak direction (joint friction 1 N m through a 0.08 m lever)
+    handover_force_gain: NonNegative = 10.0
+    #: the servo gains of the arms' torque-controlled joints while squeezing, scaled by this
+    #: (1: the robot file's; the joints' targets are their encoders): at kp 3000 the servo
+    #: locked each joint to its last reading for the 5 ms of a tick, and the box, tick-locked,
+    #: read 1-3 N light on the wrist sensors (mass 2-3 % off); at 0 the arms swung free
+    #: (stand-up margin 7.6 -> 3.3 cm)
+    arm_torque_pd_scale: Annotated[float, Field(ge=0.0, le=1.0)] = 0.1
     #: while the box is set down, the compensated mass follows the wrist load through a
     #: low-pass that never rises (from 30 % of the descent, and on through the release);
     #: False: the load as measured, from the place's start, dropped at the release
@@ -280,6 +301,10 @@ class PhaseTargets(StrictModel):
     com_shift: float = 0.0  # [m] CoM forward shift
     hand_clearance: NonNegative = 0.08  # [m] between palm and box side before approach
     grasp_offset: Vec3 = (0.0, 0.0, 0.0)  # [m] grasp point from the box centre (x, z used)
+    #: [rad] squat: the torso pitched forward by this at the squat's end, held through the
+    #: grasp and the lift, back upright over the stand-up (the shoulders nearer the box: the
+    #: arms reach it with bent elbows, not stretched into struts)
+    lean: Annotated[float, Field(ge=0.0, le=0.6)] = 0.0
     contact_force: Positive = 15.0  # [N] inward force that counts as contact
     lift_height: NonNegative = 0.05  # [m]
     #: lift: from the held point's reference height, not the palms' (carry_box: moved up to
@@ -335,7 +360,7 @@ _WALK_TARGETS = (
 #: another is refused (:func:`wbc.scenario.load.check_references`): it would change nothing.
 ACTION_TARGETS: dict[Action, tuple[str, ...]] = {
     Action.STAND: ("tilt",),
-    Action.SQUAT: ("com_drop", "com_shift", "hand_clearance", "grasp_offset"),
+    Action.SQUAT: ("com_drop", "com_shift", "hand_clearance", "grasp_offset", "lean"),
     Action.APPROACH: ("contact_force",),
     Action.SQUEEZE: (),
     Action.LIFT: ("lift_height", "lift_from_reference"),
@@ -354,7 +379,8 @@ ACTION_TARGETS: dict[Action, tuple[str, ...]] = {
 #: action's own end, wbc.control.phases.Squeeze; it ramps up from the contact force at
 #: ``squeeze.rate``, and the lift starts once it is near its target), the lift's motion over
 #: and the box lifted off (an empty box never lifts off: 3 s), the grasp's phases failed
-#: past 3-4 s.
+#: past 3-4 s; the lift past 9 s (its hand-over waits up to 6 s for the lift-off, 30 kg at
+#: ``load_rise_rate`` take 4.6 s).
 ACTION_PHASE_DEFAULTS: dict[Action, dict[str, Any]] = {
     Action.SQUAT: {"duration": 3.0},
     Action.APPROACH: {"max_duration": 3.0},
@@ -362,7 +388,7 @@ ACTION_PHASE_DEFAULTS: dict[Action, dict[str, Any]] = {
     Action.LIFT: {
         "duration": 1.5,
         "exit": {"all": [{"done": True}, {"any": [{"lifted": True}, {"timeout": 3.0}]}]},
-        "max_duration": 4.0,
+        "max_duration": 9.0,
     },
     Action.STAND_UP: {"duration": 3.0},
 }
