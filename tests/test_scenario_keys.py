@@ -328,7 +328,7 @@ READ_LATER: dict[str, tuple[str, tuple[str, ...]]] = {
     "controller.compensation_ramp_s": (LIFT_WORK, CONTROL),
     "controller.identified_blend_s": (LIFT_WORK, CONTROL),
     "controller.load_rise_rate": (LIFT_WORK, CONTROL),
-    "controller.handover": (LIFT_WORK, CONTROL),
+    "controller.handover": (LIFT_WORK, ("wbc/control/modes.py",)),
     "controller.handover_force_gain": (LIFT_WORK, CONTROL),
     "controller.arm_torque_pd_scale": ("while the arms squeeze a box", CONTROL),
     "controller.refuse_overload": (

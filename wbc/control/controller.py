@@ -33,7 +33,16 @@ from wbc.control.estimation import Estimator
 from wbc.control.filters import FallingLowPass
 from wbc.control.foot_damping import FootDamping, FootDampingGains
 from wbc.control.hand_wrench import HandWrenchOffset, uncompensated_zmp_shift
-from wbc.control.modes import ArmsHeld, Carried, LiftRefused, Load, Modes, SettingDown, Unloading
+from wbc.control.modes import (
+    ArmsHeld,
+    Carried,
+    LiftRefused,
+    Load,
+    Modes,
+    SettingDown,
+    Unloading,
+    hand_over,
+)
 from wbc.control.phase_io import Body, Command, Estimates, PhaseView, walk_height
 from wbc.control.phases import Behaviour, make_behaviour
 from wbc.control.references import SIDES, References, move_point, ramp, rot_z
@@ -526,7 +535,7 @@ class CarryController:
         self.hand_measured = {
             s: self.data.oMf[self._frame_ids[f"{s}_hand"]].translation.copy() for s in SIDES
         }
-        if self.config.controller.handover:  # lift-off only once the palms have risen
+        if hand_over(self.config.controller):  # lift-off only once the palms have risen
             z = 0.5 * (self.hand_measured["left"][2] + self.hand_measured["right"][2])
             if self.estimator.identifying and self._handover_z0 is None:
                 self._handover_z0 = z
@@ -700,7 +709,7 @@ class CarryController:
         targets = {s: r.hand_target(s) for s in SIDES}
         loads = {s: f_load.copy() for s in SIDES}
         cfg = self.config.controller
-        gain = cfg.handover_force_gain if cfg.handover else 0.0
+        gain = cfg.handover_force_gain if hand_over(cfg) else 0.0
         if gain > 0.0 and (self.estimator.identifying or self.modes.squeezing):
             # the hand-over regulated on the wrist sensors, from the squeeze to the lift-off:
             # each hand applies to the box the commanded vertical load and no force along x
@@ -724,7 +733,7 @@ class CarryController:
                 if self._force_since is not None:
                     fade -= ramp(readings.time, self._force_since, HANDOVER_FADE_S)
                 loads[s] = f_load + fade * self._force_integral[s]
-        if cfg.handover and self.estimator.identifying:
+        if hand_over(cfg) and self.estimator.identifying:
             # the tangent springs engage at the lift's start: anchored where the hands are
             if self._hold_offset is None:
                 self._hold_offset = {s: targets[s] - self.hand_measured[s] for s in SIDES}
@@ -760,7 +769,7 @@ class CarryController:
             return
         cfg = self.squeeze
         target = cfg.force
-        handing_over = self.config.controller.handover and self.estimator.identifying
+        handing_over = hand_over(self.config.controller) and self.estimator.identifying
         if cfg.safety > 0.0 and self.estimator.lifted:  # friction carries the identified box
             m_o, p_o = self.estimator.object_model()
             need = squeeze_needed(m_o, self._grasp_offset(p_o), self.refs.normal("right"), cfg)
@@ -803,12 +812,12 @@ class CarryController:
         m_o, p_o = self.estimator.object_model() if carrying else (0.0, np.zeros(3))
         handing_over = self.estimator.identifying and not self.estimator.lifted
         handing_over = handing_over and not self._handover_risen
-        if cfg.handover and handing_over and carrying:
+        if hand_over(cfg) and handing_over and carrying:
             # the hand-over: the load the hands are commanded to take (they take it: the box
             # rests on its support until it lifts off), ahead of the filtered measurement
             m_o = 2.0 * self._hand_load_now() / G
             self._handover_mass = (m_o, self.readings.time if self.readings is not None else 0.0)
-        elif cfg.handover and self._handover_mass is not None and carrying:
+        elif hand_over(cfg) and self._handover_mass is not None and carrying:
             m_last, t_last = self._handover_mass  # from the hand-over's last value, blended
             now = self.readings.time if self.readings is not None else 0.0
             m_o = m_last + ramp(now, t_last, cfg.identified_blend_s) * (m_o - m_last)
@@ -828,7 +837,7 @@ class CarryController:
             if self._compensating_since is None:
                 self._compensating_since = now
             w = ramp(now, self._compensating_since, cfg.compensation_ramp_s)
-            if cfg.handover:  # at most as fast as the hands are loaded (no fade-in)
+            if hand_over(cfg):  # at most as fast as the hands are loaded (no fade-in)
                 self._comp_load = min(self._comp_load + cfg.load_rise_rate * self.dt, G * m_o)
                 w = self._comp_load / (G * m_o)
             p_h = np.array([self.estimator.hands[s].point for s in SIDES])
@@ -994,7 +1003,7 @@ class CarryController:
             limit = self._f_load + 0.5 * rate * self.dt if self.estimator.identifying else 0.0
             down = min(down, limit)
             handing_over = self.estimator.identifying and not self.estimator.lifted
-            if self.config.controller.handover and handing_over and not self._handover_risen:
+            if hand_over(self.config.controller) and handing_over and not self._handover_risen:
                 # the hand-over: the load commanded up until the palms rise, at most
                 # HANDOVER_LEAD ahead of the measured one (a box the palms slip on is not
                 # taken, and neither the hands nor the compensation pretend it is)

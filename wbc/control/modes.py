@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 from wbc.control.filters import FallingLowPass, Unload
+from wbc.scenario.model import ControllerConfig
 
 
 class Grasp(Enum):
@@ -147,3 +148,10 @@ class Modes:
         if self.grasp is Grasp.CONTACT:
             return Mode.GRASPING
         return Mode.STANDING
+
+
+def hand_over(cfg: ControllerConfig) -> bool:
+    """Whether the lift is a hand-over (``controller.handover``): only with torque-controlled
+    arms (``arm_torque_joints`` > 0), which realise a commanded load; position-controlled
+    arms (the G1's) hold the box where it is whatever load is asked."""
+    return cfg.handover and cfg.arm_torque_joints > 0

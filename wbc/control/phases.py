@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from wbc.control.filters import Unload
-from wbc.control.modes import Grasp, Load
+from wbc.control.modes import Grasp, Load, hand_over
 from wbc.control.phase_io import Carry, Command, PhaseView
 from wbc.control.references import SIDES, References, blend_axis, move_point, rot_z, smooth
 from wbc.control.walking import CarryWalk, body_pose, plan_carry_walk, yaw_of
@@ -230,7 +230,7 @@ class Lift(Behaviour):
         # IK's hand target rose with it in 40 ms, the IK raised the body and, through the
         # stretched arms, the hands took 26 N of the box at once (15 kg: 1.9 -> 3.0 cm).
         r = v.refs.copy()
-        if not v.controller.handover:  # else the tangent springs engage where the hands are
+        if not hand_over(v.controller):  # else the tangent springs engage where the hands are
             comply(r, v.palm_midpoint, height=not self.targets.lift_from_reference)
         self.keep(r)
         self.t_lifted: float | None = None  # [s] since the phase began, the lift-off
@@ -250,7 +250,7 @@ class Lift(Behaviour):
             if limit is not None:
                 self.t_refused, self.box_refused = t, v.refs.box_center.copy()
                 return Command(refuse_lift=limit)
-        if v.controller.handover:  # the box goes up once it has lifted off
+        if hand_over(v.controller):  # the box goes up once it has lifted off
             off = v.estimates.lifted or v.estimates.off_support
             if self.t_lifted is None and (off or t >= self.HANDOVER_S):
                 self.t_lifted = t

@@ -202,7 +202,8 @@ class ControllerConfig(StrictModel):
     #: is latched once the palms have risen 3 mm and the load no longer rises, and only then
     #: does the box go up; the tangent springs engage where the hands are (no pull at the
     #: lift's start). False: the load followed as measured, the box raised from the lift's
-    #: start. carry_box 10 kg: the lift's ZMP shift 8.2 -> 2.1 cm (none: 7.6 cm)
+    #: start. carry_box 10 kg: the lift's ZMP shift 8.2 -> 2.1 cm (none: 7.2 cm). Only with
+    #: torque-controlled arms (``arm_torque_joints`` > 0; :func:`wbc.control.modes.hand_over`)
     handover: bool = True
     #: [1/s] integral gain of the hands' force regulation on the wrist sensors from the
     #: squeeze to the lift-off: each hand applies the commanded vertical load and no force
@@ -244,6 +245,7 @@ class ControllerConfig(StrictModel):
     #: 2 cm of a sole edge, at 0.1 m/s 0 %; at 0.05 m/s the box slipped 12 cm and Talos fell)
     ik_hand_speed: NonNegative = 0.1
     stabilizer: StabilizerConfig = Field(default_factory=StabilizerConfig)
+
     ft: FTConfig = Field(default_factory=FTConfig)
     squeeze: SqueezeConfig = Field(default_factory=SqueezeConfig)
     effort: EffortConfig = Field(default_factory=EffortConfig)
