@@ -35,9 +35,14 @@ def test_load_share_is_the_worst_joint(talos):
 
 
 def test_step_pulls_only_above_the_ratio_and_within_bounds(talos):
+    """The share a step measures is the worst of the standing split and each single
+    support (the walk to come: one sole carries the robot and the box)."""
     cfg = EffortConfig(gain=100.0, speed=0.04, max_pull=0.01)
     q = talos.q_nominal
-    share, _ = EffortFit(talos, cfg, 1.0, 0.005).load_share(q, 0.5, _load(10.0))
+    fit = EffortFit(talos, cfg, 1.0, 0.005)
+    standing = fit.load_share(q, 0.5, _load(10.0))[0]
+    share = max(fit.load_share(q, s, _load(10.0))[0] for s in (0.5, 1.0, 0.0))
+    assert share > standing  # a single support asks more than the two soles
     below = EffortFit(talos, cfg, share + 0.01, 0.005)
     assert below.step(q, 0.5, _load(10.0)) == 0.0 and below.pulled == 0.0
     above = EffortFit(talos, cfg, share - 0.01, 0.005)

@@ -12,8 +12,11 @@ pelvis pitched 12 degrees, the swing foot touched down 3 cm early and the body y
 degrees, turning the grasp off the box. Brought 4 cm closer, both fell to 0.73 and 0.86 of
 their limits.
 
-:class:`EffortFit` measures that share each tick while the robot stands holding the box
-and, while it exceeds ``controller.effort.ratio`` (None: the robot file's
+:class:`EffortFit` measures that share each tick while the robot stands holding the box,
+the worst of the standing split and of each single support (the walk to come: standing,
+the 20 kg box asked 0.74-0.83 of the torso pitch's limit with the hand-over's upright torso
+and was not brought in, and the side step's single supports fell), and, while it exceeds
+``controller.effort.ratio`` (None: the robot file's
 ``balance.effort_ratio``), moves the held point towards the body at ``gain`` times the
 excess (at most ``speed``), by at most ``max_pull``. The walks to the place stop that much
 closer to it (:meth:`wbc.control.phases.Walk.goal`), so the box arrives where it would have.
@@ -70,7 +73,10 @@ class EffortFit:
         now (arguments as :meth:`load_share`)."""
         if self.limit_ratio <= 0.0:
             return 0.0
-        self.ratio, self.joint = self.load_share(q, share_left, hand_forces)
+        # the walk to come: each sole alone carries the robot in its single supports
+        self.ratio, self.joint = max(
+            self.load_share(q, share, hand_forces) for share in (share_left, 1.0, 0.0)
+        )
         if self.ratio <= self.limit_ratio or self.pulled >= self.cfg.max_pull:
             return 0.0
         # In proportion to the excess: the posture (and with it the share) follows the held
