@@ -187,6 +187,13 @@ class Task(ABC):
         if self._rows is None and self._write_unmasked(configuration, dt, A, b):
             return
         e, J = self.compute_error_and_jacobian(configuration)
+        self._write_rows(e, J, dt, A, b)
+
+    def _write_rows(
+        self, e: np.ndarray, J: np.ndarray, dt: float, A: np.ndarray, b: np.ndarray
+    ) -> None:
+        """The task's error ``e`` and Jacobian ``J`` (all rows), masked and weighted, into
+        ``A`` and ``b`` (:meth:`write_qp_objective`'s last step)."""
         scale = math.sqrt(self.weight)
         if self._rows is not None:
             e, J = e.take(self._rows), J.take(self._rows, axis=0)

@@ -6,7 +6,6 @@ support-polygon constraint so both see the same estimated object.
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -95,13 +94,7 @@ class CoMTask(Task):
             super().write_qp_objective(configuration, dt, A, b)
             return
         c, J = augmented_com(configuration, self.payload if self.augmented else None)
-        e = c - (target + self.offset)
-        rows = self._rows
-        if rows is not None:
-            e, J = e.take(rows), J.take(rows, axis=0)
-        scale = math.sqrt(self.weight)
-        np.multiply(J, scale, out=A)
-        np.multiply(e, -scale * self.gain / dt, out=b)
+        self._write_rows(c - (target + self.offset), J, dt, A, b)
 
     def compute_jacobian(self, configuration: Configuration) -> np.ndarray:
         return self.point(configuration)[1]

@@ -7,7 +7,6 @@ held object: the task tracks ``target + offset``, and the controller changes
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -78,13 +77,7 @@ class WaistTask(Task):
             super().write_qp_objective(configuration, dt, A, b)
             return
         e = configuration.frame_placement(self.frame_id)[1] - (target + self.offset)
-        J = configuration.frame_jacobian(self.frame_id)[:3]
-        rows = self._rows
-        if rows is not None:
-            e, J = e.take(rows), J.take(rows, axis=0)
-        scale = math.sqrt(self.weight)
-        np.multiply(J, scale, out=A)
-        np.multiply(e, -scale * self.gain / dt, out=b)
+        self._write_rows(e, configuration.frame_jacobian(self.frame_id)[:3], dt, A, b)
 
     @classmethod
     def from_params(cls, robot: Robot, params: Any, context: BuildContext) -> WaistTask:
