@@ -55,6 +55,7 @@ def _controller(time, unload=None, blend_s=0.0, box_blend=None):
         dt=0.005,
         _f_load=0.0,
         _f_load_time=float("nan"),
+        _handing_over=lambda: False,  # controller.handover off
     )
 
 
@@ -108,6 +109,7 @@ def _lifting(rate, identifying, load_n, time=0.0):
         dt=0.005,
         _f_load=0.0,
         _f_load_time=float("nan"),
+        _handing_over=lambda: False,  # controller.handover off
     )
 
 

@@ -171,18 +171,17 @@ class CarryController:
         self.waist_offset = np.zeros(3)
         self.com_integral = np.zeros(2)
         self._compensating_since: float | None = None  # [s] when the compensation began
-        # the hand-over (controller.handover): the tangent springs' anchor [m] by side and
-        # when it began to fade [s]; the palms' height at the lift's start [m] and whether
-        # they have risen since (the box off its stand); the last commanded mass [kg] and its
-        # time [s]; the wrist-force correction [N] by side and when it began to fade [s]; the
-        # compensated load [N], rising at most at load_rise_rate
+        # the hand-over (controller.handover): the tangent springs' anchor [m] by side; the
+        # palms' height at the lift's start [m] and whether they have risen since; when the
+        # box was first off its stand [s] (the anchor and the force correction fade from
+        # then); the last commanded mass [kg] and its time [s]; the wrist-force correction [N]
+        # by side; the compensated load [N], rising at most at load_rise_rate
         self._hold_offset: dict[str, np.ndarray] | None = None
-        self._hold_since: float | None = None
         self._handover_z0: float | None = None
         self._handover_risen = False
+        self._off_since: float | None = None
         self._handover_mass: tuple[float, float] | None = None
         self._force_integral: dict[str, np.ndarray] | None = None
-        self._force_since: float | None = None
         self._comp_load = 0.0
         self.dcm: DcmFeedback | None = None  # with stabilizer.dcm_gain > 0
         ratio = robot.config.balance.effort_ratio if cfg.effort.ratio is None else cfg.effort.ratio
@@ -709,42 +708,34 @@ class CarryController:
         targets = {s: r.hand_target(s) for s in SIDES}
         loads = {s: f_load.copy() for s in SIDES}
         cfg = self.config.controller
+        off = self.estimator.lifted or self._handover_risen  # the box left its stand
+        if hand_over(cfg) and self.estimator.identifying and off and self._off_since is None:
+            self._off_since = readings.time
+        fade = 1.0  # the hand-over's corrections, faded out once the box is off
+        if self._off_since is not None:
+            fade -= ramp(readings.time, self._off_since, HANDOVER_FADE_S)
         gain = cfg.handover_force_gain if hand_over(cfg) else 0.0
         if gain > 0.0 and (self.estimator.identifying or self.modes.squeezing):
             # the hand-over regulated on the wrist sensors, from the squeeze to the lift-off:
             # each hand applies to the box the commanded vertical load and no force along x
-            # (world; the squeeze owns y), then the correction fades out over 1 s
+            # (world; the squeeze owns y)
             if self._force_integral is None:
                 self._force_integral = {s: np.zeros(3) for s in SIDES}
-                self._force_since = None
-            off = self.estimator.lifted or self._handover_risen  # the box left its stand
-            if off and self._force_since is None:
-                self._force_since = readings.time
             for s in SIDES:
                 applied = -self.estimator.hands[s].force
                 err = f_load - applied
                 err[1] = 0.0
-                if self._force_since is None:
+                if self._off_since is None:
                     self._force_integral[s] = np.clip(
                         self._force_integral[s] + gain * self.dt * err,
                         -HANDOVER_FORCE_MAX, HANDOVER_FORCE_MAX,
                     )  # fmt: skip
-                fade = 1.0
-                if self._force_since is not None:
-                    fade -= ramp(readings.time, self._force_since, HANDOVER_FADE_S)
                 loads[s] = f_load + fade * self._force_integral[s]
         if hand_over(cfg) and self.estimator.identifying:
             # the tangent springs engage at the lift's start: anchored where the hands are
             if self._hold_offset is None:
                 self._hold_offset = {s: targets[s] - self.hand_measured[s] for s in SIDES}
-                self._hold_since = None
-            off = self.estimator.lifted or self._handover_risen
-            if off and self._hold_since is None:
-                self._hold_since = readings.time
-            w = 1.0
-            if self._hold_since is not None:
-                w -= ramp(readings.time, self._hold_since, HANDOVER_FADE_S)
-            targets = {s: targets[s] - w * self._hold_offset[s] for s in SIDES}
+            targets = {s: targets[s] - fade * self._hold_offset[s] for s in SIDES}
         tau = self.impedance.torques(
             readings.q, readings.v, targets, axes, r.normals,
             self.f_squeeze, loads, free_normal=self.modes.squeezing,
@@ -810,12 +801,10 @@ class CarryController:
         filtered_set_down = self.modes.setting_down and cfg.set_down_filter
         carrying = self.modes.holding or filtered_set_down
         m_o, p_o = self.estimator.object_model() if carrying else (0.0, np.zeros(3))
-        handing_over = self.estimator.identifying and not self.estimator.lifted
-        handing_over = handing_over and not self._handover_risen
-        if hand_over(cfg) and handing_over and carrying:
+        if self._handing_over() and carrying:
             # the hand-over: the load the hands are commanded to take (they take it: the box
             # rests on its support until it lifts off), ahead of the filtered measurement
-            m_o = 2.0 * self._hand_load_now() / G
+            m_o = -2.0 * float(self._hand_load()[2]) / G
             self._handover_mass = (m_o, self.readings.time if self.readings is not None else 0.0)
         elif hand_over(cfg) and self._handover_mass is not None and carrying:
             m_last, t_last = self._handover_mass  # from the hand-over's last value, blended
@@ -836,10 +825,11 @@ class CarryController:
             now = self.readings.time if self.readings is not None else 0.0
             if self._compensating_since is None:
                 self._compensating_since = now
-            w = ramp(now, self._compensating_since, cfg.compensation_ramp_s)
             if hand_over(cfg):  # at most as fast as the hands are loaded (no fade-in)
                 self._comp_load = min(self._comp_load + cfg.load_rise_rate * self.dt, G * m_o)
                 w = self._comp_load / (G * m_o)
+            else:
+                w = ramp(now, self._compensating_since, cfg.compensation_ramp_s)
             p_h = np.array([self.estimator.hands[s].point for s in SIDES])
             f_h = np.array([self.estimator.hands[s].force for s in SIDES])
             self.waist_offset = self.waist.update(r.zmp_ref, p_h, f_h)
@@ -1002,8 +992,7 @@ class CarryController:
         if rate > 0.0:  # none before the lift, then rising at most this fast (both hands)
             limit = self._f_load + 0.5 * rate * self.dt if self.estimator.identifying else 0.0
             down = min(down, limit)
-            handing_over = self.estimator.identifying and not self.estimator.lifted
-            if hand_over(self.config.controller) and handing_over and not self._handover_risen:
+            if self._handing_over():
                 # the hand-over: the load commanded up until the palms rise, at most
                 # HANDOVER_LEAD ahead of the measured one (a box the palms slip on is not
                 # taken, and neither the hands nor the compensation pretend it is)
@@ -1011,9 +1000,12 @@ class CarryController:
         self._f_load, self._f_load_time = down, now
         return np.array([0.0, 0.0, -down])
 
-    def _hand_load_now(self) -> float:
-        """The hand-over's commanded load on each hand [N] this tick."""
-        return float(-self._hand_load()[2])
+    def _handing_over(self) -> bool:
+        """In the lift's hand-over (``controller.handover``): the hands' load is commanded
+        up, the box still on its stand (not lifted off, the palms not risen)."""
+        e = self.estimator
+        ready = hand_over(self.config.controller) and e.identifying
+        return ready and not e.lifted and not self._handover_risen
 
     def _set_down_mass(self, m_o: float) -> float:
         """The object mass [kg] to compensate while the box is set down: the load the wrist
